@@ -1,0 +1,126 @@
+"""The rigid club head.
+
+Head data are given in the head frame H (DESIGN section 3): origin at the shaft tip point
+(``s = L``), axes parallel to the world frame W when the club sits at square address, so a head is
+described the way a club designer measures it on a flat plate: ``X`` toward the target, ``Y``
+toward a right-handed golfer (heel side), ``Z`` up.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from golf_env.errors import ConfigError
+
+_FIELDS = {"mass", "cg", "inertia", "face_center", "loft_deg", "lie_deg", "face_angle_deg"}
+
+
+def address_rotation(lie: float) -> np.ndarray:
+    """R_WC of the club frame at square address for a lie angle ``lie`` (rad).
+
+    Columns are x_C = (0, -cos lie, -sin lie), y_C = (0, sin lie, -cos lie), z_C = (1, 0, 0).
+    """
+    c, s = np.cos(lie), np.sin(lie)
+    return np.array([[0.0, 0.0, 1.0], [-c, s, 0.0], [-s, -c, 0.0]])
+
+
+@dataclass(frozen=True)
+class HeadSpec:
+    """Rigid head (SI, head frame H).
+
+    Attributes
+    ----------
+    mass : float
+        Head mass (kg).
+    cg : ndarray (3,)
+        Centre of gravity relative to the shaft tip point, in H (m).
+    inertia : ndarray (3, 3)
+        Inertia tensor about the CG, in H axes (kg m^2); symmetric positive definite.
+    face_center : ndarray (3,)
+        Geometric face centre relative to the tip point, in H (m).
+    loft_deg, lie_deg, face_angle_deg : float
+        Static loft, lie and face angle (deg); the face normal in H is
+        ``(cos loft cos fa, -cos loft sin fa, sin loft)`` (open face positive).
+    """
+
+    mass: float
+    cg: np.ndarray
+    inertia: np.ndarray
+    face_center: np.ndarray
+    loft_deg: float
+    lie_deg: float
+    face_angle_deg: float = 0.0
+
+    @property
+    def lie(self) -> float:
+        return np.radians(self.lie_deg)
+
+    @property
+    def face_normal(self) -> np.ndarray:
+        """Unit face normal in H."""
+        lo, fa = np.radians(self.loft_deg), np.radians(self.face_angle_deg)
+        return np.array([np.cos(lo) * np.cos(fa), -np.cos(lo) * np.sin(fa), np.sin(lo)])
+
+    @property
+    def R_CH(self) -> np.ndarray:
+        """Rotation from H to C (columns: H axes in C); follows from the lie angle alone."""
+        return address_rotation(self.lie).T
+
+    @classmethod
+    def from_dict(cls, d: dict, source: str = "<dict>", prefix: str = "head") -> "HeadSpec":
+        if not isinstance(d, dict):
+            raise ConfigError("expected a mapping of head properties", source, prefix)
+        unknown = set(d) - _FIELDS
+        if unknown:
+            raise ConfigError(f"unknown field(s) {sorted(unknown)}; allowed: {sorted(_FIELDS)}", source, prefix)
+        for name in ("mass", "cg", "inertia", "face_center", "loft_deg", "lie_deg"):
+            if name not in d:
+                raise ConfigError("is required", source, f"{prefix}.{name}")
+
+        def vec(name, shape):
+            try:
+                a = np.asarray(d[name], dtype=float)
+            except (TypeError, ValueError):
+                raise ConfigError(f"expected numbers of shape {shape}, got {d[name]!r}", source, f"{prefix}.{name}")
+            if a.shape != shape or not np.all(np.isfinite(a)):
+                raise ConfigError(f"expected finite numbers of shape {shape}, got {d[name]!r}",
+                                  source, f"{prefix}.{name}")
+            return a
+
+        def num(name, default=None):
+            v = d.get(name, default)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v):
+                raise ConfigError(f"expected a finite number, got {v!r}", source, f"{prefix}.{name}")
+            return float(v)
+
+        spec = cls(mass=num("mass"), cg=vec("cg", (3,)), inertia=vec("inertia", (3, 3)),
+                   face_center=vec("face_center", (3,)), loft_deg=num("loft_deg"), lie_deg=num("lie_deg"),
+                   face_angle_deg=num("face_angle_deg", 0.0))
+        spec.validate(source, prefix)
+        return spec
+
+    def validate(self, source: str = "<HeadSpec>", prefix: str = "head") -> None:
+        if self.mass < 0:
+            raise ConfigError(f"must be non-negative, got {self.mass}", source, f"{prefix}.mass")
+        J = np.asarray(self.inertia)
+        if not np.allclose(J, J.T, rtol=1e-9, atol=1e-12):
+            raise ConfigError("inertia tensor must be symmetric", source, f"{prefix}.inertia")
+        if self.mass > 0 or np.any(J != 0):
+            ev = np.linalg.eigvalsh(J)
+            if ev[0] <= 0:
+                raise ConfigError(f"inertia tensor must be positive definite (principal moments {ev.tolist()} "
+                                  "kg m^2)", source, f"{prefix}.inertia")
+            if ev[0] + ev[1] < ev[2] * (1 - 1e-9):
+                raise ConfigError(f"principal moments {ev.tolist()} kg m^2 violate the triangle inequality "
+                                  "I1 + I2 >= I3 of a real body", source, f"{prefix}.inertia")
+        if not 0 < self.lie_deg < 90:
+            raise ConfigError(f"must be in (0, 90) deg, got {self.lie_deg}", source, f"{prefix}.lie_deg")
+        if not -10 < self.loft_deg < 90:
+            raise ConfigError(f"must be in (-10, 90) deg, got {self.loft_deg}", source, f"{prefix}.loft_deg")
+
+    def to_dict(self) -> dict:
+        return {"mass": self.mass, "cg": self.cg.tolist(), "inertia": np.asarray(self.inertia).tolist(),
+                "face_center": self.face_center.tolist(), "loft_deg": self.loft_deg, "lie_deg": self.lie_deg,
+                "face_angle_deg": self.face_angle_deg}

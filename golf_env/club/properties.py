@@ -1,0 +1,136 @@
+"""Section properties that vary along the shaft.
+
+A property is a function of the shaft coordinate ``s`` (m, from the butt). It is given, in YAML or
+in Python, as
+
+* a number (constant along the shaft),
+* ``{poly: [c0, c1, ..., c6]}``: ``c0 + c1*s + ... + c6*s**6`` (the paper uses sixth order),
+* ``{table: [[s0, v0], [s1, v1], ...]}``: stations with strictly increasing ``s``, interpolated
+  with a monotone (PCHIP) scheme, so a table never overshoots between its stations.
+
+Values must be finite and strictly positive wherever the model samples them; a table must cover
+the interval the model needs. Errors name the source file and the field.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from scipy.interpolate import PchipInterpolator
+
+from golf_env.errors import ConfigError
+
+
+@dataclass(frozen=True)
+class Property:
+    """A positive scalar property along the shaft.
+
+    Attributes
+    ----------
+    kind : {"constant", "poly", "table"}
+    data : tuple
+        ``(value,)`` for a constant, polynomial coefficients (ascending powers of ``s`` in m) for
+        ``poly``, or ``((s, value), ...)`` for a table.
+    """
+
+    kind: str
+    data: tuple
+    _interp: Any = field(default=None, repr=False, compare=False)
+
+    # ---- construction -------------------------------------------------------------------------
+    @classmethod
+    def constant(cls, value: float) -> "Property":
+        return cls("constant", (float(value),))
+
+    @classmethod
+    def poly(cls, coeffs) -> "Property":
+        return cls("poly", tuple(float(c) for c in coeffs))
+
+    @classmethod
+    def table(cls, stations) -> "Property":
+        rows = tuple((float(s), float(v)) for s, v in stations)
+        s = np.array([r[0] for r in rows])
+        v = np.array([r[1] for r in rows])
+        interp = PchipInterpolator(s, v, extrapolate=False) if len(rows) >= 2 else None
+        return cls("table", rows, interp)
+
+    @classmethod
+    def parse(cls, raw, source: str, fieldname: str) -> "Property":
+        """Build a property from its YAML form, validating shape and finiteness."""
+        if isinstance(raw, bool):
+            raise ConfigError(f"expected a number, {{poly: [...]}} or {{table: [[s, v], ...]}}, got {raw!r}",
+                              source, fieldname)
+        if isinstance(raw, (int, float)):
+            if not np.isfinite(raw):
+                raise ConfigError(f"expected a finite number, got {raw!r}", source, fieldname)
+            return cls.constant(raw)
+        if isinstance(raw, Property):
+            return raw
+        if isinstance(raw, dict) and len(raw) == 1 and "poly" in raw:
+            coeffs = raw["poly"]
+            if (not isinstance(coeffs, (list, tuple)) or not 1 <= len(coeffs) <= 7
+                    or not all(_is_number(c) for c in coeffs)):
+                raise ConfigError("poly expects a list of 1 to 7 finite numbers c0..c6 (powers of s in m)",
+                                  source, fieldname + ".poly")
+            return cls.poly(coeffs)
+        if isinstance(raw, dict) and len(raw) == 1 and "table" in raw:
+            rows = raw["table"]
+            if (not isinstance(rows, (list, tuple)) or len(rows) < 2
+                    or not all(isinstance(r, (list, tuple)) and len(r) == 2 and all(_is_number(x) for x in r)
+                               for r in rows)):
+                raise ConfigError("table expects at least two [s, value] pairs of finite numbers",
+                                  source, fieldname + ".table")
+            s = np.array([r[0] for r in rows], dtype=float)
+            if np.any(np.diff(s) <= 0):
+                raise ConfigError(f"table stations s must be strictly increasing, got {s.tolist()}",
+                                  source, fieldname + ".table")
+            return cls.table(rows)
+        raise ConfigError(f"expected a number, {{poly: [c0..c6]}} or {{table: [[s, v], ...]}}, got {raw!r}",
+                          source, fieldname)
+
+    # ---- evaluation ---------------------------------------------------------------------------
+    def __call__(self, s) -> np.ndarray:
+        """Value at shaft coordinate(s) ``s`` (m from the butt)."""
+        s = np.asarray(s, dtype=float)
+        if self.kind == "constant":
+            return np.full_like(s, self.data[0])
+        if self.kind == "poly":
+            return np.polynomial.polynomial.polyval(s, np.array(self.data))
+        return self._interp(s)
+
+    @property
+    def span(self) -> tuple[float, float]:
+        """Interval of ``s`` on which the property is defined (tables only; else infinite)."""
+        if self.kind == "table":
+            return self.data[0][0], self.data[-1][0]
+        return -np.inf, np.inf
+
+    def check(self, s_lo: float, s_hi: float, source: str, fieldname: str, n: int = 201,
+              allow_zero: bool = False) -> None:
+        """Raise ConfigError unless the property is defined, finite and positive on [s_lo, s_hi]."""
+        lo, hi = self.span
+        tol = 1e-9
+        if lo > s_lo + tol or hi < s_hi - tol:
+            raise ConfigError(f"table covers s in [{lo:g}, {hi:g}] m but the model needs [{s_lo:g}, {s_hi:g}] m "
+                              "(s measured from the butt)", source, fieldname)
+        s = np.linspace(s_lo, s_hi, n)
+        v = self(np.clip(s, lo, hi))
+        bad = ~np.isfinite(v) | ((v < 0) if allow_zero else (v <= 0))
+        if np.any(bad):
+            i = int(np.argmax(bad))
+            need = "non-negative" if allow_zero else "positive"
+            raise ConfigError(f"must be {need} along the shaft, but is {v[i]:g} at s = {s[i]:.4f} m",
+                              source, fieldname)
+
+    def to_yaml(self):
+        if self.kind == "constant":
+            return self.data[0]
+        if self.kind == "poly":
+            return {"poly": list(self.data)}
+        return {"table": [list(r) for r in self.data]}
+
+
+def _is_number(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and bool(np.isfinite(x))

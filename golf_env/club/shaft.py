@@ -1,0 +1,155 @@
+"""The shaft: a tapered Rayleigh beam clamped in the hands.
+
+Coordinates: ``s`` in [0, length] m from the butt along the undeformed shaft axis ``x_C``. The hands
+hold the shaft rigidly over ``[0, clamp]``; the flexible beam runs from ``clamp`` to the tip.
+
+Bending stiffness: ``EI_z`` resists bending *about* ``z_C``, i.e. deflection ``v`` along ``y_C`` (the
+toe-down / droop plane); ``EI_y`` resists bending about ``y_C``, i.e. deflection ``w`` along ``z_C``
+(the lead / lag plane). A plain ``EI`` sets both. ``spine_angle_deg`` turns the principal axes of a
+spined shaft about ``x_C`` (from ``y_C`` toward ``z_C``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from golf_env.club.properties import Property
+from golf_env.errors import ConfigError
+
+_FIELDS = {"length", "clamp", "EI", "EI_y", "EI_z", "GJ", "EA", "mass_per_length", "rotary_inertia",
+           "polar_inertia", "damping_ratio", "spine_angle_deg"}
+
+
+@dataclass(frozen=True)
+class ShaftSpec:
+    """Shaft geometry and section properties (SI).
+
+    Attributes
+    ----------
+    length : float
+        Butt-to-tip length L (m).
+    clamp : float
+        Length held rigidly by the hands from the butt (m), ``0 <= clamp < length``.
+    EI_y, EI_z : Property
+        Bending stiffness (N m^2) about y_C (lead/lag deflection) and about z_C (droop deflection).
+    GJ : Property
+        Torsional stiffness (N m^2 / rad).
+    EA : Property
+        Axial stiffness (N); the axial stretch is treated quasi-statically.
+    mass_per_length : Property
+        Mass per unit length rho*A (kg/m).
+    rotary_inertia : Property
+        Section rotary inertia per length rho*I about a transverse axis (kg m).
+    polar_inertia : Property
+        Section polar inertia per length rho*J about x_C (kg m); default 2 * rotary_inertia.
+    damping_ratio : float
+        Modal damping ratio applied to every retained mode (-).
+    spine_angle_deg : float
+        Angle of the principal axis of EI_z from y_C toward z_C (deg).
+    """
+
+    length: float
+    clamp: float
+    EI_y: Property
+    EI_z: Property
+    GJ: Property
+    EA: Property
+    mass_per_length: Property
+    rotary_inertia: Property
+    polar_inertia: Property
+    damping_ratio: float = 0.01
+    spine_angle_deg: float = 0.0
+
+    @property
+    def free_length(self) -> float:
+        """Length of the flexible part, L - clamp (m)."""
+        return self.length - self.clamp
+
+    def mass(self) -> float:
+        """Total shaft mass (kg)."""
+        s, w = np.polynomial.legendre.leggauss(64)
+        s = 0.5 * self.length * (s + 1.0)
+        return float(0.5 * self.length * np.sum(w * self.mass_per_length(s)))
+
+    @classmethod
+    def from_dict(cls, d: dict, source: str = "<dict>", prefix: str = "shaft") -> "ShaftSpec":
+        if not isinstance(d, dict):
+            raise ConfigError("expected a mapping of shaft properties", source, prefix)
+        unknown = set(d) - _FIELDS
+        if unknown:
+            raise ConfigError(f"unknown field(s) {sorted(unknown)}; allowed: {sorted(_FIELDS)}", source, prefix)
+
+        def num(name, default=None):
+            if name not in d:
+                if default is None:
+                    raise ConfigError("is required", source, f"{prefix}.{name}")
+                return default
+            v = d[name]
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v):
+                raise ConfigError(f"expected a finite number, got {v!r}", source, f"{prefix}.{name}")
+            return float(v)
+
+        def prop(name, default=None):
+            if name not in d or d[name] is None:
+                if default is None:
+                    raise ConfigError("is required", source, f"{prefix}.{name}")
+                return default
+            return Property.parse(d[name], source, f"{prefix}.{name}")
+
+        length = num("length")
+        if length <= 0:
+            raise ConfigError(f"must be positive, got {length}", source, f"{prefix}.length")
+        clamp = num("clamp")
+        if not 0 <= clamp < length:
+            raise ConfigError(f"clamp {clamp} m must satisfy 0 <= clamp < length ({length} m): "
+                              "the hands cannot hold the shaft beyond its tip", source, f"{prefix}.clamp")
+        if "EI" in d and ("EI_y" in d or "EI_z" in d):
+            raise ConfigError("give either EI or both EI_y and EI_z, not both forms", source, f"{prefix}.EI")
+        if "EI" in d:
+            ei_y = ei_z = prop("EI")
+        else:
+            if "EI_y" not in d and "EI_z" not in d:
+                raise ConfigError("is required (or EI_y and EI_z for a spined shaft)", source, f"{prefix}.EI")
+            ei_y, ei_z = prop("EI_y"), prop("EI_z")
+        rot = prop("rotary_inertia", Property.constant(0.0))
+        spec = cls(
+            length=length, clamp=clamp, EI_y=ei_y, EI_z=ei_z, GJ=prop("GJ"), EA=prop("EA"),
+            mass_per_length=prop("mass_per_length"), rotary_inertia=rot,
+            polar_inertia=prop("polar_inertia", _scaled(rot, 2.0)),
+            damping_ratio=num("damping_ratio", 0.01), spine_angle_deg=num("spine_angle_deg", 0.0))
+        spec.validate(source, prefix)
+        return spec
+
+    def validate(self, source: str = "<ShaftSpec>", prefix: str = "shaft") -> None:
+        """Check every property where the model samples it (raises ConfigError)."""
+        names = ["EI_y", "EI_z"] if self.EI_y is not self.EI_z else ["EI"]
+        for name in names + ["GJ", "EA"]:
+            p = self.EI_y if name in ("EI", "EI_y") else getattr(self, name)
+            p.check(self.clamp, self.length, source, f"{prefix}.{name}")
+        self.mass_per_length.check(0.0, self.length, source, f"{prefix}.mass_per_length")
+        self.rotary_inertia.check(0.0, self.length, source, f"{prefix}.rotary_inertia", allow_zero=True)
+        self.polar_inertia.check(0.0, self.length, source, f"{prefix}.polar_inertia", allow_zero=True)
+        if not 0 <= self.damping_ratio < 1:
+            raise ConfigError(f"must be in [0, 1), got {self.damping_ratio}", source, f"{prefix}.damping_ratio")
+
+    def to_dict(self) -> dict:
+        d = {"length": self.length, "clamp": self.clamp}
+        if self.EI_y is self.EI_z or self.EI_y == self.EI_z:
+            d["EI"] = self.EI_y.to_yaml()
+        else:
+            d["EI_y"], d["EI_z"] = self.EI_y.to_yaml(), self.EI_z.to_yaml()
+        for name in ("GJ", "EA", "mass_per_length", "rotary_inertia", "polar_inertia"):
+            d[name] = getattr(self, name).to_yaml()
+        d["damping_ratio"] = self.damping_ratio
+        d["spine_angle_deg"] = self.spine_angle_deg
+        return d
+
+
+def _scaled(p: Property, k: float) -> Property:
+    if p.kind == "constant":
+        return Property.constant(k * p.data[0])
+    if p.kind == "poly":
+        return Property.poly([k * c for c in p.data])
+    return Property.table([(s, k * v) for s, v in p.data])

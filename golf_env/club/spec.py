@@ -1,0 +1,86 @@
+"""A whole club: shaft + head, and loading it from YAML (DESIGN section 6)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from golf_env.club.head import HeadSpec
+from golf_env.club.shaft import ShaftSpec
+from golf_env.errors import ConfigError
+
+_FIELDS = {"name", "description", "flex", "shaft", "head"}
+
+
+@dataclass(frozen=True)
+class ClubSpec:
+    """A club: a ``ShaftSpec`` and a ``HeadSpec`` (SI), with a name and optional flex label."""
+
+    name: str
+    shaft: ShaftSpec
+    head: HeadSpec
+    description: str = ""
+    flex: str = ""
+
+    @property
+    def mass(self) -> float:
+        """Total club mass (kg), grip not included."""
+        return self.shaft.mass() + self.head.mass
+
+    @classmethod
+    def from_dict(cls, d: dict, source: str = "<dict>") -> "ClubSpec":
+        if not isinstance(d, dict):
+            raise ConfigError("expected a mapping with 'name', 'shaft' and 'head'", source)
+        unknown = set(d) - _FIELDS
+        if unknown:
+            raise ConfigError(f"unknown field(s) {sorted(unknown)}; allowed: {sorted(_FIELDS)}", source)
+        for k in ("shaft", "head"):
+            if k not in d:
+                raise ConfigError("is required", source, k)
+        name = d.get("name", Path(source).stem if source and not source.startswith("<") else "club")
+        return cls(name=str(name), shaft=ShaftSpec.from_dict(d["shaft"], source),
+                   head=HeadSpec.from_dict(d["head"], source), description=str(d.get("description", "")),
+                   flex=str(d.get("flex", "")))
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "description": self.description, "flex": self.flex,
+                "shaft": self.shaft.to_dict(), "head": self.head.to_dict()}
+
+    def to_yaml(self, path) -> None:
+        Path(path).write_text(yaml.safe_dump(self.to_dict(), sort_keys=False))
+
+
+def load_club_yaml(path) -> ClubSpec:
+    """Read and validate a club YAML file (errors name the file and the field)."""
+    path = Path(path)
+    src = str(path)
+    if not path.is_file():
+        raise ConfigError("file not found", src)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"not valid YAML: {exc}", src) from None
+    return ClubSpec.from_dict(data, src)
+
+
+def load_club(name_or_path) -> ClubSpec:
+    """A club by catalogue name, by YAML path, or a ClubSpec passed through."""
+    if isinstance(name_or_path, ClubSpec):
+        return name_or_path
+    from golf_env.club.catalog import CATALOG, get_club
+
+    key = str(name_or_path)
+    if key in CATALOG:
+        return get_club(key)
+    p = Path(key)
+    if p.suffix.lower() in (".yaml", ".yml") or p.exists():
+        return load_club_yaml(p)
+    raise ConfigError(f"unknown club '{key}': not a catalogue name ({', '.join(sorted(CATALOG))}) "
+                      "and not a YAML file", "club")
+
+
+def as_array(x) -> np.ndarray:
+    return np.asarray(x, dtype=float)

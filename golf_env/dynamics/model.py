@@ -1,0 +1,412 @@
+"""The flexible club as a floating-frame Rayleigh-Ritz model.
+
+Frames and coordinates
+----------------------
+The club frame C (origin at the butt, ``x_C`` along the undeformed shaft) has a prescribed motion:
+butt position ``r0(t)``, rotation ``R(t) = R_WC``, angular velocity ``omega`` and acceleration ``alpha``.
+Relative to C, a shaft section at ``s`` (clamp <= s <= L) moves by ``v(s)`` along ``y_C`` and
+``w(s)`` along ``z_C`` and twists by ``theta(s)`` about ``x_C``:
+
+    v = sum_k a_k psi_k(s),   w = sum_k b_k psi_k(s),   theta = sum_k c_k chi_k(s).
+
+The section rotation vector (first order) is ``phi = (theta, -w', v')`` in C. Raw coordinates are
+``q = [a, b, c]``. The rigid head hangs on the tip section: its CG sits at
+``p_tip + exp(phi~) c_C``.
+
+Equations of motion (d'Alembert / Lagrange, all loads of the moving frame)
+--------------------------------------------------------------------------
+Every material element (a Gauss point of the shaft with its mass and section inertia, and the head)
+has a C-frame position ``p = p0 + P q + 1/2 q^T H q`` and rotation ``phi = J q``. With
+``A = R^T (a0 - g)`` (frame acceleration minus gravity, in C), ``E = alpha~ + omega~^2``:
+
+    M q'' + (C + G(omega)) q' + (K_e + K(A, alpha, omega)) q = F(A, alpha, omega)
+
+* ``M = sum m P^T P + J^T I J`` (constant),
+* ``G = sum 2 m P^T omega~ P + J^T (I omega~ + omega~ I - (I omega)~) J`` (gyroscopic, skew),
+* ``K`` collects the inertial stiffness ``m P^T E P``, the second-order (Lagrangian) rotational terms
+  of each element's inertia, and the geometric stiffness ``-sum F . H`` of the rigid-body loads on
+  the second-order positions. For the shaft that last term is the classical
+  ``int N(s) psi' psi'^T ds`` with the axial tension ``N(s)`` from centripetal, Euler, translational
+  and gravity loads of the shaft beyond ``s`` and of the head: the centrifugal stiffening a model
+  must have (Kane, Ryan and Banerjee 1987).
+* ``F = -sum m P^T (A + E p0) - J^T (I alpha + omega~ I omega)``.
+
+All time-varying terms are linear in the 12 *drive coefficients*
+``d = [A_x, A_y, A_z, alpha_x, alpha_y, alpha_z, wx^2, wy^2, wz^2, wx wy, wx wz, wy wz]`` (and ``G`` in
+``omega``), so their matrices are computed once per club. The model is then reduced to the lowest
+``n_modes`` free-vibration modes of the club at rest (mass-normalised, so ``M = I``), with modal
+damping ``2 zeta omega_i``. The axial stretch (first axial mode near 1 kHz) is quasi-static:
+``u_tip = int_clamp^L N / EA ds``, added to the tip position.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from golf_env.club.head import HeadSpec
+from golf_env.club.shaft import ShaftSpec
+from golf_env.club.spec import ClubSpec
+from golf_env.dynamics.basis import ShapeBasis, gauss
+
+N_DRIVE = 12  # A (3), alpha (3), omega products (6)
+PAIRS = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]
+
+
+def skew(v) -> np.ndarray:
+    """Cross-product matrix: skew(a) @ b == a x b (works on (..., 3))."""
+    v = np.asarray(v, dtype=float)
+    out = np.zeros(v.shape + (3,))
+    out[..., 0, 1], out[..., 0, 2] = -v[..., 2], v[..., 1]
+    out[..., 1, 0], out[..., 1, 2] = v[..., 2], -v[..., 0]
+    out[..., 2, 0], out[..., 2, 1] = -v[..., 1], v[..., 0]
+    return out
+
+
+_EYE = np.eye(3)
+_SK = [skew(_EYE[k]) for k in range(3)]
+
+
+def _pair_terms(fn):
+    """For omega products: list over PAIRS of T_ii or (T_ij + T_ji), given fn(i, j) -> T_ij."""
+    out = []
+    for i, j in PAIRS:
+        out.append(fn(i, i) if i == j else fn(i, j) + fn(j, i))
+    return out
+
+
+def drive_coefficients(A, alpha, omega) -> np.ndarray:
+    """Drive coefficients (..., 15): the 12 of the module docstring plus omega (3), all in C."""
+    A, alpha, omega = (np.asarray(x, dtype=float) for x in (A, alpha, omega))
+    wp = [omega[..., i] * omega[..., j] for i, j in PAIRS]
+    return np.concatenate([A, alpha, np.stack(wp, axis=-1), omega], axis=-1)
+
+
+@dataclass
+class ModelOptions:
+    """Discretisation and physics switches of the club model.
+
+    Attributes
+    ----------
+    n_bend : int
+        Ritz functions per bending plane (>= 3).
+    n_torsion : int
+        Ritz functions for torsion (>= 1).
+    n_modes : int or None
+        Retained modes of the resting club (None keeps all ``2 n_bend + n_torsion``).
+    n_quad : int
+        Gauss points along the flexible shaft.
+    geometric_stiffening : bool
+        Include the geometric (tension) stiffness. Switch off only to demonstrate its necessity.
+    rotary_inertia : bool
+        Include section rotary inertia (Rayleigh beam). False gives an Euler-Bernoulli beam.
+    gravity : float
+        Gravitational acceleration (m/s^2) along -Z_W; 0 switches gravity off.
+    """
+
+    n_bend: int = 5
+    n_torsion: int = 2
+    n_modes: int | None = 9
+    n_quad: int = 40
+    geometric_stiffening: bool = True
+    rotary_inertia: bool = True
+    gravity: float = 9.81
+
+
+@dataclass
+class ClubModel:
+    """Assembled, modally reduced club model. Build with ``ClubModel.build(club, options)``.
+
+    Modal arrays (m = number of retained modes):
+
+    ``omega2`` (m,) squared natural frequencies (rad^2/s^2) of the club at rest,
+    ``damping`` (m,) modal damping ``2 zeta omega``,
+    ``K`` (12, m, m), ``F`` (12, m), ``G`` (3, m, m): drive-coefficient matrices,
+    ``Phi`` (n_raw, m): raw Ritz coordinates of each mode.
+    """
+
+    club: ClubSpec
+    options: ModelOptions
+    omega2: np.ndarray
+    damping: np.ndarray
+    K: np.ndarray
+    F: np.ndarray
+    G: np.ndarray
+    Phi: np.ndarray
+    raw: dict = field(repr=False)  # raw-coordinate matrices and output maps
+
+    @property
+    def n_modes(self) -> int:
+        return self.omega2.size
+
+    @property
+    def natural_frequencies_hz(self) -> np.ndarray:
+        return np.sqrt(np.maximum(self.omega2, 0.0)) / (2 * np.pi)
+
+    # ------------------------------------------------------------------------------------------
+    @classmethod
+    def build(cls, club: ClubSpec, options: ModelOptions | None = None) -> "ClubModel":
+        opt = options or ModelOptions()
+        if opt.n_bend < 1 or opt.n_torsion < 1:
+            raise ValueError("n_bend and n_torsion must be >= 1")
+        raw = assemble_raw(club.shaft, club.head, opt)
+        M, Ke = raw["M"], raw["Ke"]
+        w2, Phi = _eigh(Ke, M)
+        m = len(w2) if opt.n_modes is None else min(opt.n_modes, len(w2))
+        w2, Phi = w2[:m], Phi[:, :m]
+        # fix the sign of each mode: largest raw component positive (reproducible output)
+        idx = np.argmax(np.abs(Phi), axis=0)
+        Phi = Phi * np.sign(Phi[idx, np.arange(m)])
+        K = np.einsum("ia,kij,jb->kab", Phi, raw["K"], Phi)
+        G = np.einsum("ia,kij,jb->kab", Phi, raw["G"], Phi)
+        F = np.einsum("ia,ki->ka", Phi, raw["F"])
+        zeta = club.shaft.damping_ratio
+        damping = 2.0 * zeta * np.sqrt(np.maximum(w2, 0.0))
+        return cls(club=club, options=opt, omega2=w2, damping=damping, K=np.ascontiguousarray(K),
+                   F=np.ascontiguousarray(F), G=np.ascontiguousarray(G), Phi=Phi, raw=raw)
+
+    # ---- output maps (modal coordinates -> C-frame kinematics) ---------------------------------
+    def tip_displacement(self, q):
+        """Tip translation (v, w) and rotation vector phi (3) in C, for modal q (..., m)."""
+        r = q @ self.Phi.T
+        return r @ self.raw["P_tip"][1:].T, r @ self.raw["J_tip"].T
+
+    def point_in_C(self, q, offset_H, drive=None):
+        """C-frame position of a head point (offset from the tip, in H), second order in q.
+
+        ``drive`` (..., 15) adds the quasi-static axial stretch of the shaft.
+        """
+        raw = self.raw
+        qr = q @ self.Phi.T
+        phi = qr @ raw["J_tip"].T
+        uv = qr @ raw["P_tip"].T  # (0, v, w)
+        fore = 0.5 * np.einsum("...i,ij,...j->...", qr, raw["H_fore"], qr)
+        c = raw["R_CH"] @ np.asarray(offset_H, dtype=float)
+        rot_c = _rotate_small(phi, c)
+        p = np.zeros(np.shape(q)[:-1] + (3,))
+        p[..., 0] = raw["L"] + fore
+        if drive is not None:
+            p[..., 0] += drive[..., :N_DRIVE] @ raw["U_axial"]
+        p = p + uv + rot_c
+        return p, phi
+
+    def point_velocity_in_C(self, q, qd, offset_H):
+        """Relative velocity (d/dt in C) of a head point, first order in q (..., 3)."""
+        raw = self.raw
+        Ph = raw["P_tip"] - skew(raw["R_CH"] @ np.asarray(offset_H, dtype=float)) @ raw["J_tip"]
+        return (qd @ self.Phi.T) @ Ph.T
+
+    def strain_energy(self, q):
+        return 0.5 * np.sum(self.omega2 * q**2, axis=-1)
+
+    def quasi_static(self, drive) -> np.ndarray:
+        """Modal coordinates in quasi-static equilibrium under the drive coefficients (15,)."""
+        d = np.asarray(drive, dtype=float)
+        A = np.diag(self.omega2) + np.einsum("k,kij->ij", d[:N_DRIVE], self.K)
+        return np.linalg.solve(A, d[:N_DRIVE] @ self.F)
+
+    def system_matrices(self, drive):
+        """(Keff, G, F) of the modal system for one set of drive coefficients (15,)."""
+        d = np.asarray(drive, dtype=float)
+        Keff = np.diag(self.omega2) + np.einsum("k,kij->ij", d[:N_DRIVE], self.K)
+        G = np.einsum("k,kij->ij", d[N_DRIVE:], self.G) + np.diag(self.damping)
+        return Keff, G, d[:N_DRIVE] @ self.F
+
+
+def _rotate_small(phi, c):
+    """exp(phi~) c to second order: c + phi x c + 1/2 phi x (phi x c)."""
+    pc = np.cross(phi, c)
+    return c + pc + 0.5 * np.cross(phi, pc)
+
+
+def _eigh(K, M):
+    from scipy.linalg import eigh
+
+    w2, V = eigh(K, M)
+    return w2, V
+
+
+def assemble_raw(shaft: ShaftSpec, head: HeadSpec, opt: ModelOptions) -> dict:
+    """Raw Ritz matrices of the club (see module docstring)."""
+    nb, nt = opt.n_bend, opt.n_torsion
+    n = 2 * nb + nt
+    ia, ib, ic = slice(0, nb), slice(nb, 2 * nb), slice(2 * nb, n)
+    L, sc = shaft.length, shaft.clamp
+    bend = ShapeBasis(nb, 2, sc, L)
+    tors = ShapeBasis(nt, 1, sc, L)
+    s, wq = gauss(sc, L, opt.n_quad)
+
+    psi, dpsi, ddpsi = bend(s), bend(s, 1), bend(s, 2)
+    chi, dchi = tors(s), tors(s, 1)
+    mu = shaft.mass_per_length(s)
+    rhoI = shaft.rotary_inertia(s) if opt.rotary_inertia else np.zeros_like(s)
+    rhoJ = shaft.polar_inertia(s) if opt.rotary_inertia else np.zeros_like(s)
+
+    # --- shaft elements at the Gauss points
+    nq = s.size
+    P = np.zeros((nq, 3, n))
+    P[:, 1, ia] = psi
+    P[:, 2, ib] = psi
+    J = np.zeros((nq, 3, n))
+    J[:, 0, ic] = chi
+    J[:, 1, ib] = -dpsi
+    J[:, 2, ia] = dpsi
+    m_el = mu * wq
+    I_el = np.zeros((nq, 3, 3))
+    I_el[:, 0, 0] = rhoJ * wq
+    I_el[:, 1, 1] = rhoI * wq
+    I_el[:, 2, 2] = rhoI * wq
+    p0 = np.zeros((nq, 3))
+    p0[:, 0] = s
+
+    # --- tip maps
+    sL = np.array([L])
+    P_tip = np.zeros((3, n))
+    P_tip[1, ia] = bend(sL)[0]
+    P_tip[2, ib] = bend(sL)[0]
+    J_tip = np.zeros((3, n))
+    J_tip[0, ic] = tors(sL)[0]
+    J_tip[1, ib] = -bend(sL, 1)[0]
+    J_tip[2, ia] = bend(sL, 1)[0]
+    # foreshortening of the tip: x_tip = L - 1/2 int (v'^2 + w'^2)  ->  H_fore
+    D2 = np.einsum("q,qi,qj->ij", wq, dpsi, dpsi)
+    H_fore = np.zeros((n, n))
+    H_fore[ia, ia] = -D2
+    H_fore[ib, ib] = -D2
+
+    # --- head element
+    R_CH = head.R_CH
+    cC = R_CH @ head.cg
+    IC = R_CH @ head.inertia @ R_CH.T
+    mh = head.mass
+    p0h = np.array([L, 0.0, 0.0]) + cC
+    Ph = P_tip - skew(cC) @ J_tip
+    # second-order position of the head CG, per component i: H_fore (x only) + J^T Hphi_i J
+    Hh = np.zeros((3, n, n))
+    Hh[0] = H_fore
+    for i in range(3):
+        e = _EYE[i]
+        Hphi = 0.5 * (np.outer(e, cC) + np.outer(cC, e)) - cC[i] * _EYE
+        Hh[i] += J_tip.T @ Hphi @ J_tip
+
+    # stack all elements (shaft points + head)
+    P_all = np.concatenate([P, Ph[None]], axis=0)
+    J_all = np.concatenate([J, J_tip[None]], axis=0)
+    m_all = np.concatenate([m_el, [mh]])
+    I_all = np.concatenate([I_el, IC[None]], axis=0)
+    p0_all = np.concatenate([p0, p0h[None]], axis=0)
+
+    M = np.einsum("e,eai,eaj->ij", m_all, P_all, P_all) + np.einsum("eai,eab,ebj->ij", J_all, I_all, J_all)
+
+    # elastic stiffness
+    Ke = np.zeros((n, n))
+    EIy, EIz = shaft.EI_y(s), shaft.EI_z(s)
+    beta = np.radians(shaft.spine_angle_deg)
+    cb, sb = np.cos(beta), np.sin(beta)
+    # curvature (v'', w''): D = R diag(EIz, EIy) R^T, principal EIz axis at angle beta from y_C to z_C
+    Dvv = EIz * cb**2 + EIy * sb**2
+    Dww = EIz * sb**2 + EIy * cb**2
+    Dvw = (EIz - EIy) * sb * cb
+    Ke[ia, ia] = np.einsum("q,qi,qj->ij", wq * Dvv, ddpsi, ddpsi)
+    Ke[ib, ib] = np.einsum("q,qi,qj->ij", wq * Dww, ddpsi, ddpsi)
+    Ke[ia, ib] = np.einsum("q,qi,qj->ij", wq * Dvw, ddpsi, ddpsi)
+    Ke[ib, ia] = Ke[ia, ib].T
+    Ke[ic, ic] = np.einsum("q,qi,qj->ij", wq * shaft.GJ(s), dchi, dchi)
+
+    # --- drive-coefficient matrices
+    Kd = np.zeros((N_DRIVE, n, n))
+    Fd = np.zeros((N_DRIVE, n))
+    Gd = np.zeros((3, n, n))
+    mP = m_all[:, None, None] * P_all
+    PTP = lambda E: np.einsum("eai,ab,ebj->ij", mP, E, P_all)  # noqa: E731
+    JIJ = lambda Ie: np.einsum("eai,eab,ebj->ij", J_all, Ie, J_all)  # noqa: E731
+    Ie_k = [I_all @ _EYE[k] for k in range(3)]  # (ne, 3): I e_k
+
+    # translational acceleration A: only forcing (and geometric stiffness below)
+    for k in range(3):
+        Fd[k] = -np.einsum("eai,a->i", mP, _EYE[k])
+    # angular acceleration alpha_k
+    for k in range(3):
+        Kd[3 + k] = PTP(_SK[k])
+        Kr = I_all @ _SK[k] - 0.5 * skew(Ie_k[k])
+        Kd[3 + k] += JIJ(Kr)
+        Fd[3 + k] = -np.einsum("eai,ea->i", mP, p0_all @ _SK[k].T) - np.einsum("eai,ea->i", J_all, Ie_k[k])
+    # omega products
+    Ttr = _pair_terms(lambda i, j: np.outer(_EYE[i], _EYE[j]) - (i == j) * _EYE)
+
+    def Trot(i, j):
+        return (_SK[i] @ I_all @ _SK[j]
+                - 0.5 * (np.einsum("ea,b->eab", Ie_k[i], _EYE[j]) + np.einsum("a,eb->eab", _EYE[i], Ie_k[j]))
+                + I_all[:, i, j][:, None, None] * _EYE)
+
+    Trr = _pair_terms(Trot)
+    Tf = _pair_terms(lambda i, j: np.einsum("ab,eb->ea", _SK[i], Ie_k[j]))  # omega~ I omega terms
+    for p in range(6):
+        Kd[6 + p] = PTP(Ttr[p]) + JIJ(Trr[p])
+        Fd[6 + p] = -np.einsum("eai,ea->i", mP, p0_all @ Ttr[p].T) - np.einsum("eai,ea->i", J_all, Tf[p])
+    # gyroscopic
+    for k in range(3):
+        Gd[k] = 2.0 * PTP(_SK[k]) + JIJ(I_all @ _SK[k] + _SK[k] @ I_all - skew(Ie_k[k]))
+
+    # --- geometric stiffness: tension N(s) per drive coefficient, and the head's second-order terms
+    # loads per unit mass in C (A + E p0) for each coefficient, at p0
+    def unit_load(p0v):
+        out = np.zeros((N_DRIVE,) + p0v.shape)
+        for k in range(3):
+            out[k] = _EYE[k]
+            out[3 + k] = p0v @ _SK[k].T
+        for p in range(6):
+            out[6 + p] = p0v @ Ttr[p].T
+        return out
+
+    load_shaft = unit_load(p0)  # (12, nq, 3)
+    load_head = unit_load(p0h)  # (12, 3)
+    # tension N_k(s_q) = -int_s^L mu load_x ds - m_h load_head_x  (evaluated at Gauss points)
+    Ns = _tension_at(s, shaft.mass_per_length, load_shaft[..., 0], L) - mh * load_head[:, 0][:, None]
+    Kg = np.zeros((N_DRIVE, n, n))
+    if opt.geometric_stiffening:
+        for k in range(N_DRIVE):
+            Dk = np.einsum("q,qi,qj->ij", wq * (Ns[k] + mh * load_head[k, 0]), dpsi, dpsi)
+            Kg[k][ia, ia] += Dk
+            Kg[k][ib, ib] += Dk
+            Kg[k] += mh * np.einsum("i,inm->nm", load_head[k], Hh)
+        Kd += Kg
+    # quasi-static axial stretch at the tip: int N / EA
+    U_axial = np.einsum("q,kq->k", wq / shaft.EA(s), Ns)
+
+    # rigid clamp segment [0, s_c] (hands): only for whole-club outputs (wrench, energy)
+    if sc > 0:
+        s_cl, w_cl = gauss(0.0, sc, 12)
+        m_cl = shaft.mass_per_length(s_cl) * w_cl
+        I_cl = np.zeros((s_cl.size, 3, 3))
+        if opt.rotary_inertia:
+            I_cl[:, 0, 0] = shaft.polar_inertia(s_cl) * w_cl
+            I_cl[:, 1, 1] = I_cl[:, 2, 2] = shaft.rotary_inertia(s_cl) * w_cl
+    else:
+        s_cl, m_cl, I_cl = np.zeros(0), np.zeros(0), np.zeros((0, 3, 3))
+    p0_cl = np.zeros((s_cl.size, 3))
+    p0_cl[:, 0] = s_cl
+
+    return dict(M=M, Ke=Ke, K=Kd, F=Fd, G=Gd, Kg=Kg, P_tip=P_tip, J_tip=J_tip, H_fore=H_fore, R_CH=R_CH,
+                cC=cC, IC=IC, L=L, n=n, nb=nb, nt=nt, s=s, wq=wq, tension=Ns, U_axial=U_axial,
+                P_el=P_all, J_el=J_all, m_el=m_all, I_el=I_all, p0_el=p0_all, m_clamp=m_cl, I_clamp=I_cl,
+                p0_clamp=p0_cl)
+
+
+def _tension_at(s, mu_fn, load_x, L):
+    """-int_{s_q}^{L} mu(s) load_x(s) ds at each station s_q, for each coefficient: (12, nq).
+
+    Every coefficient's axial load per unit mass is affine in s (``a_k + b_k s``), so the integral
+    is done with Gauss quadrature on each sub-interval [s_q, L], exact for polynomial mu up to
+    high degree and accurate for tables.
+    """
+    b = (load_x[:, -1] - load_x[:, 0]) / (s[-1] - s[0])
+    a = load_x[:, 0] - b * s[0]
+    xg, wg = np.polynomial.legendre.leggauss(24)
+    out = np.zeros((load_x.shape[0], s.size))
+    for q, sq in enumerate(s):
+        x = 0.5 * (L - sq) * (xg + 1) + sq
+        w = 0.5 * (L - sq) * wg * mu_fn(x)
+        out[:, q] = -(a * w.sum() + b * (w @ x))
+    return out

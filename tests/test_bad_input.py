@@ -1,0 +1,143 @@
+"""Bad input fails with a clear message naming the file and the field (DESIGN section 7)."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import yaml
+
+from golf_env.club import load_club, load_club_yaml
+from golf_env.club.catalog import get_club
+from golf_env.errors import ConfigError, SimulationError
+from golf_env.motion import SampledGripMotion
+from golf_env.simulate import simulate
+
+
+def club_dict():
+    return get_club("driver-R").to_dict()
+
+
+def write(tmp_path, d, name="club.yaml"):
+    p = tmp_path / name
+    p.write_text(yaml.safe_dump(d))
+    return p
+
+
+def test_club_yaml_round_trip(tmp_path):
+    p = write(tmp_path, club_dict())
+    c = load_club_yaml(p)
+    assert c.name == "driver-R"
+    assert c.shaft.EI_y(0.5) == pytest.approx(get_club("driver-R").shaft.EI_y(0.5))
+
+
+def test_negative_EI_is_rejected_with_file_and_field(tmp_path):
+    d = club_dict()
+    d["shaft"]["EI"] = {"table": [[0.0, 60.0], [0.6, 20.0], [1.143, -5.0]]}
+    p = write(tmp_path, d)
+    with pytest.raises(ConfigError) as e:
+        load_club_yaml(p)
+    msg = str(e.value)
+    assert str(p) in msg and "shaft.EI" in msg and "positive" in msg
+
+
+def test_missing_EI_is_rejected(tmp_path):
+    d = club_dict()
+    del d["shaft"]["EI"]
+    with pytest.raises(ConfigError, match=r"shaft.EI.*required"):
+        load_club_yaml(write(tmp_path, d))
+
+
+def test_clamp_beyond_tip_is_rejected(tmp_path):
+    d = club_dict()
+    d["shaft"]["clamp"] = 1.5
+    with pytest.raises(ConfigError, match=r"shaft.clamp.*beyond its tip"):
+        load_club_yaml(write(tmp_path, d))
+
+
+def test_non_positive_definite_inertia_is_rejected(tmp_path):
+    d = club_dict()
+    d["head"]["inertia"] = [[1e-4, 0, 0], [0, -2e-4, 0], [0, 0, 3e-4]]
+    with pytest.raises(ConfigError, match=r"head.inertia.*positive definite"):
+        load_club_yaml(write(tmp_path, d))
+
+
+def test_table_not_covering_the_shaft_is_rejected(tmp_path):
+    d = club_dict()
+    d["shaft"]["EI"] = {"table": [[0.4, 60.0], [1.143, 20.0]]}
+    with pytest.raises(ConfigError, match=r"shaft.EI.*covers"):
+        load_club_yaml(write(tmp_path, d))
+
+
+def test_unknown_field_is_rejected(tmp_path):
+    d = club_dict()
+    d["shaft"]["stiffness"] = 3
+    with pytest.raises(ConfigError, match=r"unknown field.*stiffness"):
+        load_club_yaml(write(tmp_path, d))
+
+
+def test_unknown_club_name():
+    with pytest.raises(ConfigError, match=r"unknown club 'driver-Q'"):
+        load_club("driver-Q")
+
+
+def grip_csv(tmp_path, rows, name="grip.csv"):
+    p = tmp_path / name
+    lines = ["t,x,y,z,psi,theta,phi"] + [",".join(str(v) for v in r) for r in rows]
+    p.write_text("\n".join(lines) + "\n")
+    return p
+
+
+def good_rows(n=20):
+    t = np.linspace(0, 0.1, n)
+    return [[ti, 0.1 * ti, 0.0, 1.0, 0.0, 1.0 + ti, 0.0] for ti in t]
+
+
+def test_csv_with_nan_is_rejected_with_row_and_column(tmp_path):
+    rows = good_rows()
+    rows[5][3] = float("nan")
+    p = grip_csv(tmp_path, rows)
+    with pytest.raises(ConfigError) as e:
+        SampledGripMotion.from_csv(p)
+    assert str(p) in str(e.value) and "'z'" in str(e.value) and "row 7" in str(e.value)
+
+
+def test_csv_with_non_monotonic_time_is_rejected(tmp_path):
+    rows = good_rows()
+    rows[8][0] = rows[7][0]
+    p = grip_csv(tmp_path, rows)
+    with pytest.raises(ConfigError, match=r"field 't'.*increase strictly.*rows 9 and 10"):
+        SampledGripMotion.from_csv(p)
+
+
+def test_csv_missing_columns_is_rejected(tmp_path):
+    p = tmp_path / "g.csv"
+    p.write_text("t,x,y,z\n0,0,0,0\n")
+    with pytest.raises(ConfigError, match=r"missing column.*psi"):
+        SampledGripMotion.from_csv(p)
+
+
+def test_diverging_integration_raises_simulation_error():
+    # a 2 ms step is far beyond RK4's stability limit for the club's 600 Hz mode
+    with pytest.raises(SimulationError) as e:
+        simulate("driver-S", "default", dt=2e-3)
+    assert e.value.time > 0 and "diverged" in str(e.value)
+
+
+def run_cli(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "golf_env.cli", *args], capture_output=True, text=True, cwd=cwd)
+
+
+def test_cli_reports_bad_input_without_traceback(tmp_path):
+    r = run_cli("simulate", "--club", "driver-Q", "--out", str(tmp_path / "o"))
+    assert r.returncode == 2
+    assert "unknown club 'driver-Q'" in r.stderr and "Traceback" not in r.stderr
+    d = club_dict()
+    d["shaft"]["EI"] = -3.0
+    p = write(tmp_path, d)
+    r = run_cli("frequency", "--club", str(p))
+    assert r.returncode == 2 and "shaft.EI" in r.stderr and "Traceback" not in r.stderr
+    rows = good_rows()
+    rows[3][1] = "nan"
+    r = run_cli("simulate", "--motion", str(grip_csv(tmp_path, rows)), "--out", str(tmp_path / "o"))
+    assert r.returncode == 2 and "non-finite" in r.stderr and "Traceback" not in r.stderr
