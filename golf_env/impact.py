@@ -4,7 +4,7 @@ World frame W: ball centre at the origin, X toward the target, Z up, Y toward a 
 golfer. **Impact** is the first time *in the downswing* that the face centre, moving toward the
 target (v_x > 0), passes the plane ``x = -R_b`` while within ``window`` (0.1 m) of the ball in y and
 z. The downswing starts at the top of the backswing: the last reversal of the head's motion before
-its closest approach to the ball. The crossing time is found by root finding (Brent) on the
+the head's speed peak. The crossing time is found by root finding (Brent) on the
 continuous solution (Hermite interpolation of the club state, exact grip motion), not by picking
 a sample. No crossing -> ``ImpactReport(impact=False, reason=..., closest approach)``.
 
@@ -90,11 +90,12 @@ def _split_unit(key: str):
 
 
 def downswing_start(result) -> int:
-    """Node index of the top of the backswing: the last reversal of the head's motion before its
-    closest approach to the ball (0 when the motion starts at the top)."""
+    """Node index of the top of the backswing: the last reversal of the head's motion before the
+    downswing's speed peak (0 when the motion starts at the top). A waggle or a slow pass near the
+    ball at address comes before the top and is therefore never taken for the strike."""
     r, v = result.face_center
-    i_close = int(np.argmin(np.linalg.norm(r, axis=1)))
     speed = np.linalg.norm(v, axis=1)
+    i_close = int(np.argmax(speed))
     vmax = speed[: i_close + 1].max() if i_close > 0 else speed.max()
     dots = np.einsum("ij,ij->i", v[:-1], v[1:])
     for j in range(i_close - 1, 0, -1):

@@ -121,8 +121,11 @@ class DefaultSwing(GripMotion):
         self._down = (QuinticHermite(tk, yk[0], yk[2], ak[0]), QuinticHermite(tk, yk[1], yk[3], ak[1]))
         self.wrist_torque = lambda t: torques(t, sol.sol(t))[1]  # N m, for diagnostics
         if full_swing:
+            # address: hands where they are at impact (same shaft lean), face 1.2 deg of club turn
+            # (about 1.4 cm) behind the ball; 0.3 s still, then a 0.8 s backswing to the top
             back, addr, a0 = 0.80, 0.30, -0.012
-            arm_keys = [(-back - addr, a0, 0.0, 0.0), (-back, a0, 0.0, 0.0), (-0.5 * back, -1.3, -3.5, 0.0),
+            lean = float(sol.sol(T)[0])
+            arm_keys = [(-back - addr, lean, 0.0, 0.0), (-back, lean, 0.0, 0.0), (-0.5 * back, -1.3, -3.5, 0.0),
                         (0.0, arm_top, 0.0, float(accel(0.0, sol.y[:, 0])[0]))]
             club_keys = [(-back - addr, a0, 0.0, 0.0), (-back, a0, 0.0, 0.0), (-0.5 * back, -1.8, -5.0, 0.0),
                          (0.0, arm_top + beta0, 0.0, float(accel(0.0, sol.y[:, 0])[1]))]
