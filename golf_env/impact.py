@@ -29,7 +29,6 @@ import json
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import brentq
 
 BALL_RADIUS = 0.021335  # m
 WINDOW = 0.1  # m
@@ -89,16 +88,17 @@ def _split_unit(key: str):
     return key, ""
 
 
-def downswing_start(result) -> int:
-    """Node index of the top of the backswing: the last reversal of the head's motion before the
-    downswing's speed peak (0 when the motion starts at the top). A waggle or a slow pass near the
-    ball at address comes before the top and is therefore never taken for the strike."""
-    r, v = result.face_center
+def downswing_start(fc_velocity: np.ndarray) -> int:
+    """Node index of the top of the backswing, from the face-centre velocity (N+1, 3): the last
+    reversal of the head's motion before the downswing's speed peak (0 when the motion starts at the
+    top). A waggle or a slow pass near the ball at address comes before the top, so it is never taken
+    for the strike."""
+    v = fc_velocity
     speed = np.linalg.norm(v, axis=1)
-    i_close = int(np.argmax(speed))
-    vmax = speed[: i_close + 1].max() if i_close > 0 else speed.max()
+    i_peak = int(np.argmax(speed))
+    vmax = speed[i_peak]
     dots = np.einsum("ij,ij->i", v[:-1], v[1:])
-    for j in range(i_close - 1, 0, -1):
+    for j in range(i_peak - 1, 0, -1):
         reversal = dots[j] <= 0.0
         slow_min = speed[j] <= speed[j - 1] and speed[j] <= speed[j + 1] and speed[j] < 0.05 * vmax
         if reversal or slow_min:
@@ -106,30 +106,160 @@ def downswing_start(result) -> int:
     return 0
 
 
-def find_impact(result, ball_radius: float = BALL_RADIUS, window: float = WINDOW) -> ImpactReport:
-    """Detect impact on a SwingResult and compute the report."""
-    r, v = result.face_center
-    t = result.t
-    j0 = downswing_start(result)
-    g = r[:, 0] + ball_radius
-    near = (np.abs(r[:, 1]) < window) & (np.abs(r[:, 2]) < window)
-    for n in range(j0, len(t) - 1):
-        if g[n] < 0.0 <= g[n + 1] and (near[n] or near[n + 1]) and (v[n, 0] > 0 or v[n + 1, 0] > 0):
-            def fx(tt):
-                return result.at(tt)["face_center"][0] + ball_radius
-            a, b = t[n], t[n + 1]
-            fa, fb = fx(a), fx(b)
-            if fa > 0 or fb < 0:  # interpolation disagrees with the nodes' bracket: widen by one step
-                a, b = t[max(n - 1, 0)], t[min(n + 2, len(t) - 1)]
-                fa, fb = fx(a), fx(b)
-            if fa > 0 or fb < 0:
-                continue
-            t_star = brentq(fx, a, b, xtol=1e-12, rtol=1e-14, maxiter=100)
-            s = result.at(t_star)
+class _Swings:
+    """A SwingResult or BatchResult seen as B swings: node arrays and exact kinematics at any time."""
+
+    def __init__(self, res):
+        from golf_env.simulate import BatchResult
+
+        self.model = res.model
+        m = self.model.n_modes
+        if isinstance(res, BatchResult):
+            self.t, self.q, self.qd, self.qdd = res.t, res.Y[..., :m], res.Y[..., m:], res.Ydd
+            N = res.t.shape[1] - 1
+            self.drive = res.drive[:, 0: 2 * N + 1: 2]
+            self._batch = res
+            mot = res.motions
+            if hasattr(mot, "member"):
+                self._kin = lambda tt: _flat(mot.kinematics(tt))
+            else:
+                self._kin = lambda tt: _stack([res.motion(b).kinematics(tt[b]) for b in range(len(tt))])
+        else:
+            self.t, self.q, self.qd, self.qdd = res.t[None], res.q[None], res.qd[None], res.qdd[None]
+            self.drive = res.drive[None]
+            self._batch = None
+            self._kin = lambda tt: res.motion.kinematics(tt[0])
+            self._node_kin = res.kin
+        self.B = self.t.shape[0]
+
+    def node_kinematics(self):
+        if self._batch is None:
+            return self._node_kin
+        return self._kin(self.t)
+
+    def kinematics_at(self, tstar):
+        return self._kin(np.asarray(tstar, dtype=float)[:, None])
+
+
+def _flat(k):
+    """FrameKinematics with (B, n, ...) arrays -> (B*n, ...)."""
+    from golf_env.motion.base import FrameKinematics
+
+    return FrameKinematics(*(getattr(k, f).reshape((-1,) + getattr(k, f).shape[2:])
+                             for f in ("t", "position", "R", "velocity", "acceleration", "omega", "alpha")))
+
+
+def _stack(ks):
+    from golf_env.motion.base import FrameKinematics
+
+    return FrameKinematics(*(np.concatenate([getattr(k, f) for k in ks])
+                             for f in ("t", "position", "R", "velocity", "acceleration", "omega", "alpha")))
+
+
+def _hermite(t, y, yd, tstar):
+    """Cubic Hermite between nodes for each member: t (B, N+1), y/yd (B, N+1, k), tstar (B,)."""
+    B = t.shape[0]
+    i = np.array([np.clip(np.searchsorted(t[b], tstar[b], side="right") - 1, 0, t.shape[1] - 2) for b in range(B)])
+    rows = np.arange(B)
+    h = t[rows, i + 1] - t[rows, i]
+    u = ((tstar - t[rows, i]) / h)[:, None]
+    h = h[:, None]
+    h00, h10, h01, h11 = 2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u, -2 * u**3 + 3 * u**2, u**3 - u**2
+    return h00 * y[rows, i] + h10 * h * yd[rows, i] + h01 * y[rows, i + 1] + h11 * h * yd[rows, i + 1]
+
+
+def find_impacts(res, ball_radius: float = BALL_RADIUS, window: float = WINDOW) -> list:
+    """ImpactReports for a SwingResult (one) or a BatchResult (every member), vectorised over members.
+
+    The crossing is bracketed on the node values, located on the cubic Hermite track of the face
+    centre, then polished by Newton iterations on the exact continuous solution (Hermite club state,
+    exact grip motion) to |x + R_b| < 1e-10 m.
+    """
+    from golf_env.simulate import _head_point
+
+    sw = _Swings(res)
+    model, B = sw.model, sw.B
+    n1 = sw.t.shape[1]
+    m = model.n_modes
+    kin = sw.node_kinematics()
+    fc = model.club.head.face_center
+    r, v = _head_point(model, kin, sw.q.reshape(-1, m), sw.qd.reshape(-1, m), sw.drive.reshape(-1, 15), fc)
+    r, v = r.reshape(B, n1, 3), v.reshape(B, n1, 3)
+    reports = [None] * B
+    tstar = np.full(B, np.nan)
+    tops = np.zeros(B, dtype=int)
+    for b in range(B):
+        j0 = downswing_start(v[b])
+        tops[b] = j0
+        g = r[b, :, 0] + ball_radius
+        near = (np.abs(r[b, :, 1]) < window) & (np.abs(r[b, :, 2]) < window)
+        idx = np.nonzero((g[j0:-1] < 0) & (g[j0 + 1:] >= 0) & (near[j0:-1] | near[j0 + 1:])
+                         & ((v[b, j0:-1, 0] > 0) | (v[b, j0 + 1:, 0] > 0)))[0]
+        if idx.size == 0:
+            reports[b] = _miss(sw.t[b], r[b], v[b], g, j0)
+            continue
+        n = j0 + idx[0]
+        # root of the Hermite track of x on [t_n, t_n+1] by bisection
+        ta, tb = sw.t[b, n], sw.t[b, n + 1]
+        h = tb - ta
+        x0, x1, d0, d1 = g[n], g[n + 1], v[b, n, 0] * h, v[b, n + 1, 0] * h
+        lo, hi = 0.0, 1.0
+        for _ in range(60):
+            u = 0.5 * (lo + hi)
+            val = ((2 * u**3 - 3 * u**2 + 1) * x0 + (u**3 - 2 * u**2 + u) * d0 + (-2 * u**3 + 3 * u**2) * x1
+                   + (u**3 - u**2) * d1)
+            lo, hi = (u, hi) if val < 0 else (lo, u)
+        tstar[b] = ta + 0.5 * (lo + hi) * h
+    live = np.nonzero(np.isfinite(tstar))[0]
+    if live.size:
+        ts = tstar[live]
+        for _ in range(2):  # Newton polish on the exact continuous solution (from a ~1e-8 m start)
+            st = _states_at(sw, live, ts)
+            x = st["face_center"][:, 0] + ball_radius
+            vx = st["face_velocity"][:, 0]
+            ts = ts - x / vx
+        st = _states_at(sw, live, ts)
+        for k, b in enumerate(live):
+            s = {key: (val[k] if isinstance(val, np.ndarray) else val) for key, val in st.items() if key != "kin"}
+            s["kin"] = _kin_row(st["kin"], k)
+            s["t"] = float(ts[k])
             if abs(s["face_center"][1]) >= window or abs(s["face_center"][2]) >= window or s["face_velocity"][0] <= 0:
+                reports[b] = _miss(sw.t[b], r[b], v[b], r[b, :, 0] + ball_radius, tops[b])
                 continue
-            return ImpactReport(True, impact_metrics(result, s, ball_radius, t_top=t[j0]))
-    # no impact: say why and where the head passed closest
+            reports[b] = ImpactReport(True, impact_metrics(None, s, ball_radius, t_top=sw.t[b, tops[b]]))
+    return reports
+
+
+def _kin_row(kin, k):
+    from golf_env.motion.base import FrameKinematics
+
+    return FrameKinematics(*(getattr(kin, f)[k: k + 1] for f in ("t", "position", "R", "velocity", "acceleration",
+                                                                  "omega", "alpha")))
+
+
+def _states_at(sw, members, ts):
+    from golf_env.simulate import head_states
+
+    q = _hermite(sw.t[members], sw.q[members], sw.qd[members], ts)
+    qd = _hermite(sw.t[members], sw.qd[members], sw.qdd[members], ts)
+    tt = np.full(sw.B, np.nan)
+    tt[members] = ts
+    if sw._batch is None:
+        kin = sw.kinematics_at(ts)
+    else:
+        full = np.where(np.isfinite(tt), tt, sw.t[:, 0])
+        kin = _kin_row_select(sw.kinematics_at(full), members)
+    return head_states(sw.model, kin, q, qd)
+
+
+def _kin_row_select(kin, rows):
+    from golf_env.motion.base import FrameKinematics
+
+    return FrameKinematics(*(getattr(kin, f)[rows] for f in ("t", "position", "R", "velocity", "acceleration",
+                                                             "omega", "alpha")))
+
+
+def _miss(t, r, v, g, j0) -> ImpactReport:
     dist = np.linalg.norm(r, axis=1)
     k = int(np.argmin(dist))
     crossed = np.any((g[j0:-1] < 0) & (g[j0 + 1:] >= 0))
@@ -139,6 +269,11 @@ def find_impact(result, ball_radius: float = BALL_RADIUS, window: float = WINDOW
         "time_s": float(t[k]), "distance_to_ball_center_m": float(dist[k]),
         "face_center_x_m": float(r[k, 0]), "face_center_y_m": float(r[k, 1]), "face_center_z_m": float(r[k, 2]),
         "club_speed_mps": float(np.linalg.norm(v[k]))})
+
+
+def find_impact(result, ball_radius: float = BALL_RADIUS, window: float = WINDOW) -> ImpactReport:
+    """Detect impact on one SwingResult and compute its report."""
+    return find_impacts(result, ball_radius, window)[0]
 
 
 def impact_metrics(result, s: dict, ball_radius: float = BALL_RADIUS, t_top: float | None = None) -> dict:

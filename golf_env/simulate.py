@@ -20,7 +20,7 @@ from scipy.spatial.transform import Rotation
 
 from golf_env.club.spec import ClubSpec, load_club
 from golf_env.dynamics.integrator import ClubStepper
-from golf_env.dynamics.model import N_DRIVE, ClubModel, ModelOptions
+from golf_env.dynamics.model import N_DRIVE, ClubModel, ModelOptions, cross3
 from golf_env.errors import ConfigError
 from golf_env.motion.base import FrameKinematics, GripMotion
 
@@ -170,23 +170,31 @@ class SwingResult:
 
 
 # ---------------------------------------------------------------------------------------------
-def head_state(model: ClubModel, kin: FrameKinematics, q, qd, t: float = 0.0) -> dict:
-    """Head outputs for one state: modal (q, qd) and single-time kinematics ``kin`` (length 1).
+def head_states(model: ClubModel, kin: FrameKinematics, q, qd) -> dict:
+    """Head outputs for n states: modal q, qd (n, m) with kinematics ``kin`` of length n.
 
-    Keys: t, q, qd, kin, R_WC, face_center, face_velocity, cg, cg_velocity (W, m and m/s),
-    tip_deflection (toe-down, lead; m), tip_rotation (phi in C, rad), head_rotation (R_WH),
-    face_normal (W).
+    Keys (arrays with leading n): q, qd, kin, R_WC, face_center, face_velocity, cg, cg_velocity
+    (W; m, m/s), tip_deflection (toe-down, lead; m), tip_rotation (phi in C, rad), head_rotation
+    (R_WH), face_normal (W).
     """
     head = model.club.head
     d = kin.drive(model.options.gravity)
-    q1, qd1 = np.atleast_2d(q), np.atleast_2d(qd)
-    fc = _head_point(model, kin, q1, qd1, d, head.face_center)
-    cg = _head_point(model, kin, q1, qd1, d, head.cg)
-    tip, phi = model.tip_displacement(q1)
+    q, qd = np.atleast_2d(q), np.atleast_2d(qd)
+    fc = _head_point(model, kin, q, qd, d, head.face_center)
+    cg = _head_point(model, kin, q, qd, d, head.cg)
+    tip, phi = model.tip_displacement(q)
     Rh = _head_rotation(model, kin.R, phi)
-    return dict(t=t, q=q1[0], qd=qd1[0], kin=kin, face_center=fc[0][0], face_velocity=fc[1][0], cg=cg[0][0],
-                cg_velocity=cg[1][0], tip_deflection=tip[0], tip_rotation=phi[0], head_rotation=Rh[0],
-                face_normal=Rh[0] @ head.face_normal, R_WC=kin.R[0])
+    return dict(q=q, qd=qd, kin=kin, face_center=fc[0], face_velocity=fc[1], cg=cg[0], cg_velocity=cg[1],
+                tip_deflection=tip, tip_rotation=phi, head_rotation=Rh, face_normal=Rh @ head.face_normal,
+                R_WC=kin.R)
+
+
+def head_state(model: ClubModel, kin: FrameKinematics, q, qd, t: float = 0.0) -> dict:
+    """``head_states`` for a single state (kinematics of length 1), with scalar time ``t``."""
+    s = head_states(model, kin, q, qd)
+    out = {k: (v if k == "kin" else v[0]) for k, v in s.items()}
+    out["t"] = t
+    return out
 
 
 def _head_point(model, kin, q, qd, drive, offset_H):
@@ -194,7 +202,7 @@ def _head_point(model, kin, q, qd, drive, offset_H):
     v_rel = model.point_velocity_in_C(q, qd, offset_H)
     r = kin.position + np.einsum("nij,nj->ni", kin.R, p_C)
     Rp = np.einsum("nij,nj->ni", kin.R, p_C)
-    v = kin.velocity + np.cross(kin.omega, Rp) + np.einsum("nij,nj->ni", kin.R, v_rel)
+    v = kin.velocity + cross3(kin.omega, Rp) + np.einsum("nij,nj->ni", kin.R, v_rel)
     return r, v
 
 
@@ -245,15 +253,15 @@ def grip_wrench(model, kin, q, qd, qdd):
     al = np.einsum("nij,nj->ni", RT, kin.alpha)
     A = np.einsum("nij,nj->ni", RT, kin.acceleration - g)
     # absolute acceleration minus gravity, in C
-    acc = (A[:, None] + np.cross(al[:, None], p) + np.cross(w[:, None], np.cross(w[:, None], p))
-           + 2 * np.cross(w[:, None], pd) + pdd)
+    acc = (A[:, None] + cross3(al[:, None], p) + cross3(w[:, None], cross3(w[:, None], p))
+           + 2 * cross3(w[:, None], pd) + pdd)
     f = m[None, :, None] * acc
     F_C = f.sum(axis=1)
     Om = w[:, None] + phid
-    Omd = al[:, None] + phidd + np.cross(w[:, None], phid)
+    Omd = al[:, None] + phidd + cross3(w[:, None], phid)
     IOm = np.einsum("eab,neb->nea", inertia, Om)
-    M_C = (np.cross(p, f).sum(axis=1) + np.einsum("eab,neb->na", inertia, Omd)
-           + np.cross(Om, IOm).sum(axis=1))
+    M_C = (cross3(p, f).sum(axis=1) + np.einsum("eab,neb->na", inertia, Omd)
+           + cross3(Om, IOm).sum(axis=1))
     return np.einsum("nij,nj->ni", kin.R, F_C), np.einsum("nij,nj->ni", kin.R, M_C)
 
 
@@ -270,7 +278,7 @@ def club_energies(model, kin, q, qd):
     RT = np.swapaxes(kin.R, 1, 2)
     w = np.einsum("nij,nj->ni", RT, kin.omega)
     v0 = np.einsum("nij,nj->ni", RT, kin.velocity)
-    v = v0[:, None] + np.cross(w[:, None], p) + pd
+    v = v0[:, None] + cross3(w[:, None], p) + pd
     Om = w[:, None] + phid
     ke = 0.5 * np.einsum("e,nea,nea->n", m, v, v) + 0.5 * np.einsum("nea,eab,neb->n", Om, inertia, Om)
     # gravity potential to second order: first-order CG height + geometric term of the gravity load
@@ -360,48 +368,76 @@ def simulate(club="driver-S", motion="default", *, dt: float = DEFAULT_DT, optio
 
 @dataclass
 class BatchResult:
-    """States of many swings of one club (arrays (B, N+1, ...)); ``result(b)`` gives a SwingResult."""
+    """Many swings of one club, integrated together: arrays with leading axis b (member).
 
-    t: np.ndarray  # (B, N+1)
+    Attributes
+    ----------
+    t : (B, N+1) node times (s)
+    Y : (B, N+1, 2m) modal states [q, qd]; Ydd : (B, N+1, m) modal accelerations
+    drive : (B, 2N+1, 15) drive coefficients at the RK4 stage times
+    motions : MotionBatch or list of GripMotion
+    """
+
+    t: np.ndarray
     Y: np.ndarray
     Ydd: np.ndarray
-    drive: np.ndarray  # (B, 2N+1, 15)
+    drive: np.ndarray
     model: ClubModel
-    motions: list
+    motions: object
     dt: float
 
     def __len__(self) -> int:
         return self.Y.shape[0]
 
+    def motion(self, b: int) -> GripMotion:
+        m = self.motions
+        return m.member(b) if hasattr(m, "member") else m[b]
+
     def result(self, b: int) -> SwingResult:
+        """Member b as a SwingResult (all outputs, saving, single-swing impact)."""
         m = self.model.n_modes
-        mot = self.motions[b]
+        mot = self.motion(b)
         N = self.Y.shape[1] - 1
         kin = mot.kinematics(self.t[b])
         return SwingResult(t=self.t[b], q=self.Y[b, :, :m], qd=self.Y[b, :, m:], qdd=self.Ydd[b], kin=kin,
                            drive=self.drive[b, 0: 2 * N + 1: 2], model=self.model, motion=mot, dt=self.dt)
 
+    def impacts(self) -> list:
+        """ImpactReport of every member (see ``golf_env.impact.find_impacts``)."""
+        from golf_env.impact import find_impacts
+
+        return find_impacts(self)
+
+
+def _batch_drive(motions, dt: float, gravity: float):
+    """Stage times (B, 2N+1) and drive (B, 2N+1, 15) for a MotionBatch (one vectorised call) or a list."""
+    if hasattr(motions, "member"):
+        t0 = np.asarray(motions.t_start, dtype=float)
+        dur = np.asarray(motions.t_end, dtype=float) - t0
+        N = int(np.floor(dur.min() / dt + 1e-9))
+        if N < 1:
+            raise ConfigError(f"motions last {dur.min():g} s, shorter than one step of {dt:g} s", motions.name, "t")
+        t = t0[:, None] + 0.5 * dt * np.arange(2 * N + 1)[None, :]
+        return N, t, motions.kinematics(t).drive(gravity)
+    N = min(int(np.floor(m.duration / dt + 1e-9)) for m in motions)
+    grids = [_drive_grid(m, dt, gravity, N) for m in motions]
+    return N, np.stack([g[1].t for g in grids]), np.stack([g[2] for g in grids])
+
 
 def simulate_batch(club="driver-S", motions=(), *, dt: float = DEFAULT_DT, options: ModelOptions | None = None,
-                   model: ClubModel | None = None, parallel: bool = True) -> BatchResult:
+                   model: ClubModel | None = None, parallel: bool = True, initial_state=None) -> BatchResult:
     """Simulate many swings of one club together (one RK4 kernel call over the batch).
 
-    All motions are integrated for the same number of steps, set by the shortest motion.
+    ``motions`` is a ``MotionBatch`` (evaluated in one vectorised call: the fast path) or a list of
+    GripMotions. All members are integrated for the same number of steps, set by the shortest.
     """
     mdl = _as_model(club, options, model)
-    mots = [_as_motion(m, mdl.club) for m in motions]
-    if not mots:
+    if not hasattr(motions, "member"):
+        motions = [_as_motion(m, mdl.club) for m in motions]
+    if len(motions) == 0:
         raise ValueError("simulate_batch needs at least one motion")
-    N = min(int(np.floor(m.duration / dt + 1e-9)) for m in mots)
-    drives, ts = [], []
-    for m in mots:
-        _, kin, d = _drive_grid(m, dt, mdl.options.gravity, N)
-        drives.append(d)
-        ts.append(kin.t[::2])
-    drive = np.stack(drives)
+    N, t, drive = _batch_drive(motions, dt, mdl.options.gravity)
     stepper = ClubStepper(mdl, dt)
-    y0 = stepper.initial_state(drive[:, 0])
-    Y, Ydd = stepper.advance(y0, drive, t0=float(mots[0].t_start), parallel=parallel)
-    return BatchResult(t=np.stack(ts), Y=Y, Ydd=Ydd, drive=drive, model=mdl, motions=mots, dt=dt)
-
-
+    y0 = _initial(stepper, drive[:, 0], initial_state)
+    Y, Ydd = stepper.advance(y0, drive, t0=float(t[0, 0]), parallel=parallel)
+    return BatchResult(t=t[:, ::2], Y=Y, Ydd=Ydd, drive=drive, model=mdl, motions=motions, dt=dt)

@@ -168,8 +168,7 @@ class ClubStepper:
         """Quasi-static state at rest relative to C for drive coefficients (B, 15) or (15,)."""
         d = np.atleast_2d(drive0)
         y = np.zeros((d.shape[0], self.n_state))
-        for b in range(d.shape[0]):
-            y[b, : self.model.n_modes] = self.model.quasi_static(d[b])
+        y[:, : self.model.n_modes] = self.model.quasi_static(d)
         return y
 
     def advance(self, y0: np.ndarray, drive: np.ndarray, t0: float = 0.0, parallel: bool | None = None):

@@ -64,6 +64,14 @@ def skew(v) -> np.ndarray:
     return out
 
 
+def cross3(a, b) -> np.ndarray:
+    """a x b over the last axis (size 3), with broadcasting; cheaper than np.cross for small arrays."""
+    a, b = np.asarray(a), np.asarray(b)
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
 _EYE = np.eye(3)
 _SK = [skew(_EYE[k]) for k in range(3)]
 
@@ -81,6 +89,37 @@ def drive_coefficients(A, alpha, omega) -> np.ndarray:
     A, alpha, omega = (np.asarray(x, dtype=float) for x in (A, alpha, omega))
     wp = [omega[..., i] * omega[..., j] for i, j in PAIRS]
     return np.concatenate([A, alpha, np.stack(wp, axis=-1), omega], axis=-1)
+
+
+def frame_drive(R, acceleration, alpha, omega, gravity: float) -> np.ndarray:
+    """Drive coefficients (n, 15) from W-frame kinematics: R_WC (n, 3, 3), a0, alpha, omega (n, 3)."""
+    R, a, al, w = (np.ascontiguousarray(np.asarray(x, dtype=float)) for x in (R, acceleration, alpha, omega))
+    return _frame_drive(R, a, al, w, float(gravity))
+
+
+def _frame_drive_py(R, a, al, w, g):
+    n = R.shape[0]
+    out = np.empty((n, 15))
+    for p in range(n):
+        for i in range(3):  # C components: R^T x
+            Ai = R[p, 0, i] * a[p, 0] + R[p, 1, i] * a[p, 1] + R[p, 2, i] * (a[p, 2] + g)
+            ali = R[p, 0, i] * al[p, 0] + R[p, 1, i] * al[p, 1] + R[p, 2, i] * al[p, 2]
+            wi = R[p, 0, i] * w[p, 0] + R[p, 1, i] * w[p, 1] + R[p, 2, i] * w[p, 2]
+            out[p, i] = Ai
+            out[p, 3 + i] = ali
+            out[p, 12 + i] = wi
+        wx, wy, wz = out[p, 12], out[p, 13], out[p, 14]
+        out[p, 6], out[p, 7], out[p, 8] = wx * wx, wy * wy, wz * wz
+        out[p, 9], out[p, 10], out[p, 11] = wx * wy, wx * wz, wy * wz
+    return out
+
+
+try:
+    import numba as _nb
+
+    _frame_drive = _nb.njit(cache=True)(_frame_drive_py)
+except ImportError:  # pragma: no cover
+    _frame_drive = _frame_drive_py
 
 
 @dataclass
@@ -201,10 +240,10 @@ class ClubModel:
         return 0.5 * np.sum(self.omega2 * q**2, axis=-1)
 
     def quasi_static(self, drive) -> np.ndarray:
-        """Modal coordinates in quasi-static equilibrium under the drive coefficients (15,)."""
-        d = np.asarray(drive, dtype=float)
-        A = np.diag(self.omega2) + np.einsum("k,kij->ij", d[:N_DRIVE], self.K)
-        return np.linalg.solve(A, d[:N_DRIVE] @ self.F)
+        """Modal coordinates in quasi-static equilibrium under drive coefficients (..., 15)."""
+        d = np.asarray(drive, dtype=float)[..., :N_DRIVE]
+        A = np.diag(self.omega2) + np.einsum("...k,kij->...ij", d, self.K)
+        return np.linalg.solve(A, (d @ self.F)[..., None])[..., 0]
 
     def system_matrices(self, drive):
         """(Keff, G, F) of the modal system for one set of drive coefficients (15,)."""
@@ -216,8 +255,8 @@ class ClubModel:
 
 def _rotate_small(phi, c):
     """exp(phi~) c to second order: c + phi x c + 1/2 phi x (phi x c)."""
-    pc = np.cross(phi, c)
-    return c + pc + 0.5 * np.cross(phi, pc)
+    pc = cross3(phi, c)
+    return c + pc + 0.5 * cross3(phi, pc)
 
 
 def _eigh(K, M):

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from golf_env.errors import ConfigError
-from golf_env.motion.base import FrameKinematics, GripMotion, HeldGripMotion, TranslatedGripMotion
+from golf_env.motion.base import FrameKinematics, GripMotion, HeldGripMotion, MotionBatch, TranslatedGripMotion
 from golf_env.motion.default_swing import DefaultSwing
 from golf_env.motion.sampled import SampledGripMotion, write_grip_csv
 
@@ -29,5 +29,5 @@ def get_motion(name_or_path, club=None) -> GripMotion:
                       "motion")
 
 
-__all__ = ["FrameKinematics", "GripMotion", "HeldGripMotion", "TranslatedGripMotion", "DefaultSwing", "SampledGripMotion", "write_grip_csv", "get_motion",
+__all__ = ["FrameKinematics", "GripMotion", "HeldGripMotion", "MotionBatch", "TranslatedGripMotion", "DefaultSwing", "SampledGripMotion", "write_grip_csv", "get_motion",
            "BUILTIN_MOTIONS"]

@@ -40,14 +40,12 @@ class FrameKinematics:
 
     def drive(self, gravity: float = GRAVITY) -> np.ndarray:
         """Drive coefficients (n, 15) of the club model, everything expressed in C."""
-        from golf_env.dynamics.model import drive_coefficients
+        from golf_env.dynamics.model import frame_drive
 
-        g = np.array([0.0, 0.0, -gravity])
-        RT = np.swapaxes(self.R, -1, -2)
-        A = np.einsum("nij,nj->ni", RT, self.acceleration - g)
-        al = np.einsum("nij,nj->ni", RT, self.alpha)
-        om = np.einsum("nij,nj->ni", RT, self.omega)
-        return drive_coefficients(A, al, om)
+        lead = self.R.shape[:-2]
+        flat = lambda a: a.reshape((-1,) + a.shape[len(lead):])  # noqa: E731
+        d = frame_drive(flat(self.R), flat(self.acceleration), flat(self.alpha), flat(self.omega), gravity)
+        return d.reshape(lead + (15,))
 
     def point(self, p_C: np.ndarray):
         """Position and velocity in W of points with C-frame coordinates ``p_C`` (n, 3)."""
@@ -127,3 +125,84 @@ class TranslatedGripMotion(GripMotion):
         k.t = k.t + self.shift
         k.position = k.position + self.offset
         return k
+
+
+class MotionBatch:
+    """Many variants of one base motion, evaluated together (batch-first, for campaigns and vector envs).
+
+    Member b is ``base`` time-scaled by ``speed_scale[b]`` (rates scale by s, accelerations by s^2:
+    a consistent faster or slower swing), delayed by ``time_shift[b]`` (s) and translated by
+    ``offset[b]`` (m, W): ``kin_b(t) = base(s_b (t - tau_b)) + o_b``.
+
+    Parameters
+    ----------
+    base : GripMotion
+    n : int, optional
+        Batch size when all arrays are left at their defaults.
+    speed_scale, time_shift : (B,) arrays
+    offset : (B, 3) array
+    """
+
+    def __init__(self, base: GripMotion, n: int | None = None, speed_scale=None, time_shift=None, offset=None):
+        sizes = [len(a) for a in (speed_scale, time_shift, offset) if a is not None]
+        B = n if n is not None else (sizes[0] if sizes else 1)
+        self.base = base
+        self.speed_scale = np.ones(B) if speed_scale is None else np.asarray(speed_scale, dtype=float)
+        self.time_shift = np.zeros(B) if time_shift is None else np.asarray(time_shift, dtype=float)
+        self.offset = np.zeros((B, 3)) if offset is None else np.asarray(offset, dtype=float)
+        if not (self.speed_scale.shape == (B,) and self.time_shift.shape == (B,) and self.offset.shape == (B, 3)):
+            raise ValueError("speed_scale (B,), time_shift (B,) and offset (B, 3) must share the batch size")
+        if np.any(self.speed_scale <= 0):
+            raise ValueError("speed_scale must be positive")
+        self.name = f"{base.name} x{B}"
+
+    def __len__(self) -> int:
+        return self.speed_scale.size
+
+    @property
+    def t_start(self) -> np.ndarray:
+        return self.time_shift + self.base.t_start / self.speed_scale
+
+    @property
+    def t_end(self) -> np.ndarray:
+        return self.time_shift + self.base.t_end / self.speed_scale
+
+    def kinematics(self, t) -> FrameKinematics:
+        """Kinematics for member times ``t`` of shape (B, n): arrays (B, n, ...)."""
+        t = np.asarray(t, dtype=float)
+        B, n = t.shape
+        s = self.speed_scale[:, None]
+        tb = ((t - self.time_shift[:, None]) * s).ravel()
+        k = self.base.kinematics(tb)
+        s1 = np.repeat(self.speed_scale, n)[:, None]
+
+        def shape(a, scale=None):
+            a = a if scale is None else a * scale
+            return a.reshape((B, n) + a.shape[1:])
+
+        pos = shape(k.position) + self.offset[:, None, :]
+        return FrameKinematics(t=t, position=pos, R=shape(k.R), velocity=shape(k.velocity, s1),
+                               acceleration=shape(k.acceleration, s1**2), omega=shape(k.omega, s1),
+                               alpha=shape(k.alpha, s1**2))
+
+    def member(self, b: int) -> GripMotion:
+        """Member b as an ordinary GripMotion."""
+        return _Member(self, b)
+
+
+class _Member(GripMotion):
+    def __init__(self, batch: MotionBatch, b: int):
+        self.batch, self.b = batch, b
+        self.t_start, self.t_end = float(batch.t_start[b]), float(batch.t_end[b])
+        hint = batch.base.t_impact_hint
+        self.t_impact_hint = None if hint is None else float(batch.time_shift[b] + hint / batch.speed_scale[b])
+        self.name = f"{batch.base.name}[{b}]"
+
+    def kinematics(self, t) -> FrameKinematics:
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        one = MotionBatch(self.batch.base, speed_scale=self.batch.speed_scale[self.b: self.b + 1],
+                          time_shift=self.batch.time_shift[self.b: self.b + 1],
+                          offset=self.batch.offset[self.b: self.b + 1])
+        k = one.kinematics(t[None])
+        return FrameKinematics(*(getattr(k, f)[0] for f in ("t", "position", "R", "velocity", "acceleration",
+                                                           "omega", "alpha")))

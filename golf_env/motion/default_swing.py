@@ -24,11 +24,39 @@ from golf_env.motion.splines import QuinticHermite
 BALL_RADIUS = 0.021335
 
 
-def _rodrigues(n, ang):
-    """Rotation matrices (len(ang), 3, 3) about unit axis n."""
-    K = np.array([[0, -n[2], n[1]], [n[2], 0, -n[0]], [-n[1], n[0], 0]])
-    a = np.asarray(ang)[..., None, None]
-    return np.eye(3) + np.sin(a) * K + (1 - np.cos(a)) * (K @ K)
+def _planar_two_link_py(hub, e1, e2, nrm, R0, arm, ta, wa, aa, tc, wc, ac):
+    """Club-frame kinematics of a planar arm + club: butt at hub + arm (sin ta e1 - cos ta e2),
+    R_WC = Rot(normal, tc) R0 (Rodrigues), rates about the plane normal."""
+    n = ta.size
+    pos, vel, acc = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
+    om, al = np.empty((n, 3)), np.empty((n, 3))
+    R = np.empty((n, 3, 3))
+    K = np.array([[0.0, -nrm[2], nrm[1]], [nrm[2], 0.0, -nrm[0]], [-nrm[1], nrm[0], 0.0]])
+    KR = K @ R0
+    KKR = K @ KR
+    for p in range(n):
+        s, c = np.sin(ta[p]), np.cos(ta[p])
+        for k in range(3):
+            d = s * e1[k] - c * e2[k]
+            dd = c * e1[k] + s * e2[k]
+            pos[p, k] = hub[k] + arm * d
+            vel[p, k] = arm * wa[p] * dd
+            acc[p, k] = arm * (aa[p] * dd - wa[p] * wa[p] * d)
+            om[p, k] = wc[p] * nrm[k]
+            al[p, k] = ac[p] * nrm[k]
+        sc, cc = np.sin(tc[p]), 1.0 - np.cos(tc[p])
+        for i in range(3):
+            for j in range(3):
+                R[p, i, j] = R0[i, j] + sc * KR[i, j] + cc * KKR[i, j]
+    return pos, vel, acc, R, om, al
+
+
+try:
+    import numba as _nb
+
+    _planar_two_link = _nb.njit(cache=True)(_planar_two_link_py)
+except ImportError:  # pragma: no cover
+    _planar_two_link = _planar_two_link_py
 
 
 class DefaultSwing(GripMotion):
@@ -149,25 +177,22 @@ class DefaultSwing(GripMotion):
         """(theta_arm, theta_club) and their first and second derivatives, each (len(t),)."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
         arm, club = self._down
-        out = [arm(t), club(t), arm(t, 1), club(t, 1), arm(t, 2), club(t, 2)]
+        (ta, wa, aa), (tc, wc, ac) = arm.evaluate(t), club.evaluate(t)
+        out = [ta, tc, wa, wc, aa, ac]
         if self._back is not None and np.any(t < 0):
-            barm, bclub = self._back
             neg = t < 0
-            for j, (p, der) in enumerate([(barm, 0), (bclub, 0), (barm, 1), (bclub, 1), (barm, 2), (bclub, 2)]):
-                out[j] = np.where(neg, p(t, der), out[j])
+            (bta, bwa, baa), (btc, bwc, bac) = self._back[0].evaluate(t[neg]), self._back[1].evaluate(t[neg])
+            for j, val in enumerate([bta, btc, bwa, bwc, baa, bac]):
+                out[j] = out[j].copy()
+                out[j][neg] = val
         return out
 
     def kinematics(self, t) -> FrameKinematics:
         t = np.atleast_1d(np.asarray(t, dtype=float))
         ta, tc, wa, wc, aa, ac = self._angles(t)
-        d = np.sin(ta)[:, None] * self.e1 - np.cos(ta)[:, None] * self.e2  # arm direction
-        dd = np.cos(ta)[:, None] * self.e1 + np.sin(ta)[:, None] * self.e2  # d(d)/d(theta)
-        pos = self.hub + self.arm_length * d
-        vel = self.arm_length * wa[:, None] * dd
-        acc = self.arm_length * (aa[:, None] * dd - (wa**2)[:, None] * d)
-        R = _rodrigues(self.normal, tc) @ self.R_addr
-        return FrameKinematics(t=t, position=pos, R=R, velocity=vel, acceleration=acc,
-                               omega=wc[:, None] * self.normal, alpha=ac[:, None] * self.normal)
+        pos, vel, acc, R, om, al = _planar_two_link(self.hub, self.e1, self.e2, self.normal, self.R_addr,
+                                                    self.arm_length, ta, wa, aa, tc, wc, ac)
+        return FrameKinematics(t=t, position=pos, R=R, velocity=vel, acceleration=acc, omega=om, alpha=al)
 
     def joint_angles(self, t):
         """(theta_arm, theta_club) in rad at t."""

@@ -33,19 +33,44 @@ class QuinticHermite:
         y, dy, ddy = (np.asarray(a, dtype=float) for a in (y, dy, ddy))
         h = np.diff(self.t)
         data = np.stack([y[:-1], h * dy[:-1], h * h * ddy[:-1], h * h * ddy[1:], h * dy[1:], y[1:]], axis=0)
-        self._c = (_BASIS @ data).T  # (segments, 6) monomial coefficients in u
+        self._c = np.ascontiguousarray((_BASIS @ data).T)  # (segments, 6) monomial coefficients in u
         self._h = h
-        d1 = self._c[:, 1:] * np.arange(1, 6)
-        self._c1 = d1
-        self._c2 = d1[:, 1:] * np.arange(1, 5)
+        self._uniform = bool(np.allclose(h, h[0], rtol=1e-9, atol=0.0))
 
     def __call__(self, t, der: int = 0) -> np.ndarray:
+        return self.evaluate(t)[der]
+
+    def evaluate(self, t):
+        """(value, rate, acceleration) at times t, in one pass."""
         t = np.asarray(t, dtype=float)
-        i = np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(self._h) - 1)
-        h = self._h[i]
-        u = (t - self.t[i]) / h
-        c = (self._c, self._c1, self._c2)[der][i]
-        out = c[..., -1]
-        for k in range(c.shape[-1] - 2, -1, -1):
-            out = out * u + c[..., k]
-        return out / h**der if der else out
+        flat = np.ascontiguousarray(t.ravel())
+        y, dy, ddy = _eval3(self.t, self._h, self._c, self._uniform, flat)
+        return y.reshape(t.shape), dy.reshape(t.shape), ddy.reshape(t.shape)
+
+
+def _eval3_py(knots, h, c, uniform, t):
+    """Value, first and second derivative of the segment quintics at t (Horner in u)."""
+    n = t.size
+    y, dy, ddy = np.empty(n), np.empty(n), np.empty(n)
+    nseg = h.size
+    for p in range(n):
+        if uniform:
+            i = int(np.floor((t[p] - knots[0]) / h[0]))
+        else:
+            i = np.searchsorted(knots, t[p], side="right") - 1
+        i = min(max(i, 0), nseg - 1)
+        hi = h[i]
+        u = (t[p] - knots[i]) / hi
+        a0, a1, a2, a3, a4, a5 = c[i, 0], c[i, 1], c[i, 2], c[i, 3], c[i, 4], c[i, 5]
+        y[p] = a0 + u * (a1 + u * (a2 + u * (a3 + u * (a4 + u * a5))))
+        dy[p] = (a1 + u * (2 * a2 + u * (3 * a3 + u * (4 * a4 + u * 5 * a5)))) / hi
+        ddy[p] = (2 * a2 + u * (6 * a3 + u * (12 * a4 + u * 20 * a5))) / (hi * hi)
+    return y, dy, ddy
+
+
+try:
+    import numba
+
+    _eval3 = numba.njit(cache=True)(_eval3_py)
+except ImportError:  # pragma: no cover
+    _eval3 = _eval3_py
