@@ -48,32 +48,32 @@ def test_missing_EI_is_rejected(tmp_path):
         load_club_yaml(write(tmp_path, d))
 
 
-def test_clamp_beyond_tip_is_rejected(tmp_path):
+BAD_CLUB_FIELDS = [  # (section, field, bad value, what the message must say)
+    ("shaft", "clamp", 1.5, r"shaft.clamp.*beyond its tip"),
+    ("head", "inertia", [[1e-4, 0, 0], [0, -2e-4, 0], [0, 0, 3e-4]], r"head.inertia.*positive definite"),
+    ("head", "inertia", [[1e-4, 0, 0], [0, 1e-4, 0], [0, 0, 3e-4]], r"head.inertia.*triangle inequality"),
+    ("shaft", "EI", {"table": [[0.4, 60.0], [1.143, 20.0]]}, r"shaft.EI.*covers"),
+    ("shaft", "stiffness", 3, r"unknown field.*stiffness"),
+    ("shaft", "GJ", "stiff", r"shaft.GJ.*expected a number"),
+]
+
+
+@pytest.mark.parametrize("section,field,value,message", BAD_CLUB_FIELDS,
+                         ids=[f"{s}.{f}-{i}" for i, (s, f, _, _) in enumerate(BAD_CLUB_FIELDS)])
+def test_bad_club_field_is_rejected_with_file_and_field(tmp_path, section, field, value, message):
     d = club_dict()
-    d["shaft"]["clamp"] = 1.5
-    with pytest.raises(ConfigError, match=r"shaft.clamp.*beyond its tip"):
-        load_club_yaml(write(tmp_path, d))
+    d[section][field] = value
+    p = write(tmp_path, d)
+    with pytest.raises(ConfigError, match=message) as e:
+        load_club_yaml(p)
+    assert str(p) in str(e.value)
 
 
-def test_non_positive_definite_inertia_is_rejected(tmp_path):
+def test_yaml_exponent_without_dot_is_a_number(tmp_path):
+    """PyYAML reads 2.5e6 as a string; a club file may still write it that way."""
     d = club_dict()
-    d["head"]["inertia"] = [[1e-4, 0, 0], [0, -2e-4, 0], [0, 0, 3e-4]]
-    with pytest.raises(ConfigError, match=r"head.inertia.*positive definite"):
-        load_club_yaml(write(tmp_path, d))
-
-
-def test_table_not_covering_the_shaft_is_rejected(tmp_path):
-    d = club_dict()
-    d["shaft"]["EI"] = {"table": [[0.4, 60.0], [1.143, 20.0]]}
-    with pytest.raises(ConfigError, match=r"shaft.EI.*covers"):
-        load_club_yaml(write(tmp_path, d))
-
-
-def test_unknown_field_is_rejected(tmp_path):
-    d = club_dict()
-    d["shaft"]["stiffness"] = 3
-    with pytest.raises(ConfigError, match=r"unknown field.*stiffness"):
-        load_club_yaml(write(tmp_path, d))
+    d["shaft"]["EA"] = "2.5e6"
+    assert load_club_yaml(write(tmp_path, d)).shaft.EA(0.5) == pytest.approx(2.5e6)
 
 
 def test_unknown_club_name():

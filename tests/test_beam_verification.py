@@ -155,3 +155,15 @@ def test_geometric_stiffening_switch_removes_flapwise_stiffening():
     w = rotating_frequencies(m, drive_coefficients(np.zeros(3), np.zeros(3), np.array([0.0, 0.0, 4.0])))
     # without the tension stiffness the flapwise mode stays at the non-rotating value
     assert np.min(np.abs(w - 3.516)) < 0.01
+
+
+def test_quasi_static_axial_stretch_under_centrifugal_tension():
+    """Uniform shaft + tip mass spinning at Omega: u_tip = int N/EA with
+    N(s) = rhoA Omega^2 (L^2 - s^2)/2 + M Omega^2 L."""
+    L, rhoA, EA, M, W = 1.0, 0.06, 3.0e6, 0.2, 40.0
+    m = build(beam(length=L, mu=rhoA, EA=EA, EI=50.0), tip_body(mass=M, inertia=np.eye(3) * 1e-9), n_bend=6)
+    d = drive_coefficients(np.zeros(3), np.zeros(3), np.array([0.0, 0.0, W]))
+    p, _ = m.point_in_C(np.zeros((1, m.n_modes)), np.zeros(3), d[None])
+    u = quad(lambda s: (rhoA * W**2 * (L**2 - s**2) / 2 + M * W**2 * L) / EA, 0, L)[0]
+    assert p[0, 0] - L == pytest.approx(u, rel=1e-6)
+    assert u > 0  # the shaft stretches under tension

@@ -38,8 +38,8 @@ def test_rotation_spline_rates_are_world_frame_angular_velocity():
     k = m.kinematics(tt)
     R_e, w_e, a_e = analytic(tt)
     assert np.allclose(k.R, R_e, atol=1e-9)
-    assert np.allclose(k.omega, w_e, atol=1e-5 * np.abs(w_e).max())
-    assert np.allclose(k.alpha, a_e, atol=2e-3 * np.abs(a_e).max())
+    assert np.allclose(k.omega, w_e, atol=1e-7 * np.abs(w_e).max())
+    assert np.allclose(k.alpha, a_e, atol=1e-5 * np.abs(a_e).max())
     # body-frame rates would differ by R^T: make sure the test can tell them apart
     body = np.einsum("nji,nj->ni", R_e, w_e)
     assert not np.allclose(body, w_e, atol=0.1)
@@ -67,5 +67,21 @@ def test_sampled_csv_reproduces_the_motion_it_was_written_from(tmp_path):
         a, b = m.kinematics(tt), swing.kinematics(tt)
         assert np.allclose(a.position, b.position, atol=1e-6)
         assert np.allclose(a.R, b.R, atol=1e-6)
-        assert np.allclose(a.omega, b.omega, atol=0.02 * np.abs(b.omega).max())
-        assert np.allclose(a.velocity, b.velocity, atol=0.01 * np.abs(b.velocity).max())
+        assert np.allclose(a.omega, b.omega, atol=1e-3 * np.abs(b.omega).max())
+        assert np.allclose(a.alpha, b.alpha, atol=1e-2 * np.abs(b.alpha).max())
+        assert np.allclose(a.velocity, b.velocity, atol=1e-3 * np.abs(b.velocity).max())
+
+
+def test_pose_only_csv_at_500_hz_gives_the_same_impact(tmp_path):
+    """Poses sampled at 500 Hz (a motion-capture rate) carry the swing: the spline-derived rates
+    reproduce the analytic swing's impact within 0.01 m/s and 0.01 deg."""
+    from golf_env.impact import find_impact
+    from golf_env.simulate import simulate
+
+    swing = DefaultSwing()
+    p = tmp_path / "grip.csv"
+    write_grip_csv(p, swing.sample(0.002), derivatives=False)
+    a, b = find_impact(simulate(motion=swing)), find_impact(simulate(motion=SampledGripMotion.from_csv(p)))
+    assert b["club_speed_mps"] == pytest.approx(a["club_speed_mps"], abs=0.01)
+    for k in ("dynamic_loft_deg", "face_angle_deg", "loft_change_deg", "droop_deg", "attack_angle_deg"):
+        assert b[k] == pytest.approx(a[k], abs=0.01), k

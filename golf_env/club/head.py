@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from golf_env.club.properties import check_mapping, number_field
 from golf_env.errors import ConfigError
 
 _FIELDS = {"mass", "cg", "inertia", "face_center", "loft_deg", "lie_deg", "face_angle_deg"}
@@ -70,11 +71,7 @@ class HeadSpec:
 
     @classmethod
     def from_dict(cls, d: dict, source: str = "<dict>", prefix: str = "head") -> "HeadSpec":
-        if not isinstance(d, dict):
-            raise ConfigError("expected a mapping of head properties", source, prefix)
-        unknown = set(d) - _FIELDS
-        if unknown:
-            raise ConfigError(f"unknown field(s) {sorted(unknown)}; allowed: {sorted(_FIELDS)}", source, prefix)
+        check_mapping(d, _FIELDS, source, prefix, "head properties")
         for name in ("mass", "cg", "inertia", "face_center", "loft_deg", "lie_deg"):
             if name not in d:
                 raise ConfigError("is required", source, f"{prefix}.{name}")
@@ -90,10 +87,7 @@ class HeadSpec:
             return a
 
         def num(name, default=None):
-            v = d.get(name, default)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v):
-                raise ConfigError(f"expected a finite number, got {v!r}", source, f"{prefix}.{name}")
-            return float(v)
+            return number_field(d, name, source, prefix, default)
 
         spec = cls(mass=num("mass"), cg=vec("cg", (3,)), inertia=vec("inertia", (3, 3)),
                    face_center=vec("face_center", (3,)), loft_deg=num("loft_deg"), lie_deg=num("lie_deg"),

@@ -59,13 +59,11 @@ class Property:
     @classmethod
     def parse(cls, raw, source: str, fieldname: str) -> "Property":
         """Build a property from its YAML form, validating shape and finiteness."""
-        if isinstance(raw, bool):
-            raise ConfigError(f"expected a number, {{poly: [...]}} or {{table: [[s, v], ...]}}, got {raw!r}",
-                              source, fieldname)
-        if isinstance(raw, (int, float)):
-            if not np.isfinite(raw):
+        num = yaml_number(raw)
+        if num is not None:
+            if not np.isfinite(num):
                 raise ConfigError(f"expected a finite number, got {raw!r}", source, fieldname)
-            return cls.constant(raw)
+            return cls.constant(num)
         if isinstance(raw, Property):
             return raw
         if isinstance(raw, dict) and len(raw) == 1 and "poly" in raw:
@@ -74,7 +72,7 @@ class Property:
                     or not all(_is_number(c) for c in coeffs)):
                 raise ConfigError("poly expects a list of 1 to 7 finite numbers c0..c6 (powers of s in m)",
                                   source, fieldname + ".poly")
-            return cls.poly(coeffs)
+            return cls.poly([yaml_number(c) for c in coeffs])
         if isinstance(raw, dict) and len(raw) == 1 and "table" in raw:
             rows = raw["table"]
             if (not isinstance(rows, (list, tuple)) or len(rows) < 2
@@ -82,6 +80,7 @@ class Property:
                                for r in rows)):
                 raise ConfigError("table expects at least two [s, value] pairs of finite numbers",
                                   source, fieldname + ".table")
+            rows = [[yaml_number(x) for x in r] for r in rows]
             s = np.array([r[0] for r in rows], dtype=float)
             if np.any(np.diff(s) <= 0):
                 raise ConfigError(f"table stations s must be strictly increasing, got {s.tolist()}",
@@ -132,5 +131,45 @@ class Property:
         return {"table": [list(r) for r in self.data]}
 
 
+def yaml_number(x):
+    """A YAML scalar as a float, or None if it is not a number.
+
+    PyYAML (YAML 1.1) reads exponents without a dot or sign, such as ``2.5e6``, as strings; those
+    are numbers to a user and are accepted. Booleans and other strings are not numbers.
+    """
+    if isinstance(x, bool):
+        return None
+    if isinstance(x, (int, float)):
+        return float(x)
+    if isinstance(x, str):
+        try:
+            return float(x)
+        except ValueError:
+            return None
+    return None
+
+
 def _is_number(x) -> bool:
-    return isinstance(x, (int, float)) and not isinstance(x, bool) and bool(np.isfinite(x))
+    v = yaml_number(x)
+    return v is not None and bool(np.isfinite(v))
+
+
+def check_mapping(d, allowed, source: str, prefix: str | None, what: str) -> None:
+    """Raise ConfigError unless ``d`` is a mapping whose keys are all in ``allowed``."""
+    if not isinstance(d, dict):
+        raise ConfigError(f"expected a mapping of {what}", source, prefix)
+    unknown = set(d) - set(allowed)
+    if unknown:
+        raise ConfigError(f"unknown field(s) {sorted(unknown)}; allowed: {sorted(allowed)}", source, prefix)
+
+
+def number_field(d: dict, name: str, source: str, prefix: str, default=None) -> float:
+    """A finite number from ``d[name]`` (required when ``default`` is None)."""
+    if name not in d:
+        if default is None:
+            raise ConfigError("is required", source, f"{prefix}.{name}")
+        return float(default)
+    v = yaml_number(d[name])
+    if v is None or not np.isfinite(v):
+        raise ConfigError(f"expected a finite number, got {d[name]!r}", source, f"{prefix}.{name}")
+    return v

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from golf_env.club.properties import Property
+from golf_env.club.properties import Property, check_mapping, number_field
 from golf_env.errors import ConfigError
 
 _FIELDS = {"length", "clamp", "EI", "EI_y", "EI_z", "GJ", "EA", "mass_per_length", "rotary_inertia",
@@ -75,21 +75,10 @@ class ShaftSpec:
 
     @classmethod
     def from_dict(cls, d: dict, source: str = "<dict>", prefix: str = "shaft") -> "ShaftSpec":
-        if not isinstance(d, dict):
-            raise ConfigError("expected a mapping of shaft properties", source, prefix)
-        unknown = set(d) - _FIELDS
-        if unknown:
-            raise ConfigError(f"unknown field(s) {sorted(unknown)}; allowed: {sorted(_FIELDS)}", source, prefix)
+        check_mapping(d, _FIELDS, source, prefix, "shaft properties")
 
         def num(name, default=None):
-            if name not in d:
-                if default is None:
-                    raise ConfigError("is required", source, f"{prefix}.{name}")
-                return default
-            v = d[name]
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v):
-                raise ConfigError(f"expected a finite number, got {v!r}", source, f"{prefix}.{name}")
-            return float(v)
+            return number_field(d, name, source, prefix, default)
 
         def prop(name, default=None):
             if name not in d or d[name] is None:

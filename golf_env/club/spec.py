@@ -5,10 +5,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 import yaml
 
 from golf_env.club.head import HeadSpec
+from golf_env.club.properties import check_mapping
 from golf_env.club.shaft import ShaftSpec
 from golf_env.errors import ConfigError
 
@@ -32,11 +32,7 @@ class ClubSpec:
 
     @classmethod
     def from_dict(cls, d: dict, source: str = "<dict>") -> "ClubSpec":
-        if not isinstance(d, dict):
-            raise ConfigError("expected a mapping with 'name', 'shaft' and 'head'", source)
-        unknown = set(d) - _FIELDS
-        if unknown:
-            raise ConfigError(f"unknown field(s) {sorted(unknown)}; allowed: {sorted(_FIELDS)}", source)
+        check_mapping(d, _FIELDS, source, None, "club fields ('name', 'shaft', 'head', ...)")
         for k in ("shaft", "head"):
             if k not in d:
                 raise ConfigError("is required", source, k)
@@ -81,6 +77,3 @@ def load_club(name_or_path) -> ClubSpec:
     raise ConfigError(f"unknown club '{key}': not a catalogue name ({', '.join(sorted(CATALOG))}) "
                       "and not a YAML file", "club")
 
-
-def as_array(x) -> np.ndarray:
-    return np.asarray(x, dtype=float)

@@ -62,24 +62,39 @@ except ImportError:  # pragma: no cover
 class DefaultSwing(GripMotion):
     """The built-in drive: a planar double pendulum (arm + wrist-hinged rigid club) in the swing plane.
 
-    Forward dynamics of two links about a fixed hub (the lead shoulder): the arm (inertia
-    ``arm_inertia`` about the hub, mass ``arm_mass`` with its CG at mid-length) is driven by a hub
-    torque that ramps up from the top; the wrist holds the cock angle ``beta0`` with a soft,
-    torque-limited hold that is let go smoothly at ``release_time``, after which the hinge is free.
-    The club is the rigid version of the club being simulated (mass, CG, inertia about the butt).
-    So the release, the hands slowing before impact and the late rise of the club's angular
-    velocity are what a double pendulum does, and the flexible shaft riding on this grip motion
-    sees only the small bending loads of a nearly free hinge. Gravity acts in the plane.
+    Forward dynamics of two links about a fixed hub (the lead shoulder), in the plane through the
+    target line and the shaft at square address: the arm (inertia ``arm_inertia`` about the hub,
+    mass ``arm_mass`` with its CG at mid-length) is driven by a hub torque that ramps up from the top
+    and brakes (by ``brake_ratio``) from ``brake_time``; the wrist holds the cock angle ``beta0`` with a
+    torque-limited hold (``wrist_torque_max``) let go smoothly at ``release_time``, after which it
+    applies a modest uncocking torque ``release_torque``. The club is the rigid version of the club
+    being simulated (mass, CG, inertia about the butt). So the release, the hands slowing before
+    impact and the late rise of the club's angular velocity are what a double pendulum does, and the
+    flexible shaft riding on this grip motion sees only the bending loads of a lightly loaded wrist.
+    Gravity acts in the plane. t = 0 is the top; impact (club angle 0) is at ``downswing_time``
+    (~0.275 s); the hub is placed so that the rigid face centre is then on the ball's back.
+
+    The default parameters come from ``benchmarks/tune_default_swing.py``: 47 m/s, 42 rad/s of grip
+    angular velocity at impact, hands at 13 m/s peak and 1.7 m/s at impact, and shaft deflections
+    in the published ranges.
 
     Parameters
     ----------
     club : ClubSpec, optional
         The club (lie, inertia, face centre); the default catalogue driver if omitted.
     hub_torque : float
-        Peak hub torque (N m); sets the speed (~47 m/s face-centre speed at the default).
+        Peak hub torque (N m); sets the speed.
+    arm_length, arm_mass, arm_inertia : float
+        Hub to butt (m), arm mass (kg), arm inertia about the hub (kg m^2).
+    arm_top, beta0 : float
+        Arm angle at the top from hanging down (rad, negative = back) and the wrist cock (rad).
+    release_time, brake_time : float
+        Times after the top (s) at which the wrist hold is let go and the hub starts braking.
+    wrist_torque_max, release_torque, brake_ratio : float
+        Wrist hold limit (N m), uncocking torque after release (N m), braking torque / hub torque.
     full_swing : bool
-        Start at address (rest), take the club back to the top (quintic keyframes), then the
-        pendulum downswing; otherwise start at rest at the top (t = 0).
+        Start at address (0.3 s at rest), take the club back to the top (0.8 s, quintic keyframes),
+        then swing down; otherwise start at rest at the top (t = 0).
     follow_through : float
         Time simulated after impact (s).
     """

@@ -1,9 +1,11 @@
 """Grip motion from samples: the grip CSV of DESIGN section 6, or arrays.
 
-Positions are interpolated with a quintic spline (continuous acceleration); orientations with a
-rotation spline (scipy ``RotationSpline``, cubic in the rotation vector), whose body-frame rates are
-rotated into W. Euler angles are only converted to rotations at the file edge, never
-differentiated.
+Positions are interpolated with a quintic spline (continuous acceleration). Orientations use a
+rotation spline built as a quintic spline through the sign-continuous unit quaternions, renormalised:
+its angular velocity ``omega_W = 2 vec(dq/dt q*)`` and acceleration ``alpha_W = 2 vec(d2q/dt2 q*)``
+are in W and converge like h^5 (scipy's ``RotationSpline`` is cubic in the rotation vector, so its
+angular acceleration is only piecewise linear, and its rates are body-frame). Euler angles are only
+converted to rotations at the file edge, never differentiated.
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline, make_interp_spline
-from scipy.spatial.transform import Rotation, RotationSpline
+from scipy.spatial.transform import Rotation
 
 from golf_env.errors import ConfigError
 from golf_env.motion.base import FrameKinematics, GripMotion
@@ -53,7 +55,7 @@ class SampledGripMotion(GripMotion):
         self.t_start, self.t_end = float(t[0]), float(t[-1])
         self.t_impact_hint = t_impact_hint
         self._t = t
-        self._rot = RotationSpline(t, Rotation.from_matrix(R))
+        self._rot = QuaternionSpline(t, R)
         if velocity is not None:
             self._pos = CubicHermiteSpline(t, position, np.asarray(velocity, dtype=float))
             self._vel = (CubicHermiteSpline(t, velocity, np.asarray(acceleration, dtype=float))
@@ -74,14 +76,10 @@ class SampledGripMotion(GripMotion):
         if np.any(t < self.t_start - 1e-12) or np.any(t > self.t_end + 1e-12):
             raise ValueError(f"{self.source}: t outside the motion's range [{self.t_start}, {self.t_end}] s")
         t = np.clip(t, self.t_start, self.t_end)
-        rot = self._rot(t)
-        Rm = rot.as_matrix()
+        Rm, om, al = self._rot(t)
         if self._om is not None:
             om = self._om(t)
             al = self._om.derivative()(t)
-        else:  # RotationSpline rates are body-frame: rotate into W
-            om = rot.apply(self._rot(t, 1))
-            al = rot.apply(self._rot(t, 2))
         return FrameKinematics(t=t, position=self._pos(t), R=Rm, velocity=self._vel(t), acceleration=self._acc(t),
                                omega=om, alpha=al)
 
@@ -141,6 +139,41 @@ class SampledGripMotion(GripMotion):
         return cls(k.t, k.position, k.R, velocity=k.velocity, omega=k.omega, acceleration=k.acceleration,
                    alpha=k.alpha, source=f"<sampled {motion.name}>", name=motion.name,
                    t_impact_hint=motion.t_impact_hint)
+
+
+class QuaternionSpline:
+    """C4 rotation interpolation: quintic spline of sign-continuous quaternions, renormalised.
+
+    ``__call__(t)`` returns (R_WC (n, 3, 3), omega_W (n, 3), alpha_W (n, 3)).
+    """
+
+    def __init__(self, t, R):
+        q = Rotation.from_matrix(R).as_quat()  # (x, y, z, w)
+        flip = np.cumprod(np.where(np.einsum("ij,ij->i", q[1:], q[:-1]) < 0, -1.0, 1.0))
+        q[1:] *= flip[:, None]
+        self._p = make_interp_spline(t, q, k=5)
+        self._p1 = self._p.derivative()
+        self._p2 = self._p1.derivative()
+
+    def __call__(self, t):
+        p, p1, p2 = self._p(t), self._p1(t), self._p2(t)
+        n = np.linalg.norm(p, axis=1, keepdims=True)
+        pp1 = np.sum(p * p1, axis=1, keepdims=True)
+        n1 = pp1 / n
+        n2 = (np.sum(p1 * p1, axis=1, keepdims=True) + np.sum(p * p2, axis=1, keepdims=True)) / n - pp1**2 / n**3
+        q = p / n
+        q1 = p1 / n - p * n1 / n**2
+        q2 = p2 / n - 2 * p1 * n1 / n**2 - p * n2 / n**2 + 2 * p * n1**2 / n**3
+        R = Rotation.from_quat(q).as_matrix()
+        return R, 2 * _vec_of_product_with_conjugate(q1, q), 2 * _vec_of_product_with_conjugate(q2, q)
+
+
+def _vec_of_product_with_conjugate(a, q):
+    """Vector part of a (x) q* for quaternions stored (x, y, z, w)."""
+    av, aw = a[:, :3], a[:, 3:]
+    qv, qw = q[:, :3], q[:, 3:]
+    # (aw, av) (x) (qw, -qv): vector = -aw qv + qw av - av x qv
+    return -aw * qv + qw * av - np.cross(av, qv)
 
 
 def write_grip_csv(path, kin: FrameKinematics, derivatives: bool = True) -> None:

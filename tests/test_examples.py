@@ -1,0 +1,27 @@
+"""Every example script runs and prints what it promises."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = sorted((Path(__file__).parent.parent / "examples").glob("*.py"))
+EXPECT = {
+    "simulate_default_swing.py": "club_speed",
+    "clubs_and_frequency.py": "cpm",
+    "grip_csv_motion.py": "from CSV",
+    "batch_repeats.py": "+-",
+}
+
+
+def test_every_example_is_covered():
+    assert {p.name for p in EXAMPLES} == set(EXPECT)
+
+
+@pytest.mark.parametrize("script", EXAMPLES, ids=lambda p: p.name)
+def test_example_runs(script, tmp_path):
+    r = subprocess.run([sys.executable, str(script), str(tmp_path / "out")], capture_output=True, text=True,
+                       cwd=tmp_path, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert EXPECT[script.name] in r.stdout
