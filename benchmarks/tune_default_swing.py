@@ -64,9 +64,9 @@ def main():
 
 
 def getattr_default(name):
-    import inspect
+    from golf_env.motion.robot import PendulumDrive
 
-    return inspect.signature(DefaultSwing.__init__).parameters[name].default
+    return getattr(PendulumDrive(), name)
 
 
 if __name__ == "__main__":

@@ -3,6 +3,7 @@
     golf-env simulate [--club NAME_OR_YAML] [--motion NAME_OR_CSV] [--out DIR] [--dt S]
     golf-env frequency [--club NAME_OR_YAML] [--clamp-in 5] [--tip-mass-g 205]
     golf-env clubs
+    golf-env profiles [--club NAME_OR_YAML]
 
 Bad input prints one clear line (file, field, what was expected) and exits with status 2.
 """
@@ -25,6 +26,10 @@ def _cmd_simulate(args) -> int:
 
     club = load_club(args.club)
     motion = get_motion(args.motion, club)
+    hand = getattr(motion, "handedness", club.head.handedness)
+    if hand != club.head.handedness:
+        club = club.mirrored()
+        print(f"note: the {hand}-handed robot swings the mirror-image club {club.name}")
     opts = ModelOptions(n_modes=args.modes)
     result = simulate(club, motion, dt=args.dt, options=opts)
     report = find_impact(result)
@@ -64,6 +69,27 @@ def _cmd_clubs(args) -> int:
     return 0
 
 
+def _cmd_profiles(args) -> int:
+    from golf_env.club.spec import load_club
+    from golf_env.impact import find_impact
+    from golf_env.motion.profile import list_profiles, load_profile
+    from golf_env.simulate import simulate
+
+    club = load_club(args.club)
+    print(f"calibrated for {club.name} (face-centre speed at impact of the flexible club)")
+    print(f"{'profile':<15} {'style':<14} {'target':>14} {'calibrated':>22} {'downswing':>9} {'attack':>7} "
+          f"{'path':>6} {'face':>6}")
+    for name in list_profiles():
+        p = load_profile(name)
+        motion = p.motion(club)
+        rep = find_impact(simulate(p.mounted(club), motion))
+        v = rep["club_speed_mps"]
+        print(f"{name:<15} {p.style:<14} {p.target_speed_mph:7.1f} mph   {v:7.3f} m/s ({v / 0.44704:6.2f} mph) "
+              f"{rep['downswing_time_s']:8.3f}s {rep['attack_angle_deg']:6.2f} deg {rep['club_path_deg']:5.2f} deg "
+              f"{rep['face_angle_deg']:5.2f} deg")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     from golf_env.simulate import DEFAULT_DT
 
@@ -74,7 +100,8 @@ def build_parser() -> argparse.ArgumentParser:
                                    "and swing.csv to --out and print the impact report.")
     s.add_argument("--club", default="driver-S", help="catalogue name or club YAML (default: driver-S)")
     s.add_argument("--motion", default="default",
-                   help="'default' (analytic downswing), 'default-full' (with address and backswing) or a grip CSV")
+                   help="'default' (pendulum downswing), 'default-full' (with address and backswing), a robot "
+                        "profile name or YAML (calibrated for the club), or a grip CSV")
     s.add_argument("--out", default="out/simulate", help="output folder (default: out/simulate)")
     s.add_argument("--dt", type=float, default=DEFAULT_DT, help=f"RK4 step in s (default {DEFAULT_DT})")
     s.add_argument("--modes", type=int, default=9, help="retained modes of the club (default 9)")
@@ -87,6 +114,11 @@ def build_parser() -> argparse.ArgumentParser:
     f.set_defaults(func=_cmd_frequency)
     c = sub.add_parser("clubs", help="list the built-in clubs", description="List the built-in club catalogue.")
     c.set_defaults(func=_cmd_clubs)
+    pr = sub.add_parser("profiles", help="list the robot profiles with target and calibrated speeds",
+                        description="List the shipped robot profiles; calibrate each for the club and report the "
+                                    "target and achieved face-centre speed, downswing time, attack, path and face.")
+    pr.add_argument("--club", default="driver-S", help="catalogue name or club YAML (default: driver-S)")
+    pr.set_defaults(func=_cmd_profiles)
     return p
 
 

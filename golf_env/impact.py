@@ -226,7 +226,8 @@ def find_impacts(res, ball_radius: float = BALL_RADIUS, window: float = WINDOW) 
             if abs(s["face_center"][1]) >= window or abs(s["face_center"][2]) >= window or s["face_velocity"][0] <= 0:
                 reports[b] = _miss(sw.t[b], r[b], v[b], r[b, :, 0] + ball_radius, tops[b])
                 continue
-            reports[b] = ImpactReport(True, impact_metrics(None, s, ball_radius, t_top=sw.t[b, tops[b]]))
+            reports[b] = ImpactReport(True, impact_metrics(None, s, ball_radius, t_top=sw.t[b, tops[b]],
+                                                           handedness=model.club.head.handedness))
     return reports
 
 
@@ -276,8 +277,27 @@ def find_impact(result, ball_radius: float = BALL_RADIUS, window: float = WINDOW
     return find_impacts(result, ball_radius, window)[0]
 
 
-def impact_metrics(result, s: dict, ball_radius: float = BALL_RADIUS, t_top: float | None = None) -> dict:
-    """All impact metrics from the state dict ``result.at(t)`` at the impact time."""
+def _mirror_state(s: dict) -> dict:
+    """A left-handed state seen in the mirror (XZ-plane): the right-handed swing it is the image of."""
+    S = np.array([1.0, -1.0, 1.0])
+    out = dict(s)
+    for k in ("face_normal", "face_velocity", "cg_velocity", "face_center", "cg"):
+        out[k] = S * s[k]
+    out["R_WC"] = S[:, None] * s["R_WC"] * S[None, :]
+    out["tip_rotation"] = np.array([-1.0, 1.0, -1.0]) * s["tip_rotation"]  # a pseudo-vector in the mirrored C
+    out["tip_deflection"] = np.array([-1.0, 1.0]) * s["tip_deflection"]
+    return out
+
+
+def impact_metrics(result, s: dict, ball_radius: float = BALL_RADIUS, t_top: float | None = None,
+                   handedness: str = "right") -> dict:
+    """All impact metrics from the state dict ``result.at(t)`` at the impact time.
+
+    For a left-handed club the metrics are those of the mirror-image (right-handed) swing, so signs
+    read the same for both hands (face open positive, path in-to-out positive, toe-down positive).
+    """
+    if handedness == "left":
+        s = _mirror_state(s)
     n = s["face_normal"] / np.linalg.norm(s["face_normal"])
     v = s["face_velocity"]
     vc = s["cg_velocity"]

@@ -302,11 +302,15 @@ def _as_model(club, options: ModelOptions | None, model: ClubModel | None) -> Cl
 
 
 def _as_motion(motion, club: ClubSpec) -> GripMotion:
-    if isinstance(motion, GripMotion):
-        return motion
-    from golf_env.motion import get_motion
+    if not isinstance(motion, GripMotion):
+        from golf_env.motion import get_motion
 
-    return get_motion(motion, club)
+        motion = get_motion(motion, club)
+    hand = getattr(motion, "handedness", None)
+    if hand is not None and hand != club.head.handedness:
+        raise ConfigError(f"a {hand}-handed swing needs a {hand}-handed club, got {club.name} "
+                          f"({club.head.handedness}-handed); use club.mirrored()", motion.name, "handedness")
+    return motion
 
 
 def _drive_grid(motion: GripMotion, dt: float, gravity: float, n_steps: int | None = None):
@@ -434,6 +438,8 @@ def simulate_batch(club="driver-S", motions=(), *, dt: float = DEFAULT_DT, optio
     mdl = _as_model(club, options, model)
     if not hasattr(motions, "member"):
         motions = [_as_motion(m, mdl.club) for m in motions]
+    elif len(motions):
+        _as_motion(motions.member(0), mdl.club)  # handedness check
     if len(motions) == 0:
         raise ValueError("simulate_batch needs at least one motion")
     N, t, drive = _batch_drive(motions, dt, mdl.options.gravity)

@@ -12,6 +12,7 @@ EXPECT = {
     "clubs_and_frequency.py": "cpm",
     "grip_csv_motion.py": "from CSV",
     "batch_repeats.py": "+-",
+    "robot_test_swings.py": "iron-byron, 100 repeats",
 }
 
 

@@ -15,7 +15,8 @@ import numpy as np
 from golf_env.club.properties import check_mapping, number_field
 from golf_env.errors import ConfigError
 
-_FIELDS = {"mass", "cg", "inertia", "face_center", "loft_deg", "lie_deg", "face_angle_deg"}
+_FIELDS = {"mass", "cg", "inertia", "face_center", "loft_deg", "lie_deg", "face_angle_deg", "handedness"}
+MIRROR = np.array([1.0, -1.0, 1.0])  # reflection in the XZ-plane (and of the C-frame y axis)
 
 
 def address_rotation(lie: float) -> np.ndarray:
@@ -44,6 +45,10 @@ class HeadSpec:
     loft_deg, lie_deg, face_angle_deg : float
         Static loft, lie and face angle (deg); the face normal in H is
         ``(cos loft cos fa, -cos loft sin fa, sin loft)`` (open face positive).
+    handedness : {"right", "left"}
+        A left-handed head is the mirror image in the XZ-plane: its data are given in its own H frame
+        (parallel to W at a left-hander's square address, toe toward +Y), and the club frame stays
+        right-handed: ``R_CH = S R_addr^T S`` with ``S = diag(1, -1, 1)``.
     """
 
     mass: float
@@ -53,6 +58,7 @@ class HeadSpec:
     loft_deg: float
     lie_deg: float
     face_angle_deg: float = 0.0
+    handedness: str = "right"
 
     @property
     def lie(self) -> float:
@@ -62,12 +68,21 @@ class HeadSpec:
     def face_normal(self) -> np.ndarray:
         """Unit face normal in H."""
         lo, fa = np.radians(self.loft_deg), np.radians(self.face_angle_deg)
-        return np.array([np.cos(lo) * np.cos(fa), -np.cos(lo) * np.sin(fa), np.sin(lo)])
+        n = np.array([np.cos(lo) * np.cos(fa), -np.cos(lo) * np.sin(fa), np.sin(lo)])
+        return n if self.handedness == "right" else MIRROR * n
 
     @property
     def R_CH(self) -> np.ndarray:
-        """Rotation from H to C (columns: H axes in C); follows from the lie angle alone."""
-        return address_rotation(self.lie).T
+        """Rotation from H to C (columns: H axes in C); follows from the lie angle and handedness."""
+        R = address_rotation(self.lie).T
+        return R if self.handedness == "right" else MIRROR[:, None] * R * MIRROR[None, :]
+
+    def mirrored(self) -> "HeadSpec":
+        """The mirror-image head of the other hand (same loft, lie, face angle and mass)."""
+        return HeadSpec(mass=self.mass, cg=MIRROR * self.cg, inertia=MIRROR[:, None] * self.inertia * MIRROR[None, :],
+                        face_center=MIRROR * self.face_center, loft_deg=self.loft_deg, lie_deg=self.lie_deg,
+                        face_angle_deg=self.face_angle_deg,
+                        handedness="left" if self.handedness == "right" else "right")
 
     @classmethod
     def from_dict(cls, d: dict, source: str = "<dict>", prefix: str = "head") -> "HeadSpec":
@@ -89,9 +104,12 @@ class HeadSpec:
         def num(name, default=None):
             return number_field(d, name, source, prefix, default)
 
+        hand = d.get("handedness", "right")
+        if hand not in ("right", "left"):
+            raise ConfigError(f"expected 'right' or 'left', got {hand!r}", source, f"{prefix}.handedness")
         spec = cls(mass=num("mass"), cg=vec("cg", (3,)), inertia=vec("inertia", (3, 3)),
                    face_center=vec("face_center", (3,)), loft_deg=num("loft_deg"), lie_deg=num("lie_deg"),
-                   face_angle_deg=num("face_angle_deg", 0.0))
+                   face_angle_deg=num("face_angle_deg", 0.0), handedness=hand)
         spec.validate(source, prefix)
         return spec
 
@@ -117,4 +135,4 @@ class HeadSpec:
     def to_dict(self) -> dict:
         return {"mass": self.mass, "cg": self.cg.tolist(), "inertia": np.asarray(self.inertia).tolist(),
                 "face_center": self.face_center.tolist(), "loft_deg": self.loft_deg, "lie_deg": self.lie_deg,
-                "face_angle_deg": self.face_angle_deg}
+                "face_angle_deg": self.face_angle_deg, "handedness": self.handedness}

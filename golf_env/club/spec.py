@@ -41,6 +41,19 @@ class ClubSpec:
                    head=HeadSpec.from_dict(d["head"], source), description=str(d.get("description", "")),
                    flex=str(d.get("flex", "")))
 
+    @property
+    def handedness(self) -> str:
+        return self.head.handedness
+
+    def mirrored(self) -> "ClubSpec":
+        """The same club for the other hand: mirrored head, spine angle reflected."""
+        from dataclasses import replace
+
+        suffix = "-LH" if self.head.handedness == "right" else ""
+        name = self.name[:-3] if self.name.endswith("-LH") and not suffix else self.name + suffix
+        return replace(self, name=name, head=self.head.mirrored(),
+                       shaft=replace(self.shaft, spine_angle_deg=-self.shaft.spine_angle_deg))
+
     def to_dict(self) -> dict:
         return {"name": self.name, "description": self.description, "flex": self.flex,
                 "shaft": self.shaft.to_dict(), "head": self.head.to_dict()}

@@ -16,17 +16,21 @@ BUILTIN_MOTIONS = {
 
 
 def get_motion(name_or_path, club=None) -> GripMotion:
-    """A motion by built-in name or grip-CSV path."""
+    """A motion by built-in name, robot profile (name or YAML path, calibrated for ``club``) or grip CSV."""
+    from golf_env.motion.profile import list_profiles, load_profile
+
     key = str(name_or_path)
     if key == "default":
         return DefaultSwing(club)
     if key == "default-full":
         return DefaultSwing(club, full_swing=True)
     p = Path(key)
+    if key in list_profiles() or p.suffix.lower() in (".yaml", ".yml"):
+        return load_profile(key).motion(club)
     if p.suffix.lower() == ".csv" or p.exists():
         return SampledGripMotion.from_csv(p)
-    raise ConfigError(f"unknown motion '{key}': not a built-in ({', '.join(BUILTIN_MOTIONS)}) and not a CSV file",
-                      "motion")
+    raise ConfigError(f"unknown motion '{key}': not a built-in ({', '.join(BUILTIN_MOTIONS)}), not a robot profile "
+                      f"({', '.join(list_profiles())}) and not a CSV file", "motion")
 
 
 __all__ = ["FrameKinematics", "GripMotion", "HeldGripMotion", "MotionBatch", "TranslatedGripMotion", "DefaultSwing", "SampledGripMotion", "write_grip_csv", "get_motion",

@@ -1,0 +1,488 @@
+"""Robot profiles: YAML files describing a swing robot, its set-up, target speed and repeatability.
+
+Schema (documented with examples in ``robot_profiles/README.md``)::
+
+    name: iron-byron
+    description: ...
+    robot:
+      style: passive-wrist            # or: programmed
+      arm_length_m: 0.62
+      passive_wrist: {hub_torque_Nm: 204.3, ...}   # optional overrides of PendulumDrive
+      programmed: {t_s: [...], arm_deg: [...], club_deg: [...], roll_deg: [...]}  # style programmed
+    setup: {handedness: right, path_deg: 0.0, attack_deg: -1.0, face_roll_deg: 0.0}
+    target: {club_speed_mph: 109.0, strike_tolerance_m: 0.010}
+    repeatability: {speed_sd_pct: 0.5, timing_sd_ms: 1.0, setup_sd_mm: [1.0, 1.0, 1.0], aim_sd_deg: 0.1}
+
+Files are read with ``yaml.safe_load`` and validated: errors name the file and the field.
+
+Calibration (``calibrate``) does what a lab operator does when a club is mounted: it scales the
+drive (a dynamically similar pendulum, or the servo program's time scale) by a root solve so the
+*flexible* club's face-centre speed at impact equals the target, and moves the robot so the ball
+is struck on the face centre at the profile's attack angle. Results are cached per (profile, club).
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+from dataclasses import dataclass, field, fields, replace
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from golf_env.club.properties import check_mapping, number_field
+from golf_env.errors import ConfigError
+from golf_env.motion.base import FrameKinematics
+from golf_env.motion.robot import PendulumDrive, ProgrammedDrive, SwingRobot
+
+MPH = 0.44704
+STYLES = ("passive-wrist", "programmed")
+_PASSIVE_FIELDS = {  # YAML name -> (PendulumDrive field, factor to SI)
+    "hub_torque_Nm": ("hub_torque", 1.0), "arm_mass_kg": ("arm_mass", 1.0),
+    "arm_inertia_kgm2": ("arm_inertia", 1.0), "arm_top_deg": ("arm_top", np.pi / 180),
+    "wrist_cock_deg": ("beta0", np.pi / 180), "release_time_s": ("release_time", 1.0),
+    "wrist_torque_max_Nm": ("wrist_torque_max", 1.0), "brake_time_s": ("brake_time", 1.0),
+    "brake_ratio": ("brake_ratio", 1.0), "release_torque_Nm": ("release_torque", 1.0),
+}
+_POSITIVE = {"hub_torque_Nm", "arm_mass_kg", "arm_inertia_kgm2", "release_time_s", "wrist_torque_max_Nm",
+             "brake_time_s"}
+
+
+def profiles_dir() -> Path:
+    """Folder of the shipped profiles (inside the installed package, or the source tree)."""
+    try:
+        from importlib.resources import files
+
+        p = Path(str(files("golf_env.robot_profiles")))
+        if p.is_dir():
+            return p
+    except (ModuleNotFoundError, TypeError):
+        pass
+    return Path(__file__).resolve().parents[2] / "robot_profiles"
+
+
+def list_profiles() -> list[str]:
+    return sorted(p.stem for p in profiles_dir().glob("*.yaml"))
+
+
+@dataclass(frozen=True)
+class Repeatability:
+    """Standard deviations of the robot's repeat swings."""
+
+    speed_sd_pct: float = 0.0
+    timing_sd_ms: float = 0.0
+    setup_sd_mm: tuple = (0.0, 0.0, 0.0)
+    aim_sd_deg: float = 0.0
+
+
+@dataclass(frozen=True)
+class RobotProfile:
+    """A validated robot profile (see the module docstring)."""
+
+    name: str
+    style: str
+    drive: object
+    arm_length: float
+    target_speed: float  # m/s
+    handedness: str = "right"
+    path_deg: float = 0.0
+    attack_deg: float = 0.0
+    face_roll_deg: float = 0.0
+    strike_tolerance: float = 0.010
+    repeatability: Repeatability = field(default_factory=Repeatability)
+    description: str = ""
+    source: str = ""
+    raw: dict = field(default_factory=dict, repr=False, compare=False)
+
+    @property
+    def target_speed_mph(self) -> float:
+        return self.target_speed / MPH
+
+    def key(self) -> str:
+        return hashlib.sha1(json.dumps(self.raw, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+    # ---- building swings ---------------------------------------------------------------------
+    def mounted(self, club):
+        """The club as this robot mounts it: mirrored when the robot's hand differs from the club's."""
+        return club if club.head.handedness == self.handedness else club.mirrored()
+
+    def robot(self, club, scale: float = 1.0, placement=(0.0, 0.0, 0.0), attack_deg: float | None = None,
+              full_swing: bool = False, timing: float = 0.0) -> SwingRobot:
+        """The profile's robot swinging ``club`` with the drive scaled by ``scale`` (1 = as written)."""
+        club = self.mounted(club)
+        drive = self.drive.scaled(scale)
+        if timing:
+            drive = _delay_release(drive, timing)
+        return SwingRobot(club, drive, arm_length=self.arm_length, path_deg=self.path_deg,
+                          attack_deg=self.attack_deg if attack_deg is None else attack_deg,
+                          face_roll_deg=self.face_roll_deg, handedness=self.handedness, placement=placement,
+                          full_swing=full_swing, name=self.name)
+
+    def calibrate(self, club=None, use_cache: bool = True, full_swing: bool = False) -> "Calibration":
+        from golf_env.club.catalog import get_club
+
+        return calibrate(self, club if club is not None else get_club(), use_cache=use_cache, full_swing=full_swing)
+
+    def motion(self, club=None, full_swing: bool = False) -> SwingRobot:
+        """The calibrated swing of ``club`` (the default driver if omitted), from the top, or with
+        ``full_swing`` from address through the backswing (calibrated as such)."""
+        from golf_env.club.catalog import get_club
+
+        club = self.mounted(club if club is not None else get_club())
+        cal = calibrate(self, club, full_swing=full_swing)
+        return self.robot(club, cal.scale, cal.placement, cal.attack_input_deg, full_swing=full_swing)
+
+    def sample(self, n: int, seed: int | None = None, club=None) -> "RobotBatch":
+        """n repeat swings with the profile's jitter (a batch motion for ``simulate_batch``)."""
+        from golf_env.club.catalog import get_club
+
+        club = self.mounted(club if club is not None else get_club())
+        rng = np.random.default_rng(seed)
+        rep = self.repeatability
+        cal = calibrate(self, club)
+        base = self.robot(club, cal.scale, cal.placement, cal.attack_input_deg)
+        perturbed = (self.robot(club, cal.scale, cal.placement, cal.attack_input_deg, timing=TIMING_STEP)
+                     if rep.timing_sd_ms > 0 else None)
+        # speed_sd_pct is the spread of the club speed at impact. The flexible club's kick makes the
+        # impact speed grow a little faster than the drive speed (elasticity e = dln v / dln s), and the
+        # release-timing jitter adds its own share: the drive-speed jitter is what is left, over e
+        e, dv = _speed_sensitivities(self, club, cal, base, perturbed)
+        sd_v = 0.01 * rep.speed_sd_pct
+        sd_t = dv * 1e-3 * rep.timing_sd_ms
+        sd_speed = float(np.sqrt(max(sd_v**2 - sd_t**2, 0.0))) / e
+        speed = 1.0 + sd_speed * rng.standard_normal(n)
+        timing = 1e-3 * rep.timing_sd_ms * rng.standard_normal(n)
+        offset = 1e-3 * np.asarray(rep.setup_sd_mm, dtype=float) * rng.standard_normal((n, 3))
+        aim = np.radians(rep.aim_sd_deg) * rng.standard_normal(n)
+        return RobotBatch(base, perturbed, speed, timing, offset, aim)
+
+
+TIMING_STEP = 2e-3  # s: the wrist-release delay used to linearise the timing jitter
+_SENSITIVITY: dict = {}
+
+
+def _speed_sensitivities(profile, club, cal, base, perturbed):
+    """(elasticity dln v/dln s of the impact speed to the drive speed, relative speed change per
+    second of release delay), measured by simulation and cached per (profile, club)."""
+    from golf_env.impact import find_impact
+    from golf_env.simulate import simulate
+
+    key = (profile.key(), _club_key(club))
+    if key not in _SENSITIVITY:
+        v0 = cal.club_speed_mps
+        faster = RobotBatch(base, None, [1.01], [0.0], [[0.0, 0.0, 0.0]], [0.0]).member(0)
+        e = np.log(find_impact(simulate(club, faster))["club_speed_mps"] / v0) / np.log(1.01)
+        dv = 0.0
+        if perturbed is not None:
+            dv = (find_impact(simulate(club, perturbed))["club_speed_mps"] - v0) / TIMING_STEP / v0
+        _SENSITIVITY[key] = (float(e), float(dv))
+    e, dv = _SENSITIVITY[key]
+    return e, (dv if perturbed is not None else 0.0)
+
+
+def _delay_release(drive, delay: float):
+    """The same drive with the wrist released ``delay`` seconds later."""
+    if isinstance(drive, PendulumDrive):
+        return replace(drive, release_time=drive.release_time + delay)
+    t = np.asarray(drive.t, dtype=float)
+    club = np.interp(t - delay, t, np.asarray(drive.club, dtype=float))
+    return replace(drive, club=tuple(club))
+
+
+# ---- loading -----------------------------------------------------------------------------------
+def load_profile(name_or_path) -> RobotProfile:
+    """A profile by shipped name (``golf-env profiles``) or by YAML path."""
+    if isinstance(name_or_path, RobotProfile):
+        return name_or_path
+    key = str(name_or_path)
+    p = Path(key)
+    if p.suffix.lower() not in (".yaml", ".yml"):
+        p = profiles_dir() / f"{key}.yaml"
+        if not p.is_file():
+            raise ConfigError(f"unknown robot profile '{key}'; shipped profiles: {', '.join(list_profiles())}",
+                              "profile")
+    if not p.is_file():
+        raise ConfigError("file not found", str(p))
+    try:
+        data = yaml.safe_load(p.read_text())
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"not valid YAML: {exc}", str(p)) from None
+    return profile_from_dict(data, str(p))
+
+
+def profile_from_dict(d: dict, source: str = "<dict>") -> RobotProfile:
+    check_mapping(d, {"name", "description", "source", "robot", "setup", "target", "repeatability"}, source, None,
+                  "profile sections")
+    for sec in ("robot", "target"):
+        if sec not in d:
+            raise ConfigError("is required", source, sec)
+    robot = d["robot"]
+    check_mapping(robot, {"style", "arm_length_m", "passive_wrist", "programmed"}, source, "robot", "robot fields")
+    style = robot.get("style")
+    if style not in STYLES:
+        raise ConfigError(f"unknown drive style {style!r}; expected one of {', '.join(STYLES)}", source, "robot.style")
+    arm = number_field(robot, "arm_length_m", source, "robot", 0.62)
+    if not 0.2 <= arm <= 1.5:
+        raise ConfigError(f"must be a positive link length between 0.2 and 1.5 m, got {arm}", source,
+                          "robot.arm_length_m")
+    if style == "passive-wrist":
+        pw = robot.get("passive_wrist", {}) or {}
+        check_mapping(pw, set(_PASSIVE_FIELDS), source, "robot.passive_wrist", "passive-wrist parameters")
+        kw = {}
+        for yname, (fname, factor) in _PASSIVE_FIELDS.items():
+            if yname in pw:
+                v = number_field(pw, yname, source, "robot.passive_wrist")
+                if yname in _POSITIVE and v <= 0:
+                    raise ConfigError(f"must be positive, got {v}", source, f"robot.passive_wrist.{yname}")
+                kw[fname] = v * factor
+        drive = PendulumDrive(**kw)
+    else:
+        if "programmed" not in robot:
+            raise ConfigError("is required for style 'programmed'", source, "robot.programmed")
+        pr = robot["programmed"]
+        check_mapping(pr, {"t_s", "arm_deg", "club_deg", "roll_deg"}, source, "robot.programmed", "keyframes")
+        arrays = {}
+        for k in ("t_s", "arm_deg", "club_deg", "roll_deg"):
+            if k not in pr:
+                if k == "roll_deg":
+                    continue
+                raise ConfigError("is required", source, f"robot.programmed.{k}")
+            try:
+                a = np.asarray(pr[k], dtype=float)
+            except (TypeError, ValueError):
+                raise ConfigError("expected a list of numbers", source, f"robot.programmed.{k}") from None
+            if a.ndim != 1 or a.size < 6 or not np.all(np.isfinite(a)):
+                raise ConfigError("expected a list of at least 6 finite numbers", source, f"robot.programmed.{k}")
+            arrays[k] = a
+        n = arrays["t_s"].size
+        for k, a in arrays.items():
+            if a.size != n:
+                raise ConfigError(f"has {a.size} keyframes, t_s has {n}", source, f"robot.programmed.{k}")
+        if np.any(np.diff(arrays["t_s"]) <= 0):
+            raise ConfigError("keyframe times must increase strictly", source, "robot.programmed.t_s")
+        deg = np.pi / 180
+        drive = ProgrammedDrive(t=tuple(arrays["t_s"]), arm=tuple(arrays["arm_deg"] * deg),
+                                club=tuple(arrays["club_deg"] * deg),
+                                roll=tuple(arrays["roll_deg"] * deg) if "roll_deg" in arrays else None)
+    setup = d.get("setup", {}) or {}
+    check_mapping(setup, {"handedness", "path_deg", "attack_deg", "face_roll_deg"}, source, "setup", "set-up fields")
+    hand = setup.get("handedness", "right")
+    if hand not in ("right", "left"):
+        raise ConfigError(f"expected 'right' or 'left', got {hand!r}", source, "setup.handedness")
+    target = d["target"]
+    check_mapping(target, {"club_speed_mph", "club_speed_mps", "strike_tolerance_m"}, source, "target", "target fields")
+    if "club_speed_mph" in target:
+        speed = number_field(target, "club_speed_mph", source, "target") * MPH
+    elif "club_speed_mps" in target:
+        speed = number_field(target, "club_speed_mps", source, "target")
+    else:
+        raise ConfigError("is required (or club_speed_mps)", source, "target.club_speed_mph")
+    if not 2.0 < speed < 70.0:
+        raise ConfigError(f"club speed {speed / MPH:.1f} mph is outside 5-155 mph", source, "target.club_speed_mph")
+    rep = d.get("repeatability", {}) or {}
+    check_mapping(rep, {f.name for f in fields(Repeatability)}, source, "repeatability", "repeatability fields")
+    rkw = {}
+    for k in ("speed_sd_pct", "timing_sd_ms", "aim_sd_deg"):
+        if k in rep:
+            v = number_field(rep, k, source, "repeatability")
+            if v < 0:
+                raise ConfigError(f"a standard deviation must be >= 0, got {v}", source, f"repeatability.{k}")
+            rkw[k] = v
+    if "setup_sd_mm" in rep:
+        try:
+            sd = np.broadcast_to(np.asarray(rep["setup_sd_mm"], dtype=float), (3,))
+        except (TypeError, ValueError):
+            raise ConfigError("expected a number or three numbers (x, y, z) in mm", source,
+                              "repeatability.setup_sd_mm") from None
+        if np.any(sd < 0) or not np.all(np.isfinite(sd)):
+            raise ConfigError("standard deviations must be finite and >= 0", source, "repeatability.setup_sd_mm")
+        rkw["setup_sd_mm"] = tuple(float(x) for x in sd)
+    return RobotProfile(
+        name=str(d.get("name", Path(source).stem)), style=style, drive=drive, arm_length=arm, target_speed=speed,
+        handedness=hand, path_deg=number_field(setup, "path_deg", source, "setup", 0.0),
+        attack_deg=number_field(setup, "attack_deg", source, "setup", 0.0),
+        face_roll_deg=number_field(setup, "face_roll_deg", source, "setup", 0.0),
+        strike_tolerance=number_field(target, "strike_tolerance_m", source, "target", 0.010),
+        repeatability=Repeatability(**rkw), description=str(d.get("description", "")),
+        source=str(d.get("source", "")), raw=copy.deepcopy(d))
+
+
+# ---- calibration -------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Calibration:
+    """A profile's drive set for one club: scale, robot placement and the attack input used."""
+
+    profile: str
+    club: str
+    scale: float
+    placement: tuple
+    attack_input_deg: float
+    club_speed_mps: float
+    target_speed_mps: float
+    attack_deg: float
+    strike_offset_m: float
+    downswing_time_s: float
+    iterations: int
+
+    def to_dict(self) -> dict:
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+_CACHE: dict = {}
+
+
+def _club_key(club) -> str:
+    return hashlib.sha1(json.dumps(club.to_dict(), sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def calibrate(profile: RobotProfile, club, use_cache: bool = True, full_swing: bool = False) -> Calibration:
+    """Set the drive so the flexible club meets the ball at the target speed, on the face centre,
+    at the profile's attack angle (cached per profile, club and swing length)."""
+    from scipy.optimize import brentq
+
+    from golf_env.dynamics.model import ClubModel
+    from golf_env.impact import find_impact
+    from golf_env.simulate import simulate
+
+    club = profile.mounted(club)
+    key = (profile.key(), _club_key(club), bool(full_swing))
+    if use_cache and key in _CACHE:
+        return _CACHE[key]
+    model = ClubModel.build(club)
+    placement = np.zeros(3)
+    attack_in = profile.attack_deg
+    state = {}
+
+    def measure(k):
+        robot = profile.robot(club, k, placement, attack_in, full_swing=full_swing)
+        rep = find_impact(simulate(model=model, motion=robot))
+        if not rep.impact:
+            raise RuntimeError(f"{profile.name}: no impact during calibration ({rep.reason})")
+        state["rep"], state["robot"] = rep, robot
+        return rep
+
+    k = 1.0
+    it = 0
+    for it in range(1, 6):
+        def f(x):
+            return measure(x)["club_speed_mps"] - profile.target_speed
+
+        lo, hi = k * 0.85, k * 1.15
+        flo, fhi = f(lo), f(hi)
+        while flo > 0:
+            hi, fhi, lo = lo, flo, lo * 0.85
+            flo = f(lo)
+        while fhi < 0:
+            lo, flo, hi = hi, fhi, hi * 1.15
+            fhi = f(hi)
+        k = brentq(f, lo, hi, xtol=1e-6, rtol=1e-7)
+        rep = measure(k)
+        s = _impact_frame(state["robot"], rep)
+        toe, up = s
+        d_toe, d_high = rep["impact_toe_offset_m"], rep["impact_high_offset_m"]
+        d_att = profile.attack_deg - rep["attack_angle_deg"]
+        done = abs(d_toe) < 5e-4 and abs(d_high) < 5e-4 and abs(d_att) < 0.05
+        if done:
+            break
+        # move the robot so the face centre comes onto the contact point; shift the arc for the attack
+        placement = placement + (d_toe * toe + d_high * up)
+        attack_in += d_att
+    rep = state["rep"]
+    cal = Calibration(profile=profile.name, club=club.name, scale=float(k), placement=tuple(placement.tolist()),
+                      attack_input_deg=float(attack_in), club_speed_mps=rep["club_speed_mps"],
+                      target_speed_mps=profile.target_speed, attack_deg=rep["attack_angle_deg"],
+                      strike_offset_m=float(np.hypot(rep["impact_toe_offset_m"], rep["impact_high_offset_m"])),
+                      downswing_time_s=state["robot"].downswing_time, iterations=it)
+    _CACHE[key] = cal
+    return cal
+
+
+def _impact_frame(robot, rep):
+    """Toe and up directions of the face at impact, in W (as the impact metrics define them),
+    rebuilt from the reported dynamic loft and face angle."""
+    lo, fa = np.radians(rep["dynamic_loft_deg"]), np.radians(rep["face_angle_deg"])
+    n = np.array([np.cos(lo) * np.cos(fa), -np.cos(lo) * np.sin(fa), np.sin(lo)])
+    up = np.array([0.0, 0.0, 1.0]) - n[2] * n
+    up /= np.linalg.norm(up)
+    return np.cross(n, up), up
+
+
+# ---- repeat swings -----------------------------------------------------------------------------
+class RobotBatch:
+    """n repeats of a calibrated robot swing with jitter, evaluated together (``simulate_batch``).
+
+    Member b runs ``speed[b]`` times faster (time scaling), releases the wrist ``timing[b]`` later
+    (first order in the delay, from a second robot released ``TIMING_STEP`` later), is set up
+    ``offset[b]`` (m) away and aimed ``aim[b]`` (rad) about the vertical through the ball.
+    """
+
+    def __init__(self, base: SwingRobot, perturbed: SwingRobot | None, speed, timing, offset, aim):
+        self.base, self.perturbed = base, perturbed
+        self.speed = np.asarray(speed, dtype=float)
+        self.timing = np.asarray(timing, dtype=float)
+        self.offset = np.asarray(offset, dtype=float)
+        self.aim = np.asarray(aim, dtype=float)
+        self.name = f"{base.name} x{len(self)}"
+        self.handedness = base.handedness
+
+    def __len__(self) -> int:
+        return self.speed.size
+
+    @property
+    def t_start(self):
+        return self.base.t_start / self.speed
+
+    @property
+    def t_end(self):
+        return self.base.t_end / self.speed
+
+    def kinematics(self, t) -> FrameKinematics:
+        t = np.asarray(t, dtype=float)
+        B, n = t.shape
+        s = np.repeat(self.speed, n)
+        tau = (t * self.speed[:, None]).ravel()
+        joints = [np.array(j) for j in self.base.joint_angles(tau)]
+        if self.perturbed is not None:
+            w = np.repeat(self.timing / TIMING_STEP, n)
+            pert = [np.array(j) for j in self.perturbed.joint_angles(tau)]
+            joints = [j0 + w * (j1 - j0) for j0, j1 in zip(joints, pert)]
+        for j in joints:  # d/dt = s d/dtau
+            j[1] *= s
+            j[2] *= s * s
+        k = self.base.kinematics_from_joints(tau, *joints)
+        c, sn = np.cos(np.repeat(self.aim, n)), np.sin(np.repeat(self.aim, n))
+        Rz = np.zeros((B * n, 3, 3))
+        Rz[:, 0, 0], Rz[:, 0, 1], Rz[:, 1, 0], Rz[:, 1, 1], Rz[:, 2, 2] = c, -sn, sn, c, 1.0
+        rot = lambda v: np.einsum("nij,nj->ni", Rz, v)  # noqa: E731
+        pos = rot(k.position) + np.repeat(self.offset, n, axis=0)
+
+        def shape(a):
+            return a.reshape((B, n) + a.shape[1:])
+
+        return FrameKinematics(t=t, position=shape(pos), R=shape(Rz @ k.R), velocity=shape(rot(k.velocity)),
+                               acceleration=shape(rot(k.acceleration)), omega=shape(rot(k.omega)),
+                               alpha=shape(rot(k.alpha)))
+
+    def member(self, b: int):
+        from golf_env.motion.base import GripMotion
+
+        batch = self
+
+        class _M(GripMotion):
+            name = f"{batch.base.name}[{b}]"
+            t_start = float(batch.t_start[b])
+            t_end = float(batch.t_end[b])
+            t_impact_hint = None
+            handedness = batch.handedness
+
+            def kinematics(self, t):
+                t = np.atleast_1d(np.asarray(t, dtype=float))
+                one = RobotBatch(batch.base, batch.perturbed, batch.speed[b: b + 1], batch.timing[b: b + 1],
+                                 batch.offset[b: b + 1], batch.aim[b: b + 1])
+                k = one.kinematics(t[None])
+                return FrameKinematics(*(getattr(k, f)[0] for f in ("t", "position", "R", "velocity",
+                                                                   "acceleration", "omega", "alpha")))
+
+        return _M()

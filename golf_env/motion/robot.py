@@ -1,0 +1,459 @@
+"""Swing robots: a hub turning in an inclined swing plane, an arm, a wrist hinge and a forearm roll.
+
+Geometry (W frame, DESIGN section 3). The swing plane contains the club's shaft at square impact
+and the swing direction ``d = Rz(-path) X`` (``path_deg`` > 0 turns it in-to-out for a right-hander).
+Its in-plane axes are ``e1 = d`` and ``e2`` (up the shaft at square impact); its normal
+``n = e1 x e2`` is the hub and wrist axis. Joint angles are measured in the plane from "hanging
+down" (-e2), positive toward the target:
+
+* ``theta_a``: the arm (hub to butt, length ``arm_length``),
+* ``theta_c = theta_a + beta``: the club (``beta`` the wrist hinge, negative while cocked),
+* ``rho``: forearm roll about the shaft axis (face rotation; positive opens the face).
+
+Forward kinematics: butt ``r0 = hub + arm_length (sin theta_a e1 - cos theta_a e2)``,
+``R_WC = Rot(n, theta_c) R_imp Rx(rho)`` with ``R_imp`` the club at square impact in the turned
+plane. The ball is met at the club angle ``theta_imp = attack / sin(lie)`` (ball ahead of the low
+point: hitting up); the hub is placed so the rigid face centre is then on the ball's back, plus a
+``placement`` correction the calibration uses to centre the strike on the face under shaft
+deflection. A left-handed robot is the exact mirror image in the XZ-plane (``handedness``).
+
+Drive styles:
+
+* ``PendulumDrive`` (passive wrist, Iron Byron): forward dynamics of the rigid arm + club double
+  pendulum under a hub torque law (ramp up, brake before impact) with a torque-limited wrist hold
+  released at a set time (then a free hinge plus an optional uncocking torque);
+* ``ProgrammedDrive`` (servo, Golf Laboratories): joint trajectories through keyframes (quintic
+  interpolating splines), time-scaled to set the speed.
+
+Both produce a backswing too when ``full_swing`` is set (address at rest, then keyframes to the top).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from golf_env.club.head import address_rotation
+from golf_env.dynamics.model import cross3
+from golf_env.motion.base import FrameKinematics, GripMotion
+from golf_env.motion.splines import QuinticHermite
+
+BALL_RADIUS = 0.021335
+_S = np.array([1.0, -1.0, 1.0])  # mirror in the XZ-plane
+
+
+def _rz(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+@dataclass(frozen=True)
+class SwingPlane:
+    """In-plane axes e1, e2, normal n and the square-impact club rotation R_imp (W)."""
+
+    e1: np.ndarray
+    e2: np.ndarray
+    normal: np.ndarray
+    R_imp: np.ndarray
+
+    @classmethod
+    def through_shaft(cls, lie: float, path: float = 0.0) -> "SwingPlane":
+        """Plane through the shaft at square impact (lie, rad), turned about Z by -path (rad)."""
+        Rz = _rz(-path)
+        R_imp = Rz @ address_rotation(lie)
+        e1 = R_imp[:, 2]  # z_C at square impact: the swing direction
+        e2 = -R_imp[:, 0]  # up the shaft
+        return cls(e1=e1, e2=e2, normal=np.cross(e1, e2), R_imp=R_imp)
+
+
+class JointPaths:
+    """Arm, club and roll angle curves (rad) with exact rates and accelerations: each a QuinticHermite."""
+
+    def __init__(self, arm: QuinticHermite, club: QuinticHermite, roll: QuinticHermite | None = None):
+        self.arm, self.club, self.roll = arm, club, roll
+
+    def evaluate(self, t):
+        return self.arm.evaluate(t), self.club.evaluate(t), (self.roll.evaluate(t) if self.roll is not None else None)
+
+
+@dataclass(frozen=True)
+class PendulumDrive:
+    """Passive-wrist drive: a hub torque law on the rigid arm + club double pendulum.
+
+    Torques in N m, times in s after the top, angles in rad, arm inertia about the hub in kg m^2.
+    """
+
+    hub_torque: float = 204.3
+    arm_mass: float = 7.0
+    arm_inertia: float = 0.926
+    arm_top: float = -2.663
+    beta0: float = -1.2306
+    release_time: float = 0.1861
+    wrist_torque_max: float = 15.0
+    brake_time: float = 0.2025
+    brake_ratio: float = 0.9548
+    release_torque: float = 22.36
+    ramp_time: float = 0.04
+    ramp_width: float = 0.02
+    brake_width: float = 0.03
+    release_width: float = 0.02
+    hold_stiffness: float = 400.0
+    hold_damping: float = 8.0
+
+    def scaled(self, k: float) -> "PendulumDrive":
+        """The dynamically similar drive k times faster: torques x k^2, times / k (exact without gravity)."""
+        return replace(self, hub_torque=self.hub_torque * k * k, wrist_torque_max=self.wrist_torque_max * k * k,
+                       release_torque=self.release_torque * k * k, release_time=self.release_time / k,
+                       brake_time=self.brake_time / k, ramp_time=self.ramp_time / k, ramp_width=self.ramp_width / k,
+                       brake_width=self.brake_width / k, release_width=self.release_width / k,
+                       hold_stiffness=self.hold_stiffness * k * k, hold_damping=self.hold_damping * k)
+
+    def params(self, club, plane: SwingPlane, arm_length: float) -> np.ndarray:
+        """Flat parameter vector of the pendulum kernel."""
+        m2, l2, I2 = rigid_club_about_butt(club, plane)
+        gp = -9.81 * plane.e2[2]  # gravity along -e2
+        return np.array([arm_length, m2, l2, I2, self.arm_mass, 0.5 * arm_length, self.arm_inertia, gp,
+                         self.hub_torque, self.ramp_time, self.ramp_width, self.brake_time, self.brake_width,
+                         self.brake_ratio, self.release_time, self.release_width, self.wrist_torque_max,
+                         self.hold_stiffness, self.hold_damping, self.beta0, self.release_torque])
+
+    def paths(self, club, plane: SwingPlane, arm_length: float, theta_imp: float, follow_through: float,
+              step: float = 1e-4):
+        """Integrate the pendulum from rest at the top (fixed-step RK4, 0.1 ms: ~1e-10 rad); return
+        (JointPaths, impact time, wrist-torque function)."""
+        prm = self.params(club, plane, arm_length)
+        n = int(round(1.0 / step))
+        Y, A = _pendulum_rk4(prm, np.array([self.arm_top, self.arm_top + self.beta0, 0.0, 0.0]), step, n)
+        t = step * np.arange(n + 1)
+        g = Y[:, 1] - theta_imp
+        idx = np.nonzero((g[:-1] < 0) & (g[1:] >= 0))[0]
+        if not idx.size:
+            raise RuntimeError("passive-wrist drive: the club never reached the ball within 1 s; raise the hub torque")
+        i = int(idx[0])
+        # impact time: root of the cubic Hermite of the club angle on [t_i, t_i+1]
+        lo, hi = 0.0, 1.0
+        y0, y1, d0, d1 = g[i], g[i + 1], Y[i, 3] * step, Y[i + 1, 3] * step
+        for _ in range(60):
+            u = 0.5 * (lo + hi)
+            val = (2 * u**3 - 3 * u**2 + 1) * y0 + (u**3 - 2 * u**2 + u) * d0 + (-2 * u**3 + 3 * u**2) * y1 + (u**3 - u**2) * d1
+            lo, hi = (u, hi) if val < 0 else (lo, u)
+        T = float(t[i] + 0.5 * (lo + hi) * step)
+        last = min(n, int(np.ceil((T + follow_through + 0.02) / step)))
+        sl = slice(0, last + 1, 5)  # 0.5 ms knots of the C2 quintic Hermite resampling
+        paths = JointPaths(QuinticHermite(t[sl], Y[sl, 0], Y[sl, 2], A[sl, 0]),
+                           QuinticHermite(t[sl], Y[sl, 1], Y[sl, 3], A[sl, 1]))
+        wrist = lambda tt: np.interp(tt, t, _wrist_torques(prm, Y, t))  # noqa: E731
+        return paths, T, wrist
+
+
+def _pendulum_accel_py(p, t, y, out):
+    """Angular accelerations of the arm + club pendulum; returns the wrist torque (N m)."""
+    r, m2, l2, I2, m1, l1, I1, gp = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]
+    hub, t_ramp, w_ramp, t_brake, w_brake, brake_ratio = p[8], p[9], p[10], p[11], p[12], p[13]
+    t_rel, w_rel, lim, k_hold, c_hold, beta0, tau_rel = p[14], p[15], p[16], p[17], p[18], p[19], p[20]
+    th1, th2, w1, w2 = y[0], y[1], y[2], y[3]
+    ramp = 0.5 * (1.0 + np.tanh((t - t_ramp) / w_ramp))
+    brake = 0.5 * (1.0 + np.tanh((t - t_brake) / w_brake))
+    tau_h = hub * (ramp - (1.0 + brake_ratio) * brake)
+    hold = 0.5 * (1.0 - np.tanh((t - t_rel) / w_rel))
+    tau_w = -hold * lim * np.tanh((k_hold * (th2 - th1 - beta0) + c_hold * (w2 - w1)) / lim) + (1.0 - hold) * tau_rel
+    c12, s12 = np.cos(th1 - th2), np.sin(th1 - th2)
+    m11, m12, m22 = I1 + m2 * r * r, m2 * r * l2 * c12, I2
+    b1 = tau_h - tau_w - m2 * r * l2 * s12 * w2 * w2 - (m1 * l1 + m2 * r) * gp * np.sin(th1)
+    b2 = tau_w + m2 * r * l2 * s12 * w1 * w1 - m2 * l2 * gp * np.sin(th2)
+    det = m11 * m22 - m12 * m12
+    out[0] = (m22 * b1 - m12 * b2) / det
+    out[1] = (m11 * b2 - m12 * b1) / det
+    return tau_w
+
+
+def _pendulum_rk4_py(p, y0, h, n):
+    """Fixed-step RK4 of the pendulum: states (n+1, 4) [th1, th2, w1, w2] and accelerations (n+1, 2)."""
+    Y = np.empty((n + 1, 4))
+    A = np.empty((n + 1, 2))
+    y = y0.copy()
+    k1, k2, k3, k4 = np.empty(2), np.empty(2), np.empty(2), np.empty(2)
+    yt = np.empty(4)
+    for i in range(n + 1):
+        t = i * h
+        Y[i] = y
+        _pendulum_accel(p, t, y, k1)
+        A[i] = k1
+        if i == n:
+            break
+        yt[0], yt[1] = y[0] + 0.5 * h * y[2], y[1] + 0.5 * h * y[3]
+        yt[2], yt[3] = y[2] + 0.5 * h * k1[0], y[3] + 0.5 * h * k1[1]
+        _pendulum_accel(p, t + 0.5 * h, yt, k2)
+        v2a, v2b = yt[2], yt[3]
+        yt[0], yt[1] = y[0] + 0.5 * h * v2a, y[1] + 0.5 * h * v2b
+        yt[2], yt[3] = y[2] + 0.5 * h * k2[0], y[3] + 0.5 * h * k2[1]
+        _pendulum_accel(p, t + 0.5 * h, yt, k3)
+        v3a, v3b = yt[2], yt[3]
+        yt[0], yt[1] = y[0] + h * v3a, y[1] + h * v3b
+        yt[2], yt[3] = y[2] + h * k3[0], y[3] + h * k3[1]
+        _pendulum_accel(p, t + h, yt, k4)
+        v4a, v4b = yt[2], yt[3]
+        y0a = y[0] + h / 6.0 * (y[2] + 2 * v2a + 2 * v3a + v4a)
+        y0b = y[1] + h / 6.0 * (y[3] + 2 * v2b + 2 * v3b + v4b)
+        y[2] += h / 6.0 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+        y[3] += h / 6.0 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+        y[0], y[1] = y0a, y0b
+    return Y, A
+
+
+def _wrist_torques_py(p, Y, t):
+    out = np.empty(t.size)
+    acc = np.empty(2)
+    for i in range(t.size):
+        out[i] = _pendulum_accel(p, t[i], Y[i], acc)
+    return out
+
+
+try:
+    import numba as _nb0
+
+    _pendulum_accel = _nb0.njit(cache=True)(_pendulum_accel_py)
+    _pendulum_rk4 = _nb0.njit(cache=True)(_pendulum_rk4_py)
+    _wrist_torques = _nb0.njit(cache=True)(_wrist_torques_py)
+except ImportError:  # pragma: no cover
+    _pendulum_accel, _pendulum_rk4, _wrist_torques = _pendulum_accel_py, _pendulum_rk4_py, _wrist_torques_py
+
+
+@dataclass(frozen=True)
+class ProgrammedDrive:
+    """Servo drive: joint angles (rad) through keyframes at times t (s after the top).
+
+    The curves are quintic interpolating splines (C4); the first and last keyframes are held at
+    zero rate. ``scaled(k)`` runs the program k times faster.
+    """
+
+    t: tuple
+    arm: tuple
+    club: tuple
+    roll: tuple | None = None
+
+    def scaled(self, k: float) -> "ProgrammedDrive":
+        return replace(self, t=tuple(float(x) / k for x in self.t))
+
+    def paths(self, club, plane: SwingPlane, arm_length: float, theta_imp: float, follow_through: float):
+        from scipy.interpolate import make_interp_spline
+        from scipy.optimize import brentq
+
+        t = np.asarray(self.t, dtype=float)
+
+        def curve(y):
+            # start from rest (zero rate and acceleration at the top); free end
+            sp = make_interp_spline(t, np.asarray(y, dtype=float), k=5,
+                                    bc_type=([(1, 0.0), (2, 0.0)], [(3, 0.0), (4, 0.0)]))
+            tk = np.linspace(t[0], t[-1], int(np.ceil((t[-1] - t[0]) / 5e-4)) + 1)
+            return QuinticHermite(tk, sp(tk), sp.derivative()(tk), sp.derivative(2)(tk))
+
+        paths = JointPaths(curve(self.arm), curve(self.club), curve(self.roll) if self.roll is not None else None)
+        g = lambda x: float(paths.club(x)) - theta_imp  # noqa: E731
+        grid = np.linspace(t[0], t[-1], 400)
+        vals = np.array([g(x) for x in grid])
+        idx = np.nonzero((vals[:-1] < 0) & (vals[1:] >= 0))[0]
+        if not idx.size:
+            raise RuntimeError("programmed drive: the club angle never reaches the ball")
+        T = brentq(g, grid[idx[0]], grid[idx[0] + 1], xtol=1e-12)
+        if T + follow_through > t[-1]:
+            raise RuntimeError(f"programmed drive: keyframes end {t[-1] - T:.3f} s after impact, "
+                               f"{follow_through:.3f} s of follow-through are needed")
+        return paths, T, None
+
+
+def rigid_club_about_butt(club, plane: SwingPlane):
+    """Mass (kg), CG distance from the butt (m) and inertia about the hinge axis (kg m^2) of the rigid club."""
+    sh, hd = club.shaft, club.head
+    s, w = np.polynomial.legendre.leggauss(64)
+    s = 0.5 * sh.length * (s + 1)
+    w = 0.5 * sh.length * w
+    mu = sh.mass_per_length(s)
+    ms = float(np.sum(w * mu))
+    cg_C = np.array([sh.length, 0.0, 0.0]) + hd.R_CH @ hd.cg
+    n_C = plane.R_imp.T @ plane.normal  # hinge axis in C
+    r_head = cg_C - np.dot(cg_C, n_C) * n_C
+    mc = ms + hd.mass
+    lc = (np.sum(w * mu * s) + hd.mass * np.linalg.norm(r_head)) / mc
+    I_head = hd.mass * np.dot(r_head, r_head) + n_C @ (hd.R_CH @ hd.inertia @ hd.R_CH.T) @ n_C
+    return mc, lc, float(np.sum(w * mu * s**2) + I_head)
+
+
+def _planar_two_link_py(hub, e1, e2, nrm, R0, arm, ta, wa, aa, tc, wc, ac):
+    """Butt position/velocity/acceleration and R_WC = Rot(n, tc) R0 (Rodrigues) with rates about n."""
+    n = ta.size
+    pos, vel, acc = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
+    om, al = np.empty((n, 3)), np.empty((n, 3))
+    R = np.empty((n, 3, 3))
+    K = np.array([[0.0, -nrm[2], nrm[1]], [nrm[2], 0.0, -nrm[0]], [-nrm[1], nrm[0], 0.0]])
+    KR = K @ R0
+    KKR = K @ KR
+    for p in range(n):
+        s, c = np.sin(ta[p]), np.cos(ta[p])
+        for k in range(3):
+            d = s * e1[k] - c * e2[k]
+            dd = c * e1[k] + s * e2[k]
+            pos[p, k] = hub[k] + arm * d
+            vel[p, k] = arm * wa[p] * dd
+            acc[p, k] = arm * (aa[p] * dd - wa[p] * wa[p] * d)
+            om[p, k] = wc[p] * nrm[k]
+            al[p, k] = ac[p] * nrm[k]
+        sc, cc = np.sin(tc[p]), 1.0 - np.cos(tc[p])
+        for i in range(3):
+            for j in range(3):
+                R[p, i, j] = R0[i, j] + sc * KR[i, j] + cc * KKR[i, j]
+    return pos, vel, acc, R, om, al
+
+
+try:
+    import numba as _nb
+
+    _planar_two_link = _nb.njit(cache=True)(_planar_two_link_py)
+except ImportError:  # pragma: no cover
+    _planar_two_link = _planar_two_link_py
+
+
+class SwingRobot(GripMotion):
+    """A robot's swing of one club: the GripMotion of the club frame (see the module docstring).
+
+    Parameters
+    ----------
+    club : ClubSpec
+        The mounted club (its rigid inertia drives a pendulum; its lie sets the plane).
+    drive : PendulumDrive or ProgrammedDrive
+    arm_length : float
+        Hub to butt (m).
+    path_deg : float
+        Swing direction turned in-to-out (deg, right-handed sense).
+    attack_deg : float
+        Nominal attack angle (deg): sets where on the arc the ball is met.
+    face_roll_deg : float
+        Constant forearm roll added to the drive's (deg, positive opens the face).
+    handedness : {"right", "left"}
+        "left" mirrors the whole swing in the XZ-plane (mount a mirrored club).
+    placement : (3,) m
+        Extra translation of the robot (the calibration's strike-centring correction).
+    full_swing : bool
+        Address (``address_time`` at rest) and a backswing (``backswing_time``) before the top.
+    follow_through : float
+        Time simulated after impact (s).
+    """
+
+    def __init__(self, club, drive, arm_length: float = 0.62, path_deg: float = 0.0, attack_deg: float = 0.0,
+                 face_roll_deg: float = 0.0, handedness: str = "right", placement=(0.0, 0.0, 0.0),
+                 full_swing: bool = False, follow_through: float = 0.03, backswing_time: float = 0.8,
+                 address_time: float = 0.3, name: str = "robot"):
+        if handedness not in ("right", "left"):
+            raise ValueError(f"handedness must be 'right' or 'left', got {handedness!r}")
+        self.name = name
+        self.club, self.drive = club, drive
+        self.handedness = handedness
+        # everything below is built for the right-handed image and mirrored at the end for "left"
+        club = club if club.head.handedness == "right" else club.mirrored()
+        self.arm_length = r = float(arm_length)
+        self.plane = pl = SwingPlane.through_shaft(club.head.lie, np.radians(path_deg))
+        self.theta_imp = np.radians(attack_deg) / np.sin(club.head.lie)
+        self.roll0 = np.radians(face_roll_deg)
+        self.paths, T, self.wrist_torque = drive.paths(club, pl, r, self.theta_imp, follow_through)
+        (ta_T, _, _), (tc_T, _, _), roll_T = self.paths.evaluate(np.array([T]))
+        ta_T, tc_T = float(ta_T[0]), float(tc_T[0])
+        rho_T = self.roll0 + (float(roll_T[0][0]) if roll_T is not None else 0.0)
+        # hub: the rigid face centre on the ball's back at impact, plus the placement correction
+        R_T = _rotation_about(pl.normal, tc_T) @ pl.R_imp @ _rx(rho_T)
+        fc_C = np.array([club.shaft.length, 0.0, 0.0]) + club.head.R_CH @ club.head.face_center
+        butt_T = np.array([-BALL_RADIUS, 0.0, 0.0]) - R_T @ fc_C
+        self.hub = butt_T - r * (np.sin(ta_T) * pl.e1 - np.cos(ta_T) * pl.e2) + np.asarray(placement, dtype=float)
+        self.placement = np.asarray(placement, dtype=float)
+        self.t_end = T + follow_through
+        self.t_impact_hint = T
+        self.downswing_time = T
+        self.shaft_lean_deg = float(np.degrees(ta_T - tc_T))
+        if full_swing:
+            self._back = self._backswing(ta_T, tc_T, backswing_time, address_time)
+            self.t_start = -backswing_time - address_time
+        else:
+            self._back = None
+            self.t_start = 0.0
+
+    def _backswing(self, ta_T, tc_T, back, addr):
+        """Keyframes from address (at rest, impact lean, face ~1.4 cm behind the ball) to the top."""
+        (a0, _, aa0), (c0, _, ac0), _ = self.paths.evaluate(np.array([0.0]))
+        c_addr = self.theta_imp - 0.012
+        arm = _keyframes([(-back - addr, ta_T, 0.0, 0.0), (-back, ta_T, 0.0, 0.0), (-0.5 * back, -1.3, -3.5, 0.0),
+                          (0.0, float(a0[0]), 0.0, float(aa0[0]))])
+        club = _keyframes([(-back - addr, c_addr, 0.0, 0.0), (-back, c_addr, 0.0, 0.0), (-0.5 * back, -1.8, -5.0, 0.0),
+                           (0.0, float(c0[0]), 0.0, float(ac0[0]))])
+        return arm, club
+
+    # --- kinematics ---------------------------------------------------------------------------
+    def joint_angles(self, t):
+        """(theta_arm, theta_club, rho) and their rates and accelerations: three (3, len(t)) arrays."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        a, c, rl = self.paths.evaluate(t)
+        a, c = np.array(a), np.array(c)
+        rl = np.zeros_like(a) if rl is None else np.array(rl)
+        rl[0] += self.roll0
+        if self._back is not None and np.any(t < 0):
+            neg = t < 0
+            a[:, neg] = np.array(self._back[0].evaluate(t[neg]))
+            c[:, neg] = np.array(self._back[1].evaluate(t[neg]))
+            rl[1:, neg] = 0.0
+            rl[0, neg] = self.roll0 + (self.paths.roll(0.0) if self.paths.roll is not None else 0.0)
+        return a, c, rl
+
+    def kinematics(self, t) -> FrameKinematics:
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        return self.kinematics_from_joints(t, *self.joint_angles(t))
+
+    def kinematics_from_joints(self, t, arm, club, roll) -> FrameKinematics:
+        """Forward kinematics for given joint (angle, rate, acceleration) arrays, each (3, n)."""
+        (ta, wa, aa), (tc, wc, ac), (rho, wr, ar) = arm, club, roll
+        pl = self.plane
+        pos, vel, acc, R, om, al = _planar_two_link(self.hub, pl.e1, pl.e2, pl.normal, pl.R_imp, self.arm_length,
+                                                    ta, wa, aa, tc, wc, ac)
+        if np.any(rho != 0) or np.any(wr != 0):
+            R = R @ _rx_many(rho)
+            x = R[:, :, 0]  # shaft axis in W
+            om = om + wr[:, None] * x
+            al = al + ar[:, None] * x + (wr * wc)[:, None] * cross3(pl.normal, x)
+        if self.handedness == "left":
+            pos, vel, acc = pos * _S, vel * _S, acc * _S
+            R = _S[None, :, None] * R * _S[None, None, :]
+            om, al = -om * _S, -al * _S
+        return FrameKinematics(t=t, position=pos, R=R, velocity=vel, acceleration=acc, omega=om, alpha=al)
+
+
+def _rotation_about(n, a):
+    K = np.array([[0, -n[2], n[1]], [n[2], 0, -n[0]], [-n[1], n[0], 0]])
+    return np.eye(3) + np.sin(a) * K + (1 - np.cos(a)) * (K @ K)
+
+
+def _rx(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def _rx_many(a):
+    c, s = np.cos(a), np.sin(a)
+    out = np.zeros((a.size, 3, 3))
+    out[:, 0, 0] = 1.0
+    out[:, 1, 1], out[:, 1, 2], out[:, 2, 1], out[:, 2, 2] = c, -s, s, c
+    return out
+
+
+def _keyframes(keys) -> QuinticHermite:
+    return QuinticHermite([k[0] for k in keys], [k[1] for k in keys], [k[2] for k in keys], [k[3] for k in keys])
+
+
+def load_profile(name_or_path):
+    """A robot profile by shipped name or YAML path (see ``golf_env.motion.profile``)."""
+    from golf_env.motion.profile import load_profile as _load
+
+    return _load(name_or_path)
+
+
+def list_profiles():
+    from golf_env.motion.profile import list_profiles as _list
+
+    return _list()

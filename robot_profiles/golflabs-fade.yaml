@@ -1,0 +1,22 @@
+name: golflabs-fade
+description: "Golf Laboratories servo robot programmed for a fade, 100 mph, out-to-in path (-3 deg) with the face open to the path: a fade"
+source: "reference numbers section 4: Golf Labs robots program straight, draw and fade deliveries (5-130 mph)"
+robot:
+  style: programmed
+  arm_length_m: 0.62
+  programmed:
+    t_s:      [0.0000, 0.0275, 0.0550, 0.0825, 0.1100, 0.1375, 0.1649, 0.1787, 0.1917, 0.2047, 0.2177, 0.2308, 0.2438, 0.2568, 0.2698, 0.2828, 0.2959, 0.3089, 0.3219, 0.3349]
+    arm_deg:  [-152.579, -152.533, -150.675, -143.204, -128.575, -106.830, -78.507, -62.393, -46.567, -31.037, -16.878, -5.148, 3.354, 8.161, 9.192, 7.036, 3.270, -0.300, -2.780, -4.491]
+    club_deg: [-223.087, -223.018, -222.656, -220.935, -216.398, -206.341, -187.295, -173.407, -157.297, -138.369, -116.937, -93.436, -68.188, -41.178, -12.042, 19.414, 52.465, 86.195, 120.617, 155.978]
+    roll_deg: [33.862, 30.712, 27.562, 24.412, 21.261, 18.111, 14.961, 13.386, 11.894, 10.402, 8.910, 7.419, 5.927, 4.435, 2.943, 1.452, -0.040, -1.532, -3.024, -4.515]
+setup:
+  handedness: right
+  path_deg: -3.0
+  attack_deg: -1.0
+target:
+  club_speed_mph: 100.0
+repeatability:
+  speed_sd_pct: 0.3
+  timing_sd_ms: 0.3
+  setup_sd_mm: [0.5, 0.5, 0.5]
+  aim_sd_deg: 0.05
