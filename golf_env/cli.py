@@ -77,16 +77,16 @@ def _cmd_profiles(args) -> int:
 
     club = load_club(args.club)
     print(f"calibrated for {club.name} (face-centre speed at impact of the flexible club)")
-    print(f"{'profile':<15} {'style':<14} {'target':>14} {'calibrated':>22} {'downswing':>9} {'attack':>7} "
-          f"{'path':>6} {'face':>6}")
+    print(f"{'profile':<15} {'style':<14} {'target':>9}     {'calibrated':<24} {'downswing':>9} {'attack':>10} "
+          f"{'path':>10} {'face':>10}")
     for name in list_profiles():
         p = load_profile(name)
         motion = p.motion(club)
         rep = find_impact(simulate(p.mounted(club), motion))
         v = rep["club_speed_mps"]
-        print(f"{name:<15} {p.style:<14} {p.target_speed_mph:7.1f} mph   {v:7.3f} m/s ({v / 0.44704:6.2f} mph) "
-              f"{rep['downswing_time_s']:8.3f}s {rep['attack_angle_deg']:6.2f} deg {rep['club_path_deg']:5.2f} deg "
-              f"{rep['face_angle_deg']:5.2f} deg")
+        print(f"{name:<15} {p.style:<14} {p.target_speed_mph:5.1f} mph     {v:7.3f} m/s ({v / 0.44704:6.2f} mph) "
+              f"{rep['downswing_time_s']:8.3f} s {rep['attack_angle_deg']:6.2f} deg {rep['club_path_deg']:6.2f} deg "
+              f"{rep['face_angle_deg']:6.2f} deg")
     return 0
 
 

@@ -1,0 +1,45 @@
+"""The golf-env command: each subcommand does what the README shows."""
+
+import json
+import subprocess
+import sys
+
+
+def golf_env(*args, cwd=None):
+    r = subprocess.run([sys.executable, "-m", "golf_env.cli", *args], capture_output=True, text=True, cwd=cwd,
+                       timeout=600)
+    assert r.returncode == 0, r.stderr
+    return r.stdout
+
+
+def test_simulate_writes_the_report_and_time_series(tmp_path):
+    out = golf_env("simulate", "--out", str(tmp_path / "o"))
+    rep = json.loads((tmp_path / "o" / "impact.json").read_text())
+    assert rep["impact"] is True and 40 < rep["club_speed_mps"] < 55
+    assert "club_speed" in out and "mph" in out
+    header = (tmp_path / "o" / "swing.csv").read_text().splitlines()[0].split(",")
+    assert {"t", "face_x", "face_v_x", "grip_F_z", "tip_toe_down", "energy_kinetic"} <= set(header)
+    assert (tmp_path / "o" / "swing.npz").stat().st_size > 1000
+
+
+def test_simulate_with_a_robot_profile_hits_its_target_speed(tmp_path):
+    golf_env("simulate", "--club", "driver-R", "--motion", "iron-byron", "--out", str(tmp_path / "ib"))
+    rep = json.loads((tmp_path / "ib" / "impact.json").read_text())
+    assert abs(rep["club_speed_mps"] / 0.44704 - 109.0) < 0.5
+
+
+def test_profiles_lists_target_and_calibrated_speeds():
+    out = golf_env("profiles")
+    for name, mph in [("iron-byron", "109.0"), ("usga-ods", "120.0"), ("golflabs-draw", "100.0")]:
+        line = next(ln for ln in out.splitlines() if ln.startswith(name))
+        assert f"{mph} mph" in line and f"({mph}" in line  # target and calibrated
+
+
+def test_clubs_and_frequency():
+    assert golf_env("clubs").count("driver-") == 4
+    assert "245.0 cpm" in golf_env("frequency", "--club", "driver-R")
+
+
+def test_every_command_has_help():
+    for cmd in ("simulate", "frequency", "clubs", "profiles"):
+        assert "usage" in golf_env(cmd, "--help")
