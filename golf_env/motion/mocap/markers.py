@@ -1,0 +1,206 @@
+"""Marker trajectories: container, C3D and CSV files, units and lab axes.
+
+Inside, positions are metres in a Z-up frame; gaps are NaN. A C3D file gives its point labels,
+rate and units (``POINT:UNITS``); samples with a negative residual or non-finite coordinates are
+gaps. A marker CSV has the columns ``t, NAME_x, NAME_y, NAME_z, ...`` (empty cells or NaN are gaps)
+and may start with comment lines ``# units: mm`` and ``# vertical: y``. Lab axes differ: the caller
+names the vertical axis (``vertical="y"`` for Y-up labs) or it is inferred from the static club at
+the start (the grip markers sit above the head markers).
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from golf_env.errors import ConfigError
+
+UNIT_SCALE = {"m": 1.0, "mm": 1e-3, "cm": 1e-2}
+# rotations taking a lab frame whose vertical is the named axis (right-handed) to Z-up
+_TO_Z_UP = {
+    "z": np.eye(3),
+    "y": np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]]),  # Rx(+90 deg): +Y -> +Z
+    "x": np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]]),  # Ry(-90 deg): +X -> +Z
+}
+
+
+@dataclass
+class MarkerSet:
+    """Marker positions of one capture.
+
+    Attributes
+    ----------
+    t : (n,) s, uniformly sampled
+    xyz : (n, k, 3) m, Z-up lab frame; NaN where a marker was not seen
+    labels : list of k marker names
+    source : str, the file (for error messages)
+    """
+
+    t: np.ndarray
+    xyz: np.ndarray
+    labels: list
+    source: str = "<markers>"
+
+    @property
+    def rate(self) -> float:
+        return 1.0 / float(np.median(np.diff(self.t)))
+
+    def index(self, name: str) -> int:
+        try:
+            return self.labels.index(name)
+        except ValueError:
+            raise ConfigError(f"marker '{name}' not found; the file has {', '.join(self.labels)}", self.source,
+                              "markers") from None
+
+    def get(self, names) -> np.ndarray:
+        """Positions (n, len(names), 3) of the named markers (error naming a missing marker)."""
+        return self.xyz[:, [self.index(n) for n in names]]
+
+    def copy(self, xyz=None, t=None) -> "MarkerSet":
+        return MarkerSet(self.t.copy() if t is None else t, self.xyz.copy() if xyz is None else xyz,
+                         list(self.labels), self.source)
+
+    def rotated(self, R) -> "MarkerSet":
+        return self.copy(xyz=np.einsum("ij,nkj->nki", np.asarray(R, dtype=float), self.xyz))
+
+
+def infer_vertical(xyz: np.ndarray, upper: list[int], lower: list[int], frames: int = 20) -> tuple[str, float]:
+    """The lab axis (and its sign) along which ``upper`` markers sit above ``lower`` ones at the start."""
+    d = np.nanmean(xyz[:frames, upper], axis=(0, 1)) - np.nanmean(xyz[:frames, lower], axis=(0, 1))
+    i = int(np.nanargmax(np.abs(d)))
+    return "xyz"[i], float(np.sign(d[i]))
+
+
+def to_z_up(ms: MarkerSet, vertical: str | None, upper=None, lower=None) -> MarkerSet:
+    """Rotate a capture into a Z-up frame: ``vertical`` in {"x", "y", "z"}, or None to infer it
+    from the static club (``upper``: grip markers, ``lower``: head markers)."""
+    if vertical is None:
+        if not upper or not lower:
+            raise ConfigError("give the vertical axis or the grip and head markers to infer it", ms.source, "vertical")
+        axis, sign = infer_vertical(ms.xyz, [ms.index(n) for n in upper], [ms.index(n) for n in lower])
+        if sign < 0:
+            raise ConfigError(f"the grip markers are below the head markers along {axis}: is the lab axis "
+                              f"-{axis} up? name it with vertical", ms.source, "vertical")
+        vertical = axis
+    if vertical not in _TO_Z_UP:
+        raise ConfigError(f"vertical must be x, y or z, got {vertical!r}", ms.source, "vertical")
+    return ms.rotated(_TO_Z_UP[vertical])
+
+
+def read_c3d(path, vertical: str | None = "z", upper=None, lower=None) -> MarkerSet:
+    """Read a C3D file through ezc3d (labels, rate and units from the file; residual < 0 -> gap)."""
+    try:
+        import ezc3d
+    except ImportError:  # pragma: no cover
+        raise ConfigError("reading C3D needs the 'mocap' extra: pip install golf_env[mocap]", str(path)) from None
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError("file not found", str(path))
+    c = ezc3d.c3d(str(path))
+    point = c["parameters"]["POINT"]
+    labels = [str(x).strip() for x in point["LABELS"]["value"]]
+    units = str(point["UNITS"]["value"][0]).strip().lower() if "UNITS" in point else "m"
+    if units not in UNIT_SCALE:
+        raise ConfigError(f"unsupported POINT:UNITS {units!r}; expected one of {sorted(UNIT_SCALE)}", str(path),
+                          "POINT:UNITS")
+    rate = float(point["RATE"]["value"][0])
+    pts = np.asarray(c["data"]["points"], dtype=float)[:3].transpose(2, 1, 0) * UNIT_SCALE[units]  # (n, k, 3)
+    res = c["data"]["meta_points"]["residuals"]
+    if res.size:
+        pts[np.asarray(res[0]).T < 0] = np.nan
+    t = np.arange(pts.shape[0]) / rate
+    return to_z_up(MarkerSet(t, pts, labels, str(path)), vertical, upper, lower)
+
+
+def write_c3d(path, ms: MarkerSet, units: str = "mm") -> None:
+    """Write a MarkerSet (Z-up, m) as a C3D file in ``units``; gaps are written with residual -1."""
+    import ezc3d
+
+    c = ezc3d.c3d()
+    c["parameters"]["POINT"]["RATE"]["value"] = [ms.rate]
+    c["parameters"]["POINT"]["LABELS"]["value"] = tuple(ms.labels)
+    c["parameters"]["POINT"]["UNITS"]["value"] = [units]
+    pts = np.ones((4, len(ms.labels), ms.t.size))
+    pts[:3] = ms.xyz.transpose(2, 1, 0) / UNIT_SCALE[units]
+    gap = ~np.all(np.isfinite(ms.xyz), axis=2).T  # (k, n)
+    pts[:3, gap] = 0.0
+    c["data"]["points"] = pts
+    c["data"]["meta_points"]["residuals"] = np.where(gap, -1.0, 0.0)[None]
+    c.write(str(path))
+
+
+def read_marker_csv(path, vertical: str | None = None, upper=None, lower=None) -> MarkerSet:
+    """Read a marker CSV (see the module docstring)."""
+    path = Path(path)
+    src = str(path)
+    if not path.is_file():
+        raise ConfigError("file not found", src)
+    meta = {}
+    rows = []
+    with path.open(newline="") as fh:
+        for line in fh:
+            if line.startswith("#"):
+                key, _, val = line[1:].partition(":")
+                meta[key.strip().lower()] = val.strip().lower()
+            else:
+                rows.append(line)
+    table = list(csv.reader(rows))
+    if not table:
+        raise ConfigError("no header", src)
+    header = [h.strip() for h in table[0]]
+    if header[0] != "t":
+        raise ConfigError(f"the first column must be 't' (s), got {header[0]!r}", src, "header")
+    names = []
+    for i in range(1, len(header), 3):
+        trip = header[i: i + 3]
+        base = trip[0][:-2]
+        if len(trip) != 3 or trip != [f"{base}_x", f"{base}_y", f"{base}_z"]:
+            raise ConfigError(f"columns {trip} are not NAME_x, NAME_y, NAME_z", src, "header")
+        names.append(base)
+    units = meta.get("units", "m")
+    if units not in UNIT_SCALE:
+        raise ConfigError(f"unsupported units {units!r}; expected one of {sorted(UNIT_SCALE)}", src, "units")
+    data = np.full((len(table) - 1, len(header)), np.nan)
+    for r, row in enumerate(table[1:]):
+        if len(row) != len(header):
+            raise ConfigError(f"row {r + 2} has {len(row)} values, the header has {len(header)}", src, f"row {r + 2}")
+        for j, cell in enumerate(row):
+            cell = cell.strip()
+            if cell and cell.lower() != "nan":
+                try:
+                    data[r, j] = float(cell)
+                except ValueError:
+                    raise ConfigError(f"row {r + 2}: '{cell}' is not a number", src, header[j]) from None
+    t = data[:, 0]
+    if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+        raise ConfigError("time must be finite and increase strictly", src, "t")
+    xyz = data[:, 1:].reshape(len(t), len(names), 3) * UNIT_SCALE[units]
+    vertical = meta.get("vertical", vertical)
+    return to_z_up(MarkerSet(t, xyz, names, src), vertical, upper, lower)
+
+
+def write_marker_csv(path, ms: MarkerSet, units: str = "m", vertical: str = "z") -> None:
+    """Write a MarkerSet as a marker CSV in ``units`` with its ``vertical`` axis (gaps as empty cells)."""
+    R = _TO_Z_UP[vertical].T  # Z-up -> the lab's axes
+    xyz = np.einsum("ij,nkj->nki", R, ms.xyz) / UNIT_SCALE[units]
+    header = ["t"] + [f"{n}_{a}" for n in ms.labels for a in "xyz"]
+    with open(path, "w", newline="") as fh:
+        fh.write(f"# units: {units}\n# vertical: {vertical}\n")
+        w = csv.writer(fh)
+        w.writerow(header)
+        for i in range(ms.t.size):
+            vals = xyz[i].ravel()
+            w.writerow([f"{ms.t[i]:.6f}"] + ["" if not np.isfinite(v) else f"{v:.6f}" for v in vals])
+
+
+def read_markers(path, **kw) -> MarkerSet:
+    """A C3D or marker CSV by file extension."""
+    suffix = Path(path).suffix.lower()
+    if suffix == ".c3d":
+        return read_c3d(path, **kw)
+    if suffix == ".csv":
+        return read_marker_csv(path, **kw)
+    raise ConfigError(f"unknown marker file type {suffix!r}: expected .c3d or .csv", str(path))

@@ -1,0 +1,117 @@
+"""Synthetic motion captures from a known grip motion (labelled synthetic everywhere).
+
+``synthetic_capture`` swings a club with a robot's full swing (address with a waggle and a pause,
+backswing, downswing, follow-through), simulates the flexible club, and places three grip markers
+(a scalene clamp triad on the shaft just below the hands, rigid with the club frame) and three head
+markers (on the crown, riding on the flexible head). It then adds what the paper describes of a
+Vicon capture: bounded position noise with 5-250 Hz content (~0.7 mm RMS, clipped at 2 mm), a few
+dropouts of up to 25 ms and one label swap inside the grip triad.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.signal import butter, sosfiltfilt
+
+from golf_env.motion.base import GripMotion
+from golf_env.motion.mocap.markers import MarkerSet
+
+GRIP = ["GRIP1", "GRIP2", "GRIP3"]
+HEAD = ["HEAD1", "HEAD2", "HEAD3"]
+#: grip triad: a clamp at s = 0.25 m with three radial bolts of different length (m, rad)
+TRIAD_S = 0.25
+TRIAD_BOLTS = [(0.050, 0.0), (0.090, np.radians(100.0)), (0.065, np.radians(230.0))]
+#: head markers on the crown, in the head frame H (m from the shaft tip point)
+HEAD_MARKERS_H = np.array([[-0.015, -0.020, 0.030], [-0.075, -0.050, 0.028], [-0.030, -0.095, 0.026]])
+
+
+def triad_in_C() -> np.ndarray:
+    return np.array([[TRIAD_S, r * np.cos(a), r * np.sin(a)] for r, a in TRIAD_BOLTS])
+
+
+class Waggle(GripMotion):
+    """A base motion with a waggle at address: the club slides back and forth along the target line
+    (``cycles`` of amplitude ``amplitude`` m over ``duration`` s starting at ``t0``), then keeps still."""
+
+    def __init__(self, base: GripMotion, t0: float, duration: float = 0.6, amplitude: float = 0.03,
+                 cycles: int = 2):
+        self.base, self.t0, self.T, self.a, self.c = base, t0, duration, amplitude, cycles
+        self.t_start, self.t_end, self.t_impact_hint = base.t_start, base.t_end, base.t_impact_hint
+        self.name = f"waggle+{base.name}"
+        self.handedness = getattr(base, "handedness", "right")
+
+    def kinematics(self, t):
+        k = self.base.kinematics(t)
+        u = np.clip((k.t - self.t0) / self.T, 0.0, 1.0)
+        inside = (u > 0) & (u < 1)
+        w = 2 * np.pi * self.c / self.T
+        env = np.sin(np.pi * u) ** 2  # smooth start and stop
+        d_env = np.pi / self.T * np.sin(2 * np.pi * u)
+        dd_env = 2 * (np.pi / self.T) ** 2 * np.cos(2 * np.pi * u)
+        ph = w * (k.t - self.t0)
+        x = self.a * env * np.sin(ph)
+        dx = self.a * (d_env * np.sin(ph) + env * w * np.cos(ph))
+        ddx = self.a * (dd_env * np.sin(ph) + 2 * d_env * w * np.cos(ph) - env * w * w * np.sin(ph))
+        k.position[:, 0] += np.where(inside, x, 0.0)
+        k.velocity[:, 0] += np.where(inside, dx, 0.0)
+        k.acceleration[:, 0] += np.where(inside, ddx, 0.0)
+        return k
+
+
+@dataclass
+class SyntheticCapture:
+    """A synthetic capture: the markers as captured, the noiseless truth, and what was done to them."""
+
+    captured: MarkerSet
+    truth: MarkerSet
+    motion: GripMotion
+    result: object  # SwingResult of the flexible club on ``motion``
+    gaps: list  # (marker, first frame, last frame)
+    swap: tuple  # (marker a, marker b, first frame, last frame)
+
+
+def synthetic_capture(club=None, rate: float = 500.0, noise_mm: float = 0.7, seed: int = 0,
+                      address_time: float = 1.2, gaps=None, swap=None) -> SyntheticCapture:
+    """Make a synthetic capture of a full robot swing (see the module docstring)."""
+    from golf_env.club.catalog import get_club
+    from golf_env.motion.robot import PendulumDrive, SwingRobot
+    from golf_env.simulate import simulate
+
+    club = club or get_club()
+    robot = SwingRobot(club, PendulumDrive(), full_swing=True, address_time=address_time, follow_through=0.15,
+                       name="synthetic")
+    motion = Waggle(robot, t0=robot.t_start + 0.1, duration=0.6)
+    result = simulate(club, motion, dt=1e-3)
+    t = robot.t_start + np.arange(int(np.floor((robot.t_end - robot.t_start) * rate)) + 1) / rate
+    kin = motion.kinematics(t)
+    grip = kin.position[:, None, :] + np.einsum("nij,kj->nki", kin.R, triad_in_C())
+    head = np.stack([_head_marker(result, t, p) for p in HEAD_MARKERS_H], axis=1)
+    truth = MarkerSet(t - t[0], np.concatenate([grip, head], axis=1), GRIP + HEAD, "<synthetic truth>")
+    rng = np.random.default_rng(seed)
+    n, k = truth.xyz.shape[:2]
+    sos = butter(4, [5.0, min(250.0, 0.45 * rate)], btype="band", fs=rate, output="sos")
+    noise = sosfiltfilt(sos, rng.standard_normal((n, k, 3)), axis=0)
+    noise *= 1e-3 * noise_mm / noise.std()
+    noise = np.clip(noise, -2e-3, 2e-3)
+    xyz = truth.xyz + noise
+    t_top = int(round((0.0 - robot.t_start) * rate))
+    gaps = gaps if gaps is not None else [("GRIP2", t_top - 120, 10), ("HEAD3", t_top + 40, 12), ("HEAD1", 300, 8)]
+    gap_frames = []
+    for name, first, length in gaps:
+        j = truth.labels.index(name)
+        xyz[first: first + length, j] = np.nan
+        gap_frames.append((name, first, first + length - 1))
+    swap = swap if swap is not None else ("GRIP1", "GRIP3", t_top - 300, 20)
+    a, b = truth.labels.index(swap[0]), truth.labels.index(swap[1])
+    s0, s1 = swap[2], swap[2] + swap[3]
+    xyz[s0:s1, [a, b]] = xyz[s0:s1, [b, a]]
+    captured = MarkerSet(truth.t.copy(), xyz, list(truth.labels), "<synthetic capture>")
+    return SyntheticCapture(captured, truth, motion, result, gap_frames, (swap[0], swap[1], s0, s1 - 1))
+
+
+def _head_marker(result, t, offset_H):
+    """A head point's W trajectory at times t, interpolated from the simulated flexible head."""
+    r, _ = result.head_point(offset_H)
+    return np.stack([np.interp(t, result.t, r[:, i]) for i in range(3)], axis=1)

@@ -1,0 +1,109 @@
+"""Recorded swings, first steps of the paper's pipeline: marker files, label swaps, gaps, the
+velocity-dependent filter and waggle trimming, on a synthetic capture with known truth."""
+
+import numpy as np
+import pytest
+
+from golf_env.errors import ConfigError
+from golf_env.motion.mocap import MarkerSet, read_markers, write_c3d, write_marker_csv
+from golf_env.motion.mocap.cleaning import butterworth, fix_swaps, patch_gaps, trim_waggle, velocity_filter
+from golf_env.motion.mocap.synthetic import GRIP, HEAD, synthetic_capture
+
+pytest.importorskip("ezc3d")
+
+
+@pytest.fixture(scope="module")
+def capture():
+    return synthetic_capture(seed=3)
+
+
+def test_same_capture_in_mm_y_up_and_m_z_up_reads_the_same(capture, tmp_path):
+    ms = capture.truth
+    write_c3d(tmp_path / "a.c3d", ms, units="mm")
+    write_marker_csv(tmp_path / "b.csv", ms, units="mm", vertical="y")
+    write_marker_csv(tmp_path / "c.csv", ms, units="m", vertical="z")
+    a = read_markers(tmp_path / "a.c3d")
+    b = read_markers(tmp_path / "b.csv")
+    c = read_markers(tmp_path / "c.csv")
+    for m in (a, b, c):
+        assert m.labels == ms.labels
+        assert np.allclose(m.xyz, ms.xyz, atol=2e-6)  # file precision (float32 in C3D, 1e-6 in CSV)
+    assert a.rate == pytest.approx(500.0)
+    # the vertical axis can also be inferred from the static club: grip markers above the head markers
+    d = read_markers(tmp_path / "b.csv", vertical=None, upper=GRIP, lower=HEAD)
+    assert np.allclose(d.xyz, ms.xyz, atol=2e-6)
+
+
+def test_gaps_in_a_c3d_become_nan(capture, tmp_path):
+    write_c3d(tmp_path / "g.c3d", capture.captured)
+    ms = read_markers(tmp_path / "g.c3d")
+    name, a, b = capture.gaps[0]
+    j = ms.labels.index(name)
+    assert np.all(np.isnan(ms.xyz[a: b + 1, j])) and np.all(np.isfinite(ms.xyz[a - 1, j]))
+
+
+def test_missing_marker_is_named(capture, tmp_path):
+    write_c3d(tmp_path / "m.c3d", capture.truth)
+    ms = read_markers(tmp_path / "m.c3d")
+    with pytest.raises(ConfigError, match=r"m.c3d.*marker 'WAND' not found.*GRIP1"):
+        ms.get(["GRIP1", "WAND"])
+
+
+def test_label_swap_inside_the_grip_triad_is_repaired(capture):
+    a, b, s0, s1 = capture.swap
+    ms = capture.captured
+    ja, jb = ms.labels.index(a), ms.labels.index(b)
+    assert np.linalg.norm(ms.xyz[s0, ja] - capture.truth.xyz[s0, ja]) > 0.05  # really swapped
+    fixed, n = fix_swaps(ms, GRIP)
+    assert n == s1 - s0 + 1
+    err = np.nanmax(np.abs(fixed.xyz[s0: s1 + 1] - capture.truth.xyz[s0: s1 + 1]))
+    assert err <= 2.0e-3 + 1e-12  # back to the noise level (noise is clipped at 2 mm)
+
+
+def test_gaps_up_to_25_ms_are_patched_and_longer_ones_refused(capture):
+    fixed, _ = fix_swaps(capture.captured, GRIP)
+    patched, done = patch_gaps(fixed)
+    assert sorted(done) == sorted(capture.gaps)
+    for name, a, b in done:
+        j = patched.labels.index(name)
+        assert np.max(np.abs(patched.xyz[a: b + 1, j] - capture.truth.xyz[a: b + 1, j])) < 2e-3
+    long = fixed.copy()
+    long.xyz[500:520, 1] = np.nan  # 40 ms at 500 Hz
+    with pytest.raises(ConfigError, match=r"GRIP2.*frames 500-519.*40 ms.*25 ms"):
+        patch_gaps(long)
+
+
+def test_filter_cut_off_rises_with_marker_speed():
+    """A 20 Hz ripple rides on a slow and on a fast straight motion: the filter passes it when the
+    marker moves fast (cut-off ~30 Hz) and removes it when it moves slowly (cut-off ~5 Hz)."""
+    rate = 500.0
+    t = np.arange(0, 2.0, 1 / rate)
+    ripple = 1e-3 * np.sin(2 * np.pi * 20 * t)
+    out = {}
+    for v in (0.05, 5.0):
+        x = np.zeros((t.size, 1, 3))
+        x[:, 0, 0] = v * t + ripple
+        ms = MarkerSet(t, x, ["M"])
+        f = velocity_filter(ms)
+        mid = slice(300, 700)
+        resid = f.xyz[mid, 0, 0] - v * t[mid]
+        out[v] = np.std(resid) / np.std(ripple[mid])
+    assert out[0.05] < 0.05  # 20 Hz is 4x above the slow cut-off: ~ -48 dB
+    assert out[5.0] > 0.8  # below the fast cut-off: passes
+    # and the -3 dB point of the fixed filter is where it should be
+    x = np.sin(2 * np.pi * 5.0 * t)
+    assert np.std(butterworth(x, 5.0, rate)[200:-200]) / np.std(x[200:-200]) == pytest.approx(2**-0.5, rel=0.03)
+
+
+def test_trim_keeps_the_swing_and_drops_the_waggle_and_pause(capture):
+    fixed, _ = fix_swaps(capture.captured, GRIP)
+    ms, _ = patch_gaps(fixed)
+    trimmed, a, b = trim_waggle(ms, GRIP)
+    t0 = capture.motion.t_start  # capture time 0 is the motion's start
+    waggle_end = capture.motion.t0 + capture.motion.T - t0
+    takeaway = -0.8 - t0  # the backswing starts 0.8 s before the top
+    assert waggle_end < ms.t[a] < takeaway + 0.15
+    assert ms.t[b] > -t0 + capture.motion.t_impact_hint  # keeps impact and the follow-through
+    still = MarkerSet(ms.t, ms.xyz + 0.2 * np.sin(2 * np.pi * ms.t)[:, None, None], ms.labels, "still.c3d")
+    with pytest.raises(ConfigError, match=r"still.c3d.*no static phase"):
+        trim_waggle(still, GRIP)
