@@ -107,3 +107,28 @@ def test_trim_keeps_the_swing_and_drops_the_waggle_and_pause(capture):
     still = MarkerSet(ms.t, ms.xyz + 0.2 * np.sin(2 * np.pi * ms.t)[:, None, None], ms.labels, "still.c3d")
     with pytest.raises(ConfigError, match=r"still.c3d.*no static phase"):
         trim_waggle(still, GRIP)
+
+
+def test_static_calibration_locates_butt_shaft_axis_and_face_from_off_axis_markers():
+    """The grip triad sits 0.25 m down the shaft with bolts 5-9 cm off the axis and the head markers
+    on the crown: the calibration finds the butt point, the shaft axis (the lie) and the club frame."""
+    from golf_env.club.catalog import get_club
+    from golf_env.club.head import address_rotation
+    from golf_env.motion.mocap.club_frame import calibrate_club_markers, club_frames
+    from golf_env.motion.mocap.synthetic import synthetic_calibration_trial
+
+    club = get_club()
+    trial = synthetic_calibration_trial(club)
+    cal = calibrate_club_markers(trial, club, GRIP, HEAD)
+    assert cal.residuals["grip_rms_m"] < 1.5e-3 and cal.residuals["head_rms_m"] < 1.5e-3
+    butt, R, _ = club_frames(trial, cal)
+    assert np.allclose(butt.mean(axis=0), [-0.3, 0.9, 0.95], atol=1e-3)
+    x = R.mean(axis=0)[:, 0]
+    lie = np.degrees(np.arctan2(-x[2], -x[1]))
+    assert lie == pytest.approx(club.head.lie_deg, abs=1.0)  # issue 4: within 1 deg (gravity sag: 0.32)
+    R_true = address_rotation(club.head.lie)
+    cosang = (np.trace(R_true.T @ R.mean(axis=0)) - 1) / 2
+    assert np.degrees(np.arccos(min(cosang, 1.0))) < 1.0
+    trial.labels[trial.labels.index("TIP")] = "HOSEL"
+    with pytest.raises(ConfigError, match="marker 'TIP' not found"):
+        calibrate_club_markers(trial, club, GRIP, HEAD)

@@ -115,3 +115,61 @@ def _head_marker(result, t, offset_H):
     """A head point's W trajectory at times t, interpolated from the simulated flexible head."""
     r, _ = result.head_point(offset_H)
     return np.stack([np.interp(t, result.t, r[:, i]) for i in range(3)], axis=1)
+
+
+def face_marker_offsets(club) -> np.ndarray:
+    """FACE_C, FACE_HEEL, FACE_TOP offsets in H: the face centre and two points on the face plane."""
+    head = club.head
+    n = head.face_normal
+    heel = np.array([0.0, 1.0, 0.0]) - n[1] * n
+    heel /= np.linalg.norm(heel)
+    up = np.cross(n, heel)  # toward the crown for a right-handed head
+    f = head.face_center
+    return np.array([f, f + 0.02 * heel, f + 0.015 * up])
+
+
+def shaft_point_W(result, s: float) -> np.ndarray:
+    """W trajectory (N+1, 3) of the shaft axis point at arclength s (m) of the simulated flexible club."""
+    from golf_env.dynamics.basis import ShapeBasis
+
+    m = result.model
+    sh = m.club.shaft
+    p = np.zeros((result.t.size, 3))
+    p[:, 0] = s
+    if s > sh.clamp:
+        nb = m.options.n_bend
+        psi = ShapeBasis(nb, 2, sh.clamp, sh.length)(np.array([s]))[0]
+        qr = result.q @ m.Phi.T
+        p[:, 1] = qr[:, :nb] @ psi
+        p[:, 2] = qr[:, nb: 2 * nb] @ psi
+    return result.kin.position + np.einsum("nij,nj->ni", result.kin.R, p)
+
+
+def synthetic_calibration_trial(club=None, rate: float = 500.0, duration: float = 0.5, noise_mm: float = 0.7,
+                                seed: int = 1) -> MarkerSet:
+    """A static calibration trial: the club held at square address (sagging under gravity) with the
+    grip triad, head markers, BUTT, TIP and the three FACE markers."""
+    from golf_env.club.catalog import get_club
+    from golf_env.club.head import address_rotation
+    from golf_env.motion.base import HeldGripMotion
+    from golf_env.simulate import simulate
+
+    club = club or get_club()
+    R = address_rotation(club.head.lie)
+    res = simulate(club, HeldGripMotion(R, position=(-0.3, 0.9, 0.95), duration=duration), dt=1e-3)
+    t = np.arange(int(duration * rate)) / rate
+    kin_pos = np.interp(t, res.t, res.kin.position[:, 0])  # the club is held still
+    del kin_pos
+    grip = res.kin.position[:1, None, :] + np.einsum("nij,kj->nki", res.kin.R[:1], triad_in_C())
+    cols = [np.repeat(grip, t.size, axis=0)]
+    for off in list(HEAD_MARKERS_H) + list(face_marker_offsets(club)):
+        r, _ = res.head_point(off)
+        cols.append(np.repeat(r[-1:, None], t.size, axis=0))
+    butt = np.repeat(res.kin.position[-1:, None], t.size, axis=0)
+    tip = np.repeat(shaft_point_W(res, club.shaft.length - 0.06)[-1:, None], t.size, axis=0)
+    xyz = np.concatenate([cols[0], np.concatenate(cols[1:4], axis=1), butt, tip, np.concatenate(cols[4:], axis=1)],
+                         axis=1)
+    rng = np.random.default_rng(seed)
+    xyz = xyz + np.clip(1e-3 * noise_mm * rng.standard_normal(xyz.shape), -2e-3, 2e-3)
+    labels = GRIP + HEAD + ["BUTT", "TIP", "FACE_C", "FACE_HEEL", "FACE_TOP"]
+    return MarkerSet(t, xyz, labels, "<synthetic calibration trial>")
