@@ -104,21 +104,22 @@ def cutoff_for_speed(speed: np.ndarray, f_lo: float = 5.0, f_hi: float = 30.0, v
 
 def velocity_filter(ms: MarkerSet, markers: list[str] | None = None, f_lo: float = 5.0, f_hi: float = 30.0,
                     v_lo: float = 0.1, v_hi: float = 3.0, split_frame: int | None = None,
-                    n_bank: int = 8) -> MarkerSet:
+                    n_bank: int = 8, window: float = 0.1) -> MarkerSet:
     """Velocity-dependent zero-phase low-pass (the paper's 5-30 Hz filter).
 
     Each marker is filtered at a bank of cut-offs between f_lo and f_hi; each frame takes the bank
     output at its own cut-off (interpolated in log frequency), chosen from the marker's speed after a
-    f_lo pre-filter. With ``split_frame`` (a ball strike) the frames before and after it are filtered
+    f_lo pre-filter, taken as the largest speed within +-``window`` s: a brief stop between fast
+    phases (the top of the backswing) keeps the bandwidth of the motion around it. With ``split_frame`` (a ball strike) the frames before and after it are filtered
     separately, so the impact's sudden deceleration is not smeared into the pre-impact motion.
     """
     names = ms.labels if markers is None else markers
     out = ms.copy()
     if split_frame is not None:
         a = velocity_filter(ms.copy(xyz=ms.xyz[: split_frame + 1], t=ms.t[: split_frame + 1]), names, f_lo, f_hi,
-                            v_lo, v_hi, None, n_bank)
+                            v_lo, v_hi, None, n_bank, window)
         b = velocity_filter(ms.copy(xyz=ms.xyz[split_frame + 1:], t=ms.t[split_frame + 1:]), names, f_lo, f_hi,
-                            v_lo, v_hi, None, n_bank)
+                            v_lo, v_hi, None, n_bank, window)
         out.xyz = np.concatenate([a.xyz, b.xyz])
         return out
     rate = ms.rate
@@ -130,6 +131,10 @@ def velocity_filter(ms: MarkerSet, markers: list[str] | None = None, f_lo: float
         x = ms.xyz[:, k]
         slow = butterworth(x, f_lo, rate)
         speed = np.linalg.norm(np.gradient(slow, ms.t, axis=0), axis=1)
+        if window > 0:
+            from scipy.ndimage import maximum_filter1d
+
+            speed = maximum_filter1d(speed, size=2 * int(round(window * rate)) + 1, mode="nearest")
         fc = cutoff_for_speed(speed, f_lo, f_hi, v_lo, v_hi)
         bank = np.stack([butterworth(x, f, rate) for f in bank_f])  # (n_bank, n, 3)
         pos = np.interp(np.log(fc), np.log(bank_f), np.arange(n_bank))
