@@ -72,8 +72,15 @@ class ClubMarkerCalibration:
     residuals: dict
 
 
-def calibrate_club_markers(trial: MarkerSet, club, grip_markers, head_markers) -> ClubMarkerCalibration:
-    """Static calibration (see the module docstring); errors name missing markers."""
+def calibrate_club_markers(trial: MarkerSet, club, grip_markers, head_markers, sag_correction: bool = True,
+                           tip_marker_s: float | None = None) -> ClubMarkerCalibration:
+    """Static calibration (see the module docstring); errors name missing markers.
+
+    With ``sag_correction`` the club's own quasi-static bending under gravity in the trial's pose
+    (from the club model) is taken out of the TIP marker and of the face normal, which otherwise
+    tilt the shaft axis and the roll by a few tenths of a degree. ``tip_marker_s``: arclength of the
+    TIP marker from the butt (default: its measured distance from BUTT).
+    """
     g = trial.get(grip_markers)
     h = trial.get(head_markers)
     extra = trial.get(CAL_MARKERS)
@@ -88,31 +95,54 @@ def calibrate_club_markers(trial: MarkerSet, club, grip_markers, head_markers) -
     to_g = lambda y: np.einsum("nji,nj->ni", Rg, y - pg).mean(axis=0)  # noqa: E731  (world -> grip frame)
     to_h = lambda y: np.einsum("nji,nj->ni", Rh, y - ph).mean(axis=0)  # noqa: E731
     butt, tip = to_g(extra[:, 0]), to_g(extra[:, 1])
-    x_C = (tip - butt) / np.linalg.norm(tip - butt)
     fc, heel, top = to_h(extra[:, 2]), to_h(extra[:, 3]), to_h(extra[:, 4])
     n = np.cross(heel - fc, top - fc)
     n /= np.linalg.norm(n)
-    # the face normal seen from the grip frame (the club is rigid in the trial)
-    R_hg = np.mean(np.einsum("nji,njk->nik", Rg, Rh), axis=0)  # head frame -> grip frame
-    U, _, Vt = np.linalg.svd(R_hg)
-    R_hg = U @ Vt
+    R_hg = _mean_rotation(np.einsum("nji,njk->nik", Rg, Rh))  # head frame -> grip frame (rigid in the trial)
     n_g = R_hg @ n
-    # the club's face normal in C from its spec; roll about x_C so the measured normal matches it
+    R_gC = _frame_from_axis_and_normal(tip - butt, n_g, club, trial.source)
+    if sag_correction:
+        from golf_env.dynamics.basis import ShapeBasis
+        from golf_env.dynamics.model import ClubModel, drive_coefficients, skew
+
+        model = ClubModel.build(club)
+        R_WC = _mean_rotation(Rg) @ R_gC
+        d = drive_coefficients(R_WC.T @ np.array([0.0, 0.0, model.options.gravity]), np.zeros(3), np.zeros(3))
+        q = model.quasi_static(d)
+        s_tip = float(np.linalg.norm(tip - butt)) if tip_marker_s is None else tip_marker_s
+        sh = club.shaft
+        nb = model.options.n_bend
+        qr = model.Phi @ q
+        psi = ShapeBasis(nb, 2, sh.clamp, sh.length)(np.array([s_tip]))[0] if s_tip > sh.clamp else np.zeros(nb)
+        defl_C = np.array([0.0, qr[:nb] @ psi, qr[nb: 2 * nb] @ psi])
+        phi = model.tip_displacement(q[None])[1][0]
+        tip = tip - R_gC @ defl_C
+        undo = R_gC @ (np.eye(3) - skew(phi)) @ R_gC.T  # first order: the head's static rotation taken out
+        n_g = undo @ n_g
+        R_gC = _frame_from_axis_and_normal(tip - butt, n_g / np.linalg.norm(n_g), club, trial.source)
+    return ClubMarkerCalibration(list(grip_markers), list(head_markers), gs, hs, butt, R_gC, fc, n,
+                                 {"grip_rms_m": float(rms_g.mean()), "head_rms_m": float(rms_h.mean()),
+                                  "shaft_axis_from_butt_to_tip_m": float(np.linalg.norm(tip - butt))})
+
+
+def _mean_rotation(Rs):
+    U, _, Vt = np.linalg.svd(np.mean(Rs, axis=0))
+    return U @ Vt
+
+
+def _frame_from_axis_and_normal(axis_g, n_g, club, source):
+    """C axes in the grip frame: x_C along the measured shaft axis, rolled so that the measured face
+    normal has the transverse direction the club's loft and face angle give it in C."""
+    x_C = axis_g / np.linalg.norm(axis_g)
     n_C = club.head.R_CH @ club.head.face_normal
     a_C = n_C - n_C[0] * np.array([1.0, 0.0, 0.0])
     a_g = n_g - (n_g @ x_C) * x_C
     if np.linalg.norm(a_g) < 1e-6:
-        raise ConfigError("the face normal is parallel to the shaft: check the FACE markers", trial.source, "FACE_C")
+        raise ConfigError("the face normal is parallel to the shaft: check the FACE markers", source, "FACE_C")
     e_a = a_g / np.linalg.norm(a_g)
-    ang = np.arctan2(a_C[2], a_C[1])  # angle of the normal's transverse part from y_C toward z_C
-    # build y_C, z_C in the grip frame: rotate e_a back by ang about x_C
-    perp = np.cross(x_C, e_a)
-    y_C_in_g = np.cos(ang) * e_a - np.sin(ang) * perp
-    z_C_in_g = np.cross(x_C, y_C_in_g)
-    R_gC = np.column_stack([x_C, y_C_in_g, z_C_in_g])
-    return ClubMarkerCalibration(list(grip_markers), list(head_markers), gs, hs, butt, R_gC, fc, n,
-                                 {"grip_rms_m": float(rms_g.mean()), "head_rms_m": float(rms_h.mean()),
-                                  "shaft_axis_from_butt_to_tip_m": float(np.linalg.norm(tip - butt))})
+    ang = np.arctan2(a_C[2], a_C[1])  # the normal's transverse direction, from y_C toward z_C
+    y_C = np.cos(ang) * e_a - np.sin(ang) * np.cross(x_C, e_a)
+    return np.column_stack([x_C, y_C, np.cross(x_C, y_C)])
 
 
 def club_frames(ms: MarkerSet, cal: ClubMarkerCalibration):
