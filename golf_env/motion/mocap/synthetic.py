@@ -125,7 +125,7 @@ def face_marker_offsets(club) -> np.ndarray:
     heel /= np.linalg.norm(heel)
     up = np.cross(n, heel)  # toward the crown for a right-handed head
     f = head.face_center
-    return np.array([f, f + 0.02 * heel, f + 0.015 * up])
+    return np.array([f, f + 0.04 * heel, f + 0.022 * up])
 
 
 def shaft_point_W(result, s: float) -> np.ndarray:
