@@ -158,15 +158,13 @@ class SwingResult:
                             **cols)
 
     def save_csv(self, path) -> None:
+        """All ``columns()`` as CSV (SI units: s, m, m/s, N, N m, rad, J; W frame)."""
         cols = self.columns()
-        units = {"t": "s"}
         with open(path, "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(list(cols))
-            data = np.column_stack(list(cols.values()))
-            for row in data:
+            for row in np.column_stack(list(cols.values())):
                 w.writerow([f"{x:.9g}" for x in row])
-        del units
 
 
 # ---------------------------------------------------------------------------------------------

@@ -157,10 +157,8 @@ def synthetic_calibration_trial(club=None, rate: float = 500.0, duration: float 
     club = club or get_club()
     R = address_rotation(club.head.lie)
     res = simulate(club, HeldGripMotion(R, position=(-0.3, 0.9, 0.95), duration=duration), dt=1e-3)
-    t = np.arange(int(duration * rate)) / rate
-    kin_pos = np.interp(t, res.t, res.kin.position[:, 0])  # the club is held still
-    del kin_pos
-    grip = res.kin.position[:1, None, :] + np.einsum("nij,kj->nki", res.kin.R[:1], triad_in_C())
+    t = np.arange(int(duration * rate)) / rate  # the club is held still: the last (settled) state
+    grip = res.kin.position[-1:, None, :] + np.einsum("nij,kj->nki", res.kin.R[-1:], triad_in_C())
     cols = [np.repeat(grip, t.size, axis=0)]
     for off in list(HEAD_MARKERS_H) + list(face_marker_offsets(club)):
         r, _ = res.head_point(off)
