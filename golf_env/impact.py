@@ -221,7 +221,7 @@ def find_impacts(res, ball_radius: float = BALL_RADIUS, window: float = WINDOW) 
         st = _states_at(sw, live, ts)
         for k, b in enumerate(live):
             s = {key: (val[k] if isinstance(val, np.ndarray) else val) for key, val in st.items() if key != "kin"}
-            s["kin"] = _kin_row(st["kin"], k)
+            s["kin"] = _kin_rows(st["kin"], slice(k, k + 1))
             s["t"] = float(ts[k])
             if abs(s["face_center"][1]) >= window or abs(s["face_center"][2]) >= window or s["face_velocity"][0] <= 0:
                 reports[b] = _miss(sw.t[b], r[b], v[b], r[b, :, 0] + ball_radius, tops[b])
@@ -229,13 +229,6 @@ def find_impacts(res, ball_radius: float = BALL_RADIUS, window: float = WINDOW) 
             reports[b] = ImpactReport(True, impact_metrics(None, s, ball_radius, t_top=sw.t[b, tops[b]],
                                                            handedness=model.club.head.handedness))
     return reports
-
-
-def _kin_row(kin, k):
-    from golf_env.motion.base import FrameKinematics
-
-    return FrameKinematics(*(getattr(kin, f)[k: k + 1] for f in ("t", "position", "R", "velocity", "acceleration",
-                                                                  "omega", "alpha")))
 
 
 def _states_at(sw, members, ts):
@@ -249,11 +242,12 @@ def _states_at(sw, members, ts):
         kin = sw.kinematics_at(ts)
     else:
         full = np.where(np.isfinite(tt), tt, sw.t[:, 0])
-        kin = _kin_row_select(sw.kinematics_at(full), members)
+        kin = _kin_rows(sw.kinematics_at(full), members)
     return head_states(sw.model, kin, q, qd)
 
 
-def _kin_row_select(kin, rows):
+def _kin_rows(kin, rows):
+    """The kinematics at the given rows (an index array or a slice)."""
     from golf_env.motion.base import FrameKinematics
 
     return FrameKinematics(*(getattr(kin, f)[rows] for f in ("t", "position", "R", "velocity", "acceleration",
