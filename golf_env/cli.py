@@ -4,6 +4,7 @@
     golf-env frequency [--club NAME_OR_YAML] [--clamp-in 5] [--tip-mass-g 205]
     golf-env clubs
     golf-env profiles [--club NAME_OR_YAML]
+    golf-env mocap SWING.c3d --grip-markers A,B,C --head-markers D,E,F [--calibration TRIAL.c3d] --out DIR
 
 Bad input prints one clear line (file, field, what was expected) and exits with status 2.
 """
@@ -90,6 +91,45 @@ def _cmd_profiles(args) -> int:
     return 0
 
 
+def _cmd_mocap(args) -> int:
+    import json
+
+    from golf_env.club.spec import load_club
+    from golf_env.motion.mocap import read_markers
+    from golf_env.motion.mocap.pipeline import compare, recover_swing
+    from golf_env.motion.sampled import write_grip_csv
+
+    club = load_club(args.club)
+    grip, head = args.grip_markers.split(","), args.head_markers.split(",")
+    capture = read_markers(args.capture, vertical=args.vertical, upper=grip, lower=head)
+    trial = (read_markers(args.calibration, vertical=args.vertical, upper=grip, lower=head)
+             if args.calibration else None)
+    rec = recover_swing(capture, club, grip, head, calibration=trial, max_gap=args.max_gap_ms / 1000.0)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    write_grip_csv(out / "grip.csv", rec.grip.kinematics(rec.grip._t))
+    import numpy as np
+
+    np.savetxt(out / "measured_head.csv", np.column_stack([rec.t, rec.face_center, rec.face_normal]), delimiter=",",
+               header="t,face_x,face_y,face_z,normal_x,normal_y,normal_z", comments="", fmt="%.8g")
+    cmp = compare(rec, club)
+    cmp["pipeline"] = {k: (v if not isinstance(v, tuple) else list(v)) for k, v in rec.log.items()}
+    (out / "comparison.json").write_text(json.dumps(cmp, indent=2, default=float) + "\n")
+    print(f"{args.capture}: {rec.log['swapped_frames_' + grip[0]] + rec.log['swapped_frames_' + head[0]]} swapped "
+          f"frames fixed, {len(rec.log['gaps_patched'])} gaps patched, swing frames {rec.log['trim_frames']}, "
+          f"calibration residuals {1e3 * rec.log['calibration']['grip_rms_m']:.2f} / "
+          f"{1e3 * rec.log['calibration']['head_rms_m']:.2f} mm")
+    meas, sim = cmp["measured"], cmp["simulated"]
+    print(f"{'at impact':<22} {'measured':>10} {'simulated':>10}")
+    for k in ("club_speed_mps", "face_angle_deg", "club_path_deg", "attack_angle_deg", "dynamic_loft_deg"):
+        sv = sim.get(k, float("nan")) if sim.get("impact") else float("nan")
+        print(f"{k:<22} {meas[k]:10.3f} {sv:10.3f}")
+    if "rms_head_trajectory_last_50ms_m" in cmp:
+        print(f"RMS head-trajectory difference over the last 50 ms: {1e3 * cmp['rms_head_trajectory_last_50ms_m']:.1f} mm")
+    print(f"wrote {out / 'grip.csv'}, {out / 'measured_head.csv'}, {out / 'comparison.json'}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     from golf_env.simulate import DEFAULT_DT
 
@@ -119,6 +159,20 @@ def build_parser() -> argparse.ArgumentParser:
                                     "target and achieved face-centre speed, downswing time, attack, path and face.")
     pr.add_argument("--club", default="driver-S", help="catalogue name or club YAML (default: driver-S)")
     pr.set_defaults(func=_cmd_profiles)
+    mc = sub.add_parser("mocap", help="recorded swing: markers -> grip motion, measured vs simulated head",
+                        description="Run the paper's pipeline on a C3D or marker CSV (swaps, gaps, velocity-dependent "
+                                    "filter, waggle trim, club calibration, lab -> world), write grip.csv and "
+                                    "measured_head.csv, simulate the club on the recovered grip motion and compare.")
+    mc.add_argument("capture", help="C3D or marker CSV of the swing")
+    mc.add_argument("--grip-markers", required=True, help="three grip-cluster marker names, comma-separated")
+    mc.add_argument("--head-markers", required=True, help="three head marker names, comma-separated")
+    mc.add_argument("--calibration", help="static calibration trial with BUTT, TIP, FACE_C, FACE_HEEL, FACE_TOP "
+                                          "(default: the capture's own address frames)")
+    mc.add_argument("--club", default="driver-S", help="catalogue name or club YAML (default: driver-S)")
+    mc.add_argument("--vertical", default=None, help="lab vertical axis x|y|z (default: from the file or inferred)")
+    mc.add_argument("--max-gap-ms", type=float, default=25.0, help="longest gap patched (default 25 ms)")
+    mc.add_argument("--out", default="out/mocap", help="output folder (default: out/mocap)")
+    mc.set_defaults(func=_cmd_mocap)
     return p
 
 

@@ -283,6 +283,26 @@ def _mirror_state(s: dict) -> dict:
     return out
 
 
+def face_metrics(face_normal, face_velocity) -> dict:
+    """The TrackMan-style delivery metrics of a face (normal n, face-centre velocity v, both in W):
+    club speed, dynamic loft, face angle, attack angle, club path, face to path, spin loft."""
+    n = np.asarray(face_normal, dtype=float)
+    n = n / np.linalg.norm(n)
+    v = np.asarray(face_velocity, dtype=float)
+    speed = float(np.linalg.norm(v))
+    face = np.degrees(np.arctan2(-n[1], n[0]))
+    path = np.degrees(np.arctan2(-v[1], v[0]))
+    return {
+        "club_speed_mps": speed,
+        "dynamic_loft_deg": float(np.degrees(np.arctan2(n[2], np.hypot(n[0], n[1])))),
+        "face_angle_deg": float(face),
+        "attack_angle_deg": float(np.degrees(np.arctan2(v[2], np.hypot(v[0], v[1])))),
+        "club_path_deg": float(path),
+        "face_to_path_deg": float(face - path),
+        "spin_loft_deg": float(np.degrees(np.arccos(np.clip(np.dot(n, v) / speed, -1.0, 1.0)))),
+    }
+
+
 def impact_metrics(result, s: dict, ball_radius: float = BALL_RADIUS, t_top: float | None = None,
                    handedness: str = "right") -> dict:
     """All impact metrics from the state dict ``result.at(t)`` at the impact time.
@@ -293,15 +313,9 @@ def impact_metrics(result, s: dict, ball_radius: float = BALL_RADIUS, t_top: flo
     if handedness == "left":
         s = _mirror_state(s)
     n = s["face_normal"] / np.linalg.norm(s["face_normal"])
-    v = s["face_velocity"]
     vc = s["cg_velocity"]
     phi = s["tip_rotation"]
-    speed = float(np.linalg.norm(v))
-    loft = np.degrees(np.arctan2(n[2], np.hypot(n[0], n[1])))
-    face = np.degrees(np.arctan2(-n[1], n[0]))
-    attack = np.degrees(np.arctan2(v[2], np.hypot(v[0], v[1])))
-    path = np.degrees(np.arctan2(-v[1], v[0]))
-    spin_loft = np.degrees(np.arccos(np.clip(np.dot(n, v) / speed, -1.0, 1.0)))
+    fm = face_metrics(n, s["face_velocity"])
     # lower-shaft tangent (butt -> tip) of the deformed tip section, in W
     R_WC = s["R_WC"]
     from scipy.spatial.transform import Rotation
@@ -317,14 +331,10 @@ def impact_metrics(result, s: dict, ball_radius: float = BALL_RADIUS, t_top: flo
     kin = s["kin"]
     m = {
         "time_s": float(s["t"]),
-        "club_speed_mps": speed,
+        "club_speed_mps": fm["club_speed_mps"],
         "cg_speed_mps": float(np.linalg.norm(vc)),
-        "dynamic_loft_deg": float(loft),
-        "face_angle_deg": float(face),
-        "attack_angle_deg": float(attack),
-        "club_path_deg": float(path),
-        "face_to_path_deg": float(face - path),
-        "spin_loft_deg": float(spin_loft),
+        **{k: fm[k] for k in ("dynamic_loft_deg", "face_angle_deg", "attack_angle_deg", "club_path_deg",
+                              "face_to_path_deg", "spin_loft_deg")},
         "dynamic_lie_deg": float(lie),
         "impact_toe_offset_m": float(d @ toe),
         "impact_high_offset_m": float(d @ up),

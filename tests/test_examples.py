@@ -13,6 +13,8 @@ EXPECT = {
     "grip_csv_motion.py": "from CSV",
     "batch_repeats.py": "+-",
     "robot_test_swings.py": "iron-byron, 100 repeats",
+    "make_synthetic_capture.py": "synthetic_swing.c3d",
+    "mocap_pipeline.py": "measured",
 }
 
 

@@ -56,7 +56,7 @@ def test_label_swap_inside_the_grip_triad_is_repaired(capture):
     assert np.linalg.norm(ms.xyz[s0, ja] - capture.truth.xyz[s0, ja]) > 0.05  # really swapped
     fixed, n = fix_swaps(ms, GRIP)
     assert n == s1 - s0 + 1
-    err = np.nanmax(np.abs(fixed.xyz[s0: s1 + 1] - capture.truth.xyz[s0: s1 + 1]))
+    err = np.nanmax(np.abs(fixed.get(capture.truth.labels)[s0: s1 + 1] - capture.truth.xyz[s0: s1 + 1]))
     assert err <= 2.0e-3 + 1e-12  # back to the noise level (noise is clipped at 2 mm)
 
 

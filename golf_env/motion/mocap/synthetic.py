@@ -35,8 +35,8 @@ class Waggle(GripMotion):
     """A base motion with a waggle at address: the club slides back and forth along the target line
     (``cycles`` of amplitude ``amplitude`` m over ``duration`` s starting at ``t0``), then keeps still."""
 
-    def __init__(self, base: GripMotion, t0: float, duration: float = 0.6, amplitude: float = 0.03,
-                 cycles: int = 2):
+    def __init__(self, base: GripMotion, t0: float, duration: float = 0.7, amplitude: float = 0.02,
+                 cycles: int = 1):
         self.base, self.t0, self.T, self.a, self.c = base, t0, duration, amplitude, cycles
         self.t_start, self.t_end, self.t_impact_hint = base.t_start, base.t_end, base.t_impact_hint
         self.name = f"waggle+{base.name}"
@@ -72,9 +72,22 @@ class SyntheticCapture:
     swap: tuple  # (marker a, marker b, first frame, last frame)
 
 
+def lab_frame(yaw_deg: float = 0.0, offset=(0.0, 0.0, 0.0)):
+    """A lab frame turned ``yaw_deg`` about the vertical and shifted: returns f(p_W) -> p_lab."""
+    c, s = np.cos(np.radians(yaw_deg)), np.sin(np.radians(yaw_deg))
+    R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    off = np.asarray(offset, dtype=float)
+    return lambda p: p @ R.T + off
+
+
 def synthetic_capture(club=None, rate: float = 500.0, noise_mm: float = 0.7, seed: int = 0,
-                      address_time: float = 1.2, gaps=None, swap=None) -> SyntheticCapture:
-    """Make a synthetic capture of a full robot swing (see the module docstring)."""
+                      address_time: float = 1.4, gaps=None, swap=None, ball_markers: bool = True,
+                      lab=None) -> SyntheticCapture:
+    """Make a synthetic capture of a full robot swing (see the module docstring).
+
+    ``ball_markers`` adds a static BALL marker (the ball's centre) and a TARGET marker 1.5 m down the
+    target line; ``lab`` (from ``lab_frame``) expresses the captured markers in a lab frame.
+    """
     from golf_env.club.catalog import get_club
     from golf_env.motion.robot import PendulumDrive, SwingRobot
     from golf_env.simulate import simulate
@@ -82,7 +95,7 @@ def synthetic_capture(club=None, rate: float = 500.0, noise_mm: float = 0.7, see
     club = club or get_club()
     robot = SwingRobot(club, PendulumDrive(), full_swing=True, address_time=address_time, follow_through=0.15,
                        name="synthetic")
-    motion = Waggle(robot, t0=robot.t_start + 0.1, duration=0.6)
+    motion = Waggle(robot, t0=robot.t_start + 0.1)  # a slow waggle (~1.4 Hz), then a 0.6 s pause
     result = simulate(club, motion, dt=1e-3)
     t = robot.t_start + np.arange(int(np.floor((robot.t_end - robot.t_start) * rate)) + 1) / rate
     kin = motion.kinematics(t)
@@ -107,7 +120,15 @@ def synthetic_capture(club=None, rate: float = 500.0, noise_mm: float = 0.7, see
     a, b = truth.labels.index(swap[0]), truth.labels.index(swap[1])
     s0, s1 = swap[2], swap[2] + swap[3]
     xyz[s0:s1, [a, b]] = xyz[s0:s1, [b, a]]
-    captured = MarkerSet(truth.t.copy(), xyz, list(truth.labels), "<synthetic capture>")
+    labels = list(truth.labels)
+    if ball_markers:
+        static = np.array([[0.0, 0.0, 0.0], [1.5, 0.0, -0.02]])
+        extra = static[None] + np.clip(1e-3 * noise_mm * rng.standard_normal((n, 2, 3)), -2e-3, 2e-3)
+        xyz = np.concatenate([xyz, extra], axis=1)
+        labels += ["BALL", "TARGET"]
+    if lab is not None:
+        xyz = lab(xyz)
+    captured = MarkerSet(truth.t.copy(), xyz, labels, "<synthetic capture>")
     return SyntheticCapture(captured, truth, motion, result, gap_frames, (swap[0], swap[1], s0, s1 - 1))
 
 
@@ -146,7 +167,7 @@ def shaft_point_W(result, s: float) -> np.ndarray:
 
 
 def synthetic_calibration_trial(club=None, rate: float = 500.0, duration: float = 0.5, noise_mm: float = 0.7,
-                                seed: int = 1) -> MarkerSet:
+                                seed: int = 1, lab=None) -> MarkerSet:
     """A static calibration trial: the club held at square address (sagging under gravity) with the
     grip triad, head markers, BUTT, TIP and the three FACE markers."""
     from golf_env.club.catalog import get_club
@@ -170,4 +191,4 @@ def synthetic_calibration_trial(club=None, rate: float = 500.0, duration: float 
     rng = np.random.default_rng(seed)
     xyz = xyz + np.clip(1e-3 * noise_mm * rng.standard_normal(xyz.shape), -2e-3, 2e-3)
     labels = GRIP + HEAD + ["BUTT", "TIP", "FACE_C", "FACE_HEEL", "FACE_TOP"]
-    return MarkerSet(t, xyz, labels, "<synthetic calibration trial>")
+    return MarkerSet(t, xyz if lab is None else lab(xyz), labels, "<synthetic calibration trial>")

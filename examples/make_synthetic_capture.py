@@ -1,0 +1,23 @@
+"""Write the small synthetic capture shipped in examples/data (labelled synthetic): a full robot swing of
+the default driver with a waggle and a pause at address, 500 Hz, 0.7 mm noise, three gaps, one label
+swap, in a lab frame turned 25 deg (C3D in mm, Z up; the same capture as CSV in mm, Y up), plus the
+static calibration trial.
+
+    python examples/make_synthetic_capture.py [OUT_DIR]
+"""
+
+import sys
+from pathlib import Path
+
+from golf_env.motion.mocap import write_c3d, write_marker_csv
+from golf_env.motion.mocap.synthetic import lab_frame, synthetic_calibration_trial, synthetic_capture
+
+out = Path(sys.argv[1] if len(sys.argv) > 1 else Path(__file__).parent / "data")
+out.mkdir(parents=True, exist_ok=True)
+lab = lab_frame(25.0, (1.0, -2.0, 0.0))
+cap = synthetic_capture(lab=lab, seed=0)
+write_c3d(out / "synthetic_swing.c3d", cap.captured, units="mm")
+write_marker_csv(out / "synthetic_swing.csv", cap.captured, units="mm", vertical="y")
+write_c3d(out / "synthetic_calibration.c3d", synthetic_calibration_trial(lab=lab, seed=1), units="mm")
+print(f"wrote {out}/synthetic_swing.c3d, synthetic_swing.csv and synthetic_calibration.c3d "
+      f"({cap.captured.xyz.shape[0]} frames, {len(cap.captured.labels)} markers, gaps {cap.gaps}, swap {cap.swap})")

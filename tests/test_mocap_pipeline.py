@@ -1,0 +1,78 @@
+"""The recorded-swing pipeline end to end on synthetic captures with a known grip motion."""
+
+import numpy as np
+import pytest
+
+from golf_env.club.catalog import get_club
+from golf_env.errors import ConfigError
+from golf_env.impact import find_impact
+from golf_env.motion import TranslatedGripMotion
+from golf_env.motion.mocap.pipeline import recover_swing
+from golf_env.motion.mocap.synthetic import GRIP, HEAD, lab_frame, synthetic_calibration_trial, synthetic_capture
+from golf_env.simulate import simulate
+
+pytest.importorskip("ezc3d")
+LAB = lab_frame(25.0, (1.0, -2.0, 0.3))  # a lab turned 25 deg about the vertical and shifted
+
+
+def recovered(noise):
+    club = get_club()
+    cap = synthetic_capture(club, noise_mm=noise, lab=LAB)
+    rec = recover_swing(cap.captured, club, GRIP, HEAD, calibration=synthetic_calibration_trial(club, noise_mm=noise,
+                                                                                               lab=LAB))
+    t = rec.grip._t
+    known = cap.motion.kinematics(t + cap.motion.t_start)
+    got = rec.grip.kinematics(t)
+    e = np.linalg.norm(got.position - known.position, axis=1)
+    dR = np.einsum("nji,njk->nik", known.R, got.R)
+    ang = np.degrees(np.arccos(np.clip((np.trace(dR, axis1=1, axis2=2) - 1) / 2, -1, 1)))
+    return club, cap, rec, np.sqrt(np.mean(e**2)), np.sqrt(np.mean(ang**2))
+
+
+def window_of(cap, rec):
+    w = TranslatedGripMotion(cap.motion)
+    w.t_start, w.t_end = float(rec.grip.t_start + cap.motion.t_start), cap.motion.t_end
+    return w
+
+
+def test_noise_free_capture_gives_back_the_known_grip_motion_and_impact():
+    """Lab frame, calibration, frames and splines are exact: the only difference left is the
+    capture's sampling (500 Hz) and the 30 Hz filter."""
+    club, cap, rec, butt_rms, ang_rms = recovered(0.0)
+    assert butt_rms < 0.5e-3 and ang_rms < 0.05
+    a = find_impact(simulate(club, window_of(cap, rec)))
+    b = find_impact(simulate(club, rec.grip))
+    t0 = cap.motion.t_start  # the recovered motion runs on capture time
+    assert b["time_s"] == pytest.approx(a["time_s"] - t0, abs=1e-3)
+    assert b["club_speed_mps"] == pytest.approx(a["club_speed_mps"], abs=0.05)
+    for k in ("face_angle_deg", "dynamic_loft_deg", "club_path_deg", "attack_angle_deg"):
+        assert b[k] == pytest.approx(a[k], abs=0.05), k
+    # the measured head (head markers -> face) gives the known head's speed at impact within 1 %
+    truth = find_impact(cap.result)
+    meas = rec.measured_impact()
+    assert meas["club_speed_mps"] == pytest.approx(truth["club_speed_mps"], rel=0.01)
+    assert meas["face_angle_deg"] == pytest.approx(truth["face_angle_deg"], abs=0.1)
+
+
+def test_noisy_capture_meets_the_grip_pose_targets():
+    """0.7 mm noise, gaps, a swap: butt RMS < 2 mm, orientation RMS < 1 deg (issue 4 targets)."""
+    _, _, rec, butt_rms, ang_rms = recovered(0.7)
+    assert rec.log["swapped_frames_GRIP1"] == 20 and len(rec.log["gaps_patched"]) == 3
+    assert butt_rms < 2e-3 and ang_rms < 1.0
+
+
+@pytest.mark.xfail(strict=True, reason="issue 4 open: with 0.7 mm noise on a 10-14 cm triad the 30 Hz filter "
+                                       "leaves ~2 % of angular-speed noise at impact (target 1 %)")
+def test_noisy_capture_gives_the_grip_angular_speed_at_impact_within_one_percent():
+    club, cap, rec, _, _ = recovered(0.7)
+    t_imp = find_impact(simulate(club, window_of(cap, rec)))["time_s"]
+    known = cap.motion.kinematics(np.array([t_imp]))
+    got = rec.grip.kinematics(np.array([t_imp - cap.motion.t_start]))
+    assert np.linalg.norm(got.omega) == pytest.approx(np.linalg.norm(known.omega), rel=0.01)
+
+
+def test_capture_without_calibration_markers_or_trial_is_refused():
+    club = get_club()
+    cap = synthetic_capture(club, noise_mm=0.0)
+    with pytest.raises(ConfigError, match=r"calibration markers \['BUTT', 'TIP'"):
+        recover_swing(cap.captured, club, GRIP, HEAD)
