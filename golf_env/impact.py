@@ -88,22 +88,25 @@ def _split_unit(key: str):
     return key, ""
 
 
-def downswing_start(fc_velocity: np.ndarray) -> int:
-    """Node index of the top of the backswing, from the face-centre velocity (N+1, 3): the last
-    reversal of the head's motion before the downswing's speed peak (0 when the motion starts at the
-    top). A waggle or a slow pass near the ball at address comes before the top, so it is never taken
-    for the strike."""
-    v = fc_velocity
-    speed = np.linalg.norm(v, axis=1)
-    i_peak = int(np.argmax(speed))
-    vmax = speed[i_peak]
-    dots = np.einsum("ij,ij->i", v[:-1], v[1:])
-    for j in range(i_peak - 1, 0, -1):
-        reversal = dots[j] <= 0.0
-        slow_min = speed[j] <= speed[j - 1] and speed[j] <= speed[j + 1] and speed[j] < 0.05 * vmax
-        if reversal or slow_min:
-            return j
-    return 0
+def downswing_start(fc_velocity: np.ndarray):
+    """Node index of the top of the backswing, from face-centre velocities (N+1, 3) or (B, N+1, 3):
+    the last reversal of the head's motion (or speed minimum below 5 % of the peak) before the
+    downswing's speed peak; 0 when the motion starts at the top. A waggle or a slow pass near the
+    ball at address comes before the top, so it is never taken for the strike."""
+    v = np.asarray(fc_velocity)
+    one = v.ndim == 2
+    v = v[None] if one else v
+    speed = np.linalg.norm(v, axis=2)
+    i_peak = np.argmax(speed, axis=1)
+    vmax = speed[np.arange(len(v)), i_peak]
+    dots = np.einsum("bij,bij->bi", v[:, :-1], v[:, 1:])
+    j = np.arange(1, speed.shape[1] - 1)
+    reversal = dots[:, 1:] <= 0.0
+    slow_min = ((speed[:, 1:-1] <= speed[:, :-2]) & (speed[:, 1:-1] <= speed[:, 2:])
+                & (speed[:, 1:-1] < 0.05 * vmax[:, None]))
+    ok = (reversal | slow_min) & (j[None] < i_peak[:, None])
+    top = np.where(ok, j[None], 0).max(axis=1)
+    return int(top[0]) if one else top
 
 
 class _Swings:
@@ -157,9 +160,10 @@ def _stack(ks):
 
 
 def _hermite(t, y, yd, tstar):
-    """Cubic Hermite between nodes for each member: t (B, N+1), y/yd (B, N+1, k), tstar (B,)."""
+    """Cubic Hermite between nodes for each member: t (B, N+1) uniform, y/yd (B, N+1, k), tstar (B,)."""
     B = t.shape[0]
-    i = np.array([np.clip(np.searchsorted(t[b], tstar[b], side="right") - 1, 0, t.shape[1] - 2) for b in range(B)])
+    step = t[:, 1] - t[:, 0]
+    i = np.clip(np.floor((tstar - t[:, 0]) / step + 1e-9).astype(int), 0, t.shape[1] - 2)
     rows = np.arange(B)
     h = t[rows, i + 1] - t[rows, i]
     u = ((tstar - t[rows, i]) / h)[:, None]
@@ -188,8 +192,9 @@ def find_impacts(res, ball_radius: float = BALL_RADIUS, window: float = WINDOW) 
     reports = [None] * B
     tstar = np.full(B, np.nan)
     tops = np.zeros(B, dtype=int)
+    all_tops = downswing_start(v)
     for b in range(B):
-        j0 = downswing_start(v[b])
+        j0 = int(all_tops[b])
         tops[b] = j0
         g = r[b, :, 0] + ball_radius
         near = (np.abs(r[b, :, 1]) < window) & (np.abs(r[b, :, 2]) < window)
@@ -214,10 +219,8 @@ def find_impacts(res, ball_radius: float = BALL_RADIUS, window: float = WINDOW) 
     if live.size:
         ts = tstar[live]
         for _ in range(2):  # Newton polish on the exact continuous solution (from a ~1e-8 m start)
-            st = _states_at(sw, live, ts)
-            x = st["face_center"][:, 0] + ball_radius
-            vx = st["face_velocity"][:, 0]
-            ts = ts - x / vx
+            r_fc, v_fc = _states_at(sw, live, ts, face_only=True)
+            ts = ts - (r_fc[:, 0] + ball_radius) / v_fc[:, 0]
         st = _states_at(sw, live, ts)
         for k, b in enumerate(live):
             s = {key: (val[k] if isinstance(val, np.ndarray) else val) for key, val in st.items() if key != "kin"}
@@ -231,8 +234,10 @@ def find_impacts(res, ball_radius: float = BALL_RADIUS, window: float = WINDOW) 
     return reports
 
 
-def _states_at(sw, members, ts):
-    from golf_env.simulate import head_states
+def _states_at(sw, members, ts, face_only: bool = False):
+    """Head states of ``members`` at times ``ts`` on the continuous solution (or, with ``face_only``,
+    just the face centre's position and velocity)."""
+    from golf_env.simulate import _head_point, head_states
 
     q = _hermite(sw.t[members], sw.q[members], sw.qd[members], ts)
     qd = _hermite(sw.t[members], sw.qd[members], sw.qdd[members], ts)
@@ -243,6 +248,8 @@ def _states_at(sw, members, ts):
     else:
         full = np.where(np.isfinite(tt), tt, sw.t[:, 0])
         kin = _kin_rows(sw.kinematics_at(full), members)
+    if face_only:
+        return _head_point(sw.model, kin, q, qd, kin.drive(sw.model.options.gravity), sw.model.club.head.face_center)
     return head_states(sw.model, kin, q, qd)
 
 
