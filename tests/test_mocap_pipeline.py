@@ -76,3 +76,27 @@ def test_capture_without_calibration_markers_or_trial_is_refused():
     cap = synthetic_capture(club, noise_mm=0.0)
     with pytest.raises(ConfigError, match=r"calibration markers \['BUTT', 'TIP'"):
         recover_swing(cap.captured, club, GRIP, HEAD)
+
+
+def test_ball_strike_does_not_smear_into_the_pre_impact_head_speed():
+    """The head markers lose 30 % of their speed in one frame at impact: filtering up to the strike
+    and after it separately keeps the measured pre-impact head speed within 1 % of the known one."""
+    club = get_club()
+    cap = synthetic_capture(club, noise_mm=0.7, lab=LAB, strike=0.3)
+    trial = synthetic_calibration_trial(club, noise_mm=0.7, lab=LAB)
+    rec = recover_swing(cap.captured, club, GRIP, HEAD, calibration=trial)
+    assert rec.strike_frame is not None
+    truth = find_impact(cap.result)
+    meas = rec.measured_impact()
+    assert meas["club_speed_mps"] == pytest.approx(truth["club_speed_mps"], rel=0.01)
+    # the same capture filtered straight through the strike reads the speed low
+    from golf_env.motion.mocap import pipeline
+
+    orig = pipeline.detect_strike
+    try:
+        pipeline.detect_strike = lambda ms, head, drop=0.15: None
+        smeared = recover_swing(cap.captured, club, GRIP, HEAD, calibration=trial).measured_impact()
+    finally:
+        pipeline.detect_strike = orig
+    assert abs(smeared["club_speed_mps"] - truth["club_speed_mps"]) > abs(meas["club_speed_mps"]
+                                                                          - truth["club_speed_mps"])

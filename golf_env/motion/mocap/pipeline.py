@@ -36,7 +36,8 @@ class RecoveredSwing:
 
     def measured_impact(self, ball_radius: float = BALL_RADIUS) -> dict:
         """Face-centre crossing of x = -R_b toward the target near the ball, with the pre-impact
-        velocity (a cubic fitted to the 20 ms before the crossing) and the face normal there."""
+        velocity (a cubic fitted to the 14 ms, at least 6 frames, up to the crossing: longer windows
+        bias the speed of a head accelerating at ~2000 m/s^2) and the face normal there."""
         x = self.face_center
         g = x[:, 0] + ball_radius
         near = np.all(np.abs(x[:, 1:]) < WINDOW, axis=1)
@@ -46,7 +47,7 @@ class RecoveredSwing:
         i = int(idx[-1]) if self.strike_frame is None else int(idx[idx <= self.strike_frame][-1])
         u = -g[i] / (g[i + 1] - g[i])
         t_star = self.t[i] + u * (self.t[i + 1] - self.t[i])
-        lo = max(0, i - int(round(0.02 / (self.t[1] - self.t[0]))))
+        lo = max(0, i - max(5, int(round(0.014 / (self.t[1] - self.t[0])))))
         tt = self.t[lo: i + 1] - t_star
         v = np.array([np.polynomial.polynomial.polyder(np.polynomial.polynomial.polyfit(tt, x[lo: i + 1, k], 3))[0]
                       for k in range(3)])
@@ -70,14 +71,14 @@ def static_frames(ms: MarkerSet, markers, threshold: float = 0.075, min_static: 
 
 
 def detect_strike(ms: MarkerSet, head_markers, drop: float = 0.15) -> int | None:
-    """Frame after which the head speed falls by more than ``drop`` (a ball strike), or None."""
+    """Frame at which the head's speed falls by more than ``drop`` from one frame to the next while
+    the head moves fast (above half its top speed): a ball strike. None when there is none."""
     x = ms.get(head_markers).mean(axis=1)
     v = np.linalg.norm(np.diff(x, axis=0), axis=1) * ms.rate
-    peak = int(np.argmax(v))
-    for i in range(max(1, peak - 5), min(len(v) - 1, peak + 25)):
-        if v[i + 1] < (1.0 - drop) * v[i] and v[i] > 0.5 * v[peak]:
-            return i + 1
-    return None
+    fast = v[:-1] > 0.5 * np.nanmax(v)
+    rel = np.where(fast, (v[:-1] - v[1:]) / np.maximum(v[:-1], 1e-9), 0.0)
+    i = int(np.argmax(rel))
+    return i + 1 if rel[i] > drop else None
 
 
 def lab_to_world(ms: MarkerSet, cal, still: slice, ball_radius: float = BALL_RADIUS):

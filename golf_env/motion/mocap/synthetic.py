@@ -82,11 +82,13 @@ def lab_frame(yaw_deg: float = 0.0, offset=(0.0, 0.0, 0.0)):
 
 def synthetic_capture(club=None, rate: float = 500.0, noise_mm: float = 0.7, seed: int = 0,
                       address_time: float = 1.4, gaps=None, swap=None, ball_markers: bool = True,
-                      lab=None) -> SyntheticCapture:
+                      lab=None, strike: float = 0.0) -> SyntheticCapture:
     """Make a synthetic capture of a full robot swing (see the module docstring).
 
     ``ball_markers`` adds a static BALL marker (the ball's centre) and a TARGET marker 1.5 m down the
-    target line; ``lab`` (from ``lab_frame``) expresses the captured markers in a lab frame.
+    target line; ``lab`` (from ``lab_frame``) expresses the captured markers in a lab frame;
+    ``strike`` (e.g. 0.3) makes the head markers lose that fraction of their speed at impact, as a
+    struck ball takes it (positions stay continuous; the grip and the simulated club do not see it).
     """
     from golf_env.club.catalog import get_club
     from golf_env.motion.robot import PendulumDrive, SwingRobot
@@ -101,6 +103,12 @@ def synthetic_capture(club=None, rate: float = 500.0, noise_mm: float = 0.7, see
     kin = motion.kinematics(t)
     grip = kin.position[:, None, :] + np.einsum("nij,kj->nki", kin.R, triad_in_C())
     head = np.stack([_head_marker(result, t, p) for p in HEAD_MARKERS_H], axis=1)
+    if strike:
+        from golf_env.impact import find_impact
+
+        t_imp = find_impact(result)["time_s"]
+        i = int(np.searchsorted(t, t_imp))
+        head[i:] = head[i - 1] + (1.0 - strike) * (head[i:] - head[i - 1])
     truth = MarkerSet(t - t[0], np.concatenate([grip, head], axis=1), GRIP + HEAD, "<synthetic truth>")
     rng = np.random.default_rng(seed)
     n, k = truth.xyz.shape[:2]
