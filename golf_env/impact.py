@@ -30,6 +30,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from golf_env.motion.base import FrameKinematics
+
 BALL_RADIUS = 0.021335  # m
 WINDOW = 0.1  # m
 MPS_TO_MPH = 1.0 / 0.44704
@@ -124,9 +126,10 @@ class _Swings:
             self._batch = res
             mot = res.motions
             if hasattr(mot, "member"):
-                self._kin = lambda tt: _flat(mot.kinematics(tt))
+                self._kin = lambda tt: mot.kinematics(tt).map(lambda a: a.reshape((-1,) + a.shape[2:]))
             else:
-                self._kin = lambda tt: _stack([res.motion(b).kinematics(tt[b]) for b in range(len(tt))])
+                self._kin = lambda tt: FrameKinematics.concatenate([res.motion(b).kinematics(tt[b])
+                                                                    for b in range(len(tt))])
         else:
             self.t, self.q, self.qd, self.qdd = res.t[None], res.q[None], res.qd[None], res.qdd[None]
             self.drive = res.drive[None]
@@ -144,19 +147,8 @@ class _Swings:
         return self._kin(np.asarray(tstar, dtype=float)[:, None])
 
 
-def _flat(k):
-    """FrameKinematics with (B, n, ...) arrays -> (B*n, ...)."""
-    from golf_env.motion.base import FrameKinematics
-
-    return FrameKinematics(*(getattr(k, f).reshape((-1,) + getattr(k, f).shape[2:])
-                             for f in ("t", "position", "R", "velocity", "acceleration", "omega", "alpha")))
 
 
-def _stack(ks):
-    from golf_env.motion.base import FrameKinematics
-
-    return FrameKinematics(*(np.concatenate([getattr(k, f) for k in ks])
-                             for f in ("t", "position", "R", "velocity", "acceleration", "omega", "alpha")))
 
 
 def _hermite(t, y, yd, tstar):
@@ -224,7 +216,7 @@ def find_impacts(res, ball_radius: float = BALL_RADIUS, window: float = WINDOW) 
         st = _states_at(sw, live, ts)
         for k, b in enumerate(live):
             s = {key: (val[k] if isinstance(val, np.ndarray) else val) for key, val in st.items() if key != "kin"}
-            s["kin"] = _kin_rows(st["kin"], slice(k, k + 1))
+            s["kin"] = st["kin"].select(slice(k, k + 1))
             s["t"] = float(ts[k])
             if abs(s["face_center"][1]) >= window or abs(s["face_center"][2]) >= window or s["face_velocity"][0] <= 0:
                 reports[b] = _miss(sw.t[b], r[b], v[b], r[b, :, 0] + ball_radius, tops[b])
@@ -247,18 +239,12 @@ def _states_at(sw, members, ts, face_only: bool = False):
         kin = sw.kinematics_at(ts)
     else:
         full = np.where(np.isfinite(tt), tt, sw.t[:, 0])
-        kin = _kin_rows(sw.kinematics_at(full), members)
+        kin = sw.kinematics_at(full).select(members)
     if face_only:
         return _head_point(sw.model, kin, q, qd, kin.drive(sw.model.options.gravity), sw.model.club.head.face_center)
     return head_states(sw.model, kin, q, qd)
 
 
-def _kin_rows(kin, rows):
-    """The kinematics at the given rows (an index array or a slice)."""
-    from golf_env.motion.base import FrameKinematics
-
-    return FrameKinematics(*(getattr(kin, f)[rows] for f in ("t", "position", "R", "velocity", "acceleration",
-                                                             "omega", "alpha")))
 
 
 def _miss(t, r, v, g, j0) -> ImpactReport:

@@ -320,11 +320,6 @@ def _drive_grid(motion: GripMotion, dt: float, gravity: float, n_steps: int | No
     return N, kin, kin.drive(gravity)
 
 
-def _subsample(kin: FrameKinematics, sl) -> FrameKinematics:
-    return FrameKinematics(*(getattr(kin, f)[sl] for f in ("t", "position", "R", "velocity", "acceleration",
-                                                          "omega", "alpha")))
-
-
 def _initial(stepper: ClubStepper, drive0, initial_state):
     if initial_state is None or (isinstance(initial_state, str) and initial_state == "quasi-static"):
         return stepper.initial_state(drive0)
@@ -364,7 +359,7 @@ def simulate(club="driver-S", motion="default", *, dt: float = DEFAULT_DT, optio
     Y, Ydd = stepper.advance(y0, drive[None], t0=mot.t_start, parallel=False)
     m = mdl.n_modes
     nodes = slice(0, 2 * N + 1, 2)
-    return SwingResult(t=kin.t[nodes], q=Y[0, :, :m], qd=Y[0, :, m:], qdd=Ydd[0], kin=_subsample(kin, nodes),
+    return SwingResult(t=kin.t[nodes], q=Y[0, :, :m], qd=Y[0, :, m:], qdd=Ydd[0], kin=kin.select(nodes),
                        drive=drive[nodes], model=mdl, motion=mot, dt=dt)
 
 

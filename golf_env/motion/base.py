@@ -7,7 +7,7 @@ derivatives).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -37,6 +37,18 @@ class FrameKinematics:
 
     def __len__(self) -> int:
         return len(self.t)
+
+    def map(self, fn) -> "FrameKinematics":
+        """A new FrameKinematics with ``fn`` applied to every array field."""
+        return FrameKinematics(*(fn(getattr(self, f.name)) for f in fields(self)))
+
+    def select(self, index) -> "FrameKinematics":
+        """The kinematics at ``index`` (an int, slice or index array) of the leading axis."""
+        return self.map(lambda a: a[index])
+
+    @staticmethod
+    def concatenate(parts) -> "FrameKinematics":
+        return FrameKinematics(*(np.concatenate([getattr(k, f.name) for k in parts]) for f in fields(FrameKinematics)))
 
     def drive(self, gravity: float = GRAVITY) -> np.ndarray:
         """Drive coefficients (n, 15) of the club model, everything expressed in C."""
@@ -203,6 +215,4 @@ class _Member(GripMotion):
         one = MotionBatch(self.batch.base, speed_scale=self.batch.speed_scale[self.b: self.b + 1],
                           time_shift=self.batch.time_shift[self.b: self.b + 1],
                           offset=self.batch.offset[self.b: self.b + 1])
-        k = one.kinematics(t[None])
-        return FrameKinematics(*(getattr(k, f)[0] for f in ("t", "position", "R", "velocity", "acceleration",
-                                                           "omega", "alpha")))
+        return one.kinematics(t[None]).select(0)

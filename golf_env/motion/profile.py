@@ -481,8 +481,6 @@ class RobotBatch:
                 t = np.atleast_1d(np.asarray(t, dtype=float))
                 one = RobotBatch(batch.base, batch.perturbed, batch.speed[b: b + 1], batch.timing[b: b + 1],
                                  batch.offset[b: b + 1], batch.aim[b: b + 1])
-                k = one.kinematics(t[None])
-                return FrameKinematics(*(getattr(k, f)[0] for f in ("t", "position", "R", "velocity",
-                                                                   "acceleration", "omega", "alpha")))
+                return one.kinematics(t[None]).select(0)
 
         return _M()

@@ -145,6 +145,23 @@ def velocity_filter(ms: MarkerSet, markers: list[str] | None = None, f_lo: float
     return out
 
 
+def static_phase(ms: MarkerSet, markers, threshold: float = 0.075, min_static: float = 0.1):
+    """The last still phase before the swing: the last run of >= ``min_static`` s in which the mean
+    speed of ``markers`` (after a 5 Hz pre-filter) stays below ``threshold`` (m/s) before the speed
+    peak. Returns (slice of its frames, speed (n,), peak frame); error when there is none."""
+    x = butterworth(ms.get(markers).mean(axis=1), 5.0, ms.rate)
+    speed = np.linalg.norm(np.gradient(x, ms.t, axis=0), axis=1)
+    peak = int(np.argmax(speed))
+    slow = speed[:peak] < threshold
+    need = int(round(min_static * ms.rate))
+    edges = np.diff(np.r_[0, slow.astype(int), 0])
+    runs = [(a, b) for a, b in zip(np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0]) if b - a >= need]
+    if not runs:
+        raise ConfigError(f"no static phase: the markers never stay below {threshold * 1e3:.0f} mm/s for "
+                          f"{min_static * 1e3:.0f} ms before the swing", ms.source, "markers")
+    return slice(int(runs[-1][0]), int(runs[-1][1])), speed, peak
+
+
 def trim_waggle(ms: MarkerSet, markers: list[str], threshold: float = 0.075, min_static: float = 0.1,
                 after: float = 0.15, end_frame: int | None = None) -> tuple[MarkerSet, int, int]:
     """Cut the waggle and the pause before the takeaway, and what follows the follow-through.
@@ -156,18 +173,8 @@ def trim_waggle(ms: MarkerSet, markers: list[str], threshold: float = 0.075, min
     the speed exceeds the threshold, and ends ``after`` seconds past the peak (or at ``end_frame``).
     Returns (trimmed set, first frame, last frame) in the input's frames.
     """
-    x = butterworth(ms.get(markers).mean(axis=1), 5.0, ms.rate)
-    speed = np.linalg.norm(np.gradient(x, ms.t, axis=0), axis=1)
-    peak = int(np.argmax(speed))
-    slow = speed[:peak] < threshold
-    need = int(round(min_static * ms.rate))
-    edges = np.diff(np.r_[0, slow.astype(int), 0])
-    starts, ends = np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0]
-    runs = [(a, b) for a, b in zip(starts, ends) if b - a >= need]
-    if not runs:
-        raise ConfigError(f"no static phase: the markers never stay below {threshold * 1e3:.0f} mm/s for "
-                          f"{min_static * 1e3:.0f} ms before the swing", ms.source, "markers")
-    cross = int(runs[-1][1])  # first frame above the threshold
+    still, speed, peak = static_phase(ms, markers, threshold, min_static)
+    cross = still.stop  # first frame above the threshold
     acc2 = np.gradient(np.gradient(speed, ms.t), ms.t)
     flips = np.nonzero(np.sign(acc2[cross:peak - 1]) != np.sign(acc2[cross + 1:peak]))[0]
     start = cross + int(flips[0]) + 1 if flips.size else cross

@@ -55,21 +55,6 @@ class RecoveredSwing:
         return {"time_s": float(t_star), **face_metrics(n, v)}
 
 
-def static_frames(ms: MarkerSet, markers, threshold: float = 0.075, min_static: float = 0.1) -> slice:
-    """The last still phase (>= min_static s below threshold m/s) before the swing's speed peak."""
-    x = cleaning.butterworth(ms.get(markers).mean(axis=1), 5.0, ms.rate)
-    speed = np.linalg.norm(np.gradient(x, ms.t, axis=0), axis=1)
-    peak = int(np.argmax(speed))
-    slow = speed[:peak] < threshold
-    edges = np.diff(np.r_[0, slow.astype(int), 0])
-    runs = [(a, b) for a, b in zip(np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0])
-            if b - a >= int(round(min_static * ms.rate))]
-    if not runs:
-        raise ConfigError(f"no static phase (address): the markers never stay below {threshold * 1e3:.0f} mm/s "
-                          f"for {min_static * 1e3:.0f} ms", ms.source, "markers")
-    return slice(int(runs[-1][0]), int(runs[-1][1]))
-
-
 def detect_strike(ms: MarkerSet, head_markers, drop: float = 0.15) -> int | None:
     """Frame at which the head's speed falls by more than ``drop`` from one frame to the next while
     the head moves fast (above half its top speed): a ball strike. None when there is none."""
@@ -116,7 +101,7 @@ def recover_swing(capture: MarkerSet, club, grip_markers, head_markers, calibrat
     log["strike_frame"] = strike
     sub = cleaning.velocity_filter(sub, list(grip_markers), f_hi=f_hi)
     sub = cleaning.velocity_filter(sub, list(head_markers), f_hi=f_hi_head, split_frame=strike)
-    still = static_frames(sub, grip_markers)
+    still, _, _ = cleaning.static_phase(sub, list(grip_markers))
     if calibration is None:
         missing = [m for m in CAL_MARKERS if m not in capture.labels]
         if missing:
