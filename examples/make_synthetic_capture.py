@@ -1,7 +1,7 @@
 """Write the small synthetic capture shipped in examples/data (labelled synthetic): a full robot swing of
-the default driver with a waggle and a pause at address, 500 Hz, 0.7 mm noise, three gaps, one label
-swap, in a lab frame turned 25 deg (C3D in mm, Z up; the same capture as CSV in mm, Y up), plus the
-static calibration trial.
+the default driver with a waggle and a pause at address, 500 Hz, 0.5 mm RMS noise bounded at 1 mm,
+a 0.1 m grip triad, three gaps, one label swap, in a lab frame turned 25 deg (C3D in mm, Z up; the
+same capture as CSV in mm, Y up), plus the static calibration trial.
 
     python examples/make_synthetic_capture.py [OUT_DIR]
 """

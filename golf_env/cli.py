@@ -104,7 +104,8 @@ def _cmd_mocap(args) -> int:
     capture = read_markers(args.capture, vertical=args.vertical, upper=grip, lower=head)
     trial = (read_markers(args.calibration, vertical=args.vertical, upper=grip, lower=head)
              if args.calibration else None)
-    rec = recover_swing(capture, club, grip, head, calibration=trial, max_gap=args.max_gap_ms / 1000.0)
+    rec = recover_swing(capture, club, grip, head, calibration=trial, max_gap=args.max_gap_ms / 1000.0,
+                        f_hi=args.f_hi, start=args.start)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     write_grip_csv(out / "grip.csv", rec.grip.kinematics(rec.grip._t))
@@ -171,6 +172,10 @@ def build_parser() -> argparse.ArgumentParser:
     mc.add_argument("--club", default="driver-S", help="catalogue name or club YAML (default: driver-S)")
     mc.add_argument("--vertical", default=None, help="lab vertical axis x|y|z (default: from the file or inferred)")
     mc.add_argument("--max-gap-ms", type=float, default=25.0, help="longest gap patched (default 25 ms)")
+    mc.add_argument("--f-hi", type=float, default=20.0,
+                    help="grip markers' top filter cut-off in Hz, reached in fast phases (default 20)")
+    mc.add_argument("--start", choices=["address", "inflection"], default="address",
+                    help="grip motion starts at the still address (default) or at the paper's takeaway inflection")
     mc.add_argument("--out", default="out/mocap", help="output folder (default: out/mocap)")
     mc.set_defaults(func=_cmd_mocap)
     return p

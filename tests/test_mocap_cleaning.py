@@ -90,9 +90,34 @@ def test_filter_cut_off_rises_with_marker_speed():
         out[v] = np.std(resid) / np.std(ripple[mid])
     assert out[0.05] < 0.05  # 20 Hz is 4x above the slow cut-off: ~ -48 dB
     assert out[5.0] > 0.8  # below the fast cut-off: passes
-    # and the -3 dB point of the fixed filter is where it should be
-    x = np.sin(2 * np.pi * 5.0 * t)
-    assert np.std(butterworth(x, 5.0, rate)[200:-200]) / np.std(x[200:-200]) == pytest.approx(2**-0.5, rel=0.03)
+    # the fixed filter: -3 dB at fc, and a 4th-order design run both ways, |H| = 1 / (1 + (f / f_d)^8)
+    # with f_d = fc / 0.896: -40.6 dB an octave above fc (a 2nd-order section run twice: -15 dB)
+    gain = {}
+    for f in (5.0, 10.0):
+        x = np.sin(2 * np.pi * f * t)
+        gain[f] = np.std(butterworth(x, 5.0, rate)[200:-200]) / np.std(x[200:-200])
+    assert gain[5.0] == pytest.approx(2**-0.5, rel=0.03)
+    assert gain[10.0] == pytest.approx(1 / (1 + (2 * (2**0.5 - 1) ** 0.125) ** 8), rel=0.05)
+
+
+def test_changing_cut_off_adds_no_acceleration_spikes():
+    """A noisy marker at rest, then moving: while the cut-off starts to rise ahead of the motion, the
+    filtered marker's acceleration stays well below the noise of the 20 Hz fixed filter (0.18 of it
+    measured; a piecewise-linear blend of the bank, not C2 in time, reaches 1.0 here and put spikes
+    of 10-35 m/s^2 into the synthetic capture's still address)."""
+    rate = 500.0
+    t = np.arange(0, 2.0, 1 / rate)
+    rng = np.random.default_rng(0)
+    x = np.zeros((t.size, 1, 3))
+    u = np.clip((t - 1.0) / 0.5, 0, 1)
+    x[:, 0, 0] = 0.5 * (10 * u**3 - 15 * u**4 + 6 * u**5)  # at rest, then 0.5 m in 0.5 s
+    x += 0.5e-3 * rng.standard_normal(x.shape)
+    ms = MarkerSet(t, x, ["M"])
+    acc = lambda y: np.linalg.norm(np.diff(y[:, 0], 2, axis=0), axis=1) * rate**2  # noqa: E731
+    still = slice(300, 498)  # the cut-off climbs from 5 Hz toward 20 Hz over the last 0.1 s of rest
+    a_vf = acc(velocity_filter(ms, f_hi=20.0).xyz)[still]
+    a_fix = acc(butterworth(x, 20.0, rate))[still]
+    assert a_vf.max() < 0.4 * a_fix.max()
 
 
 def test_trim_keeps_the_swing_and_drops_the_waggle_and_pause(capture):
@@ -104,6 +129,9 @@ def test_trim_keeps_the_swing_and_drops_the_waggle_and_pause(capture):
     takeaway = -0.8 - t0  # the backswing starts 0.8 s before the top
     assert waggle_end < ms.t[a] < takeaway + 0.15
     assert ms.t[b] > -t0 + capture.motion.t_impact_hint  # keeps impact and the follow-through
+    # start="address": 0.1 s before the end of the still address (after the waggle, before the takeaway)
+    _, a2, b2 = trim_waggle(ms, GRIP, start="address")
+    assert waggle_end < ms.t[a2] < takeaway and ms.t[a2] < ms.t[a] and b2 == b
     still = MarkerSet(ms.t, ms.xyz + 0.2 * np.sin(2 * np.pi * ms.t)[:, None, None], ms.labels, "still.c3d")
     with pytest.raises(ConfigError, match=r"still.c3d.*no static phase"):
         trim_waggle(still, GRIP)

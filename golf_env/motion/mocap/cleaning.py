@@ -5,8 +5,9 @@
 3. ``velocity_filter``: zero-phase 4th-order Butterworth whose cut-off rises with marker speed from
    5 Hz (slow phases, noise-dominated) to 30 Hz (fast phases); optionally split at a ball strike so
    the filter never smears the impact into the pre-impact speed;
-4. ``trim_waggle``: keep from the last speed minimum (inflection) before the sustained takeaway
-   (speed above 75 mm/s) to the end of the follow-through.
+4. ``trim_waggle``: keep from the first speed inflection after the takeaway starts (speed above
+   75 mm/s; the paper's rule) or from the end of the still address (``start="address"``) to the end
+   of the follow-through.
 """
 
 from __future__ import annotations
@@ -84,15 +85,18 @@ def patch_gaps(ms: MarkerSet, max_gap: float = 0.025) -> tuple[MarkerSet, list]:
 
 
 def butterworth(x: np.ndarray, fc: float, rate: float, order: int = 4) -> np.ndarray:
-    """Zero-phase 4th-order Butterworth low-pass of x (n, ...) along axis 0, -3 dB at ``fc`` (Hz).
+    """Zero-phase Butterworth low-pass of x (n, ...) along axis 0, -3 dB at ``fc`` (Hz).
 
-    A 2nd-order section run forward and back; its design cut-off is raised by Winter's correction
-    1 / (2^(1/2) - 1)^(1/4) = 1.247 so that the two passes together are -3 dB at fc.
+    A 4th-order design (``order``) run forward and back (``sosfiltfilt``: |H|^2 of the design, i.e.
+    -48 dB per octave above fc); its design cut-off is raised by the two-pass correction
+    1 / (2^(1/2) - 1)^(1/(2 order)) (Winter's, 1.116 for order 4) so that the two passes together are
+    -3 dB at fc. (A 2nd-order section passed twice, the other reading of "4th-order zero-lag", falls
+    only 24 dB per octave: measured on the synthetic capture, its leak of 50-250 Hz marker noise
+    rings the shaft's 52-137 Hz modes and moves the simulated face at impact by 0.5-0.9 deg.)
     """
-    n = order // 2
-    corr = (2.0 ** 0.5 - 1.0) ** (1.0 / (2 * n))
-    sos = butter(n, min(fc / corr, 0.49 * rate), btype="low", fs=rate, output="sos")
-    return sosfiltfilt(sos, x, axis=0, padtype="odd", padlen=min(3 * (2 * (order // 2) + 1) * 10, x.shape[0] - 1))
+    corr = (2.0 ** 0.5 - 1.0) ** (1.0 / (2 * order))
+    sos = butter(order, min(fc / corr, 0.49 * rate), btype="low", fs=rate, output="sos")
+    return sosfiltfilt(sos, x, axis=0, padtype="odd", padlen=min(int(round(0.6 * rate)), x.shape[0] - 1))
 
 
 def cutoff_for_speed(speed: np.ndarray, f_lo: float = 5.0, f_hi: float = 30.0, v_lo: float = 0.1,
@@ -102,46 +106,68 @@ def cutoff_for_speed(speed: np.ndarray, f_lo: float = 5.0, f_hi: float = 30.0, v
     return f_lo * (f_hi / f_lo) ** u
 
 
+def _bspline3(x):
+    """Cubic B-spline kernel (C2, support |x| < 2, a partition of unity over the integers)."""
+    x = np.abs(x)
+    return np.where(x < 1, 2.0 / 3.0 - x**2 + 0.5 * x**3, np.where(x < 2, (2 - x) ** 3 / 6.0, 0.0))
+
+
 def velocity_filter(ms: MarkerSet, markers: list[str] | None = None, f_lo: float = 5.0, f_hi: float = 30.0,
                     v_lo: float = 0.1, v_hi: float = 3.0, split_frame: int | None = None,
-                    n_bank: int = 8, window: float = 0.1) -> MarkerSet:
+                    n_bank: int = 8, window: float = 0.1, smooth: float = 0.02, cluster: bool = False) -> MarkerSet:
     """Velocity-dependent zero-phase low-pass (the paper's 5-30 Hz filter).
 
-    Each marker is filtered at a bank of cut-offs between f_lo and f_hi; each frame takes the bank
-    output at its own cut-off (interpolated in log frequency), chosen from the marker's speed after a
-    f_lo pre-filter, taken as the largest speed within +-``window`` s: a brief stop between fast
-    phases (the top of the backswing) keeps the bandwidth of the motion around it. With ``split_frame`` (a ball strike) the frames before and after it are filtered
-    separately, so the impact's sudden deceleration is not smeared into the pre-impact motion.
+    Each marker is filtered at a bank of ``n_bank`` cut-offs between f_lo and f_hi (log spaced);
+    each frame takes the bank output at its own cut-off, chosen from the marker's speed after a
+    f_lo pre-filter, taken as the largest speed within +-``window`` s (a brief stop between fast
+    phases, the top of the backswing, keeps the bandwidth of the motion around it). The cut-off
+    schedule is smoothed in time (Gaussian, ``smooth`` s) and the bank members are blended with
+    cubic B-spline weights in log frequency: the blend is then C2 in time, so changing the cut-off
+    adds no steps to the filtered velocity nor spikes to the acceleration (piecewise-linear
+    blending of the members put 10-35 m/s^2 spikes into the still address, where the members
+    differ by the noise). ``cluster``: one schedule for all ``markers`` (a rigid cluster), from
+    the speed of their centroid, so the cluster is filtered consistently. With ``split_frame`` (a
+    ball strike) the frames before and after it are filtered separately, so the impact's sudden
+    deceleration is not smeared into the pre-impact motion.
     """
+    from scipy.ndimage import gaussian_filter1d, maximum_filter1d
+
     names = ms.labels if markers is None else markers
     out = ms.copy()
     if split_frame is not None:
-        a = velocity_filter(ms.copy(xyz=ms.xyz[: split_frame + 1], t=ms.t[: split_frame + 1]), names, f_lo, f_hi,
-                            v_lo, v_hi, None, n_bank, window)
-        b = velocity_filter(ms.copy(xyz=ms.xyz[split_frame + 1:], t=ms.t[split_frame + 1:]), names, f_lo, f_hi,
-                            v_lo, v_hi, None, n_bank, window)
+        kw = dict(f_lo=f_lo, f_hi=f_hi, v_lo=v_lo, v_hi=v_hi, n_bank=n_bank, window=window, smooth=smooth,
+                  cluster=cluster)
+        a = velocity_filter(ms.copy(xyz=ms.xyz[: split_frame + 1], t=ms.t[: split_frame + 1]), names, **kw)
+        b = velocity_filter(ms.copy(xyz=ms.xyz[split_frame + 1:], t=ms.t[split_frame + 1:]), names, **kw)
         out.xyz = np.concatenate([a.xyz, b.xyz])
         return out
     rate = ms.rate
     if not np.all(np.isfinite(ms.get(names))):
         raise ConfigError("patch gaps before filtering", ms.source, "markers")
     bank_f = f_lo * (f_hi / f_lo) ** np.linspace(0, 1, n_bank)
+
+    def schedule(x):
+        """Bank position (n,) in [0, n_bank - 1] for a trajectory x (n, 3)."""
+        speed = np.linalg.norm(np.gradient(butterworth(x, f_lo, rate), ms.t, axis=0), axis=1)
+        if window > 0:
+            speed = maximum_filter1d(speed, size=2 * int(round(window * rate)) + 1, mode="nearest")
+        logf = np.log(cutoff_for_speed(speed, f_lo, f_hi, v_lo, v_hi))
+        if smooth > 0:
+            logf = gaussian_filter1d(logf, smooth * rate, mode="nearest")
+        return (n_bank - 1) * (logf - np.log(f_lo)) / max(np.log(f_hi / f_lo), 1e-12)
+
+    common = schedule(ms.get(names).mean(axis=1)) if cluster else None
     for name in names:
         k = ms.index(name)
         x = ms.xyz[:, k]
-        slow = butterworth(x, f_lo, rate)
-        speed = np.linalg.norm(np.gradient(slow, ms.t, axis=0), axis=1)
-        if window > 0:
-            from scipy.ndimage import maximum_filter1d
-
-            speed = maximum_filter1d(speed, size=2 * int(round(window * rate)) + 1, mode="nearest")
-        fc = cutoff_for_speed(speed, f_lo, f_hi, v_lo, v_hi)
+        pos = common if cluster else schedule(x)
         bank = np.stack([butterworth(x, f, rate) for f in bank_f])  # (n_bank, n, 3)
-        pos = np.interp(np.log(fc), np.log(bank_f), np.arange(n_bank))
-        i0 = np.clip(np.floor(pos).astype(int), 0, n_bank - 2)
-        w = (pos - i0)[:, None]
-        rows = np.arange(x.shape[0])
-        out.xyz[:, k] = (1 - w) * bank[i0, rows] + w * bank[i0 + 1, rows]
+        base = np.floor(pos).astype(int)
+        acc = np.zeros_like(x)
+        for d in (-1, 0, 1, 2):  # the four members under the cubic B-spline at pos
+            j = base + d
+            acc += _bspline3(pos - j)[:, None] * bank[np.clip(j, 0, n_bank - 1), np.arange(x.shape[0])]
+        out.xyz[:, k] = acc
     return out
 
 
@@ -163,21 +189,33 @@ def static_phase(ms: MarkerSet, markers, threshold: float = 0.075, min_static: f
 
 
 def trim_waggle(ms: MarkerSet, markers: list[str], threshold: float = 0.075, min_static: float = 0.1,
-                after: float = 0.15, end_frame: int | None = None) -> tuple[MarkerSet, int, int]:
+                after: float = 0.15, end_frame: int | None = None, start: str = "inflection",
+                address_lead: float = 0.1) -> tuple[MarkerSet, int, int]:
     """Cut the waggle and the pause before the takeaway, and what follows the follow-through.
 
     The static phase is the last run of at least ``min_static`` seconds in which the mean speed of
     ``markers`` (after a 5 Hz pre-filter) stays below ``threshold`` (75 mm/s) before the swing's
-    speed peak; the brief stop at the top of the backswing is shorter and does not count. The
-    capture starts at the first inflection of the speed (sign change of its second derivative) after
-    the speed exceeds the threshold, and ends ``after`` seconds past the peak (or at ``end_frame``).
+    speed peak; the brief stop at the top of the backswing is shorter and does not count.
+
+    ``start="inflection"`` (the paper's rule): the capture starts at the first inflection of the
+    speed (sign change of its second derivative) after the speed exceeds the threshold.
+    ``start="address"``: it starts ``address_lead`` seconds before the static phase ends (the club
+    still at address, the waggle already cut), so that a simulation starting in quasi-static
+    equilibrium starts in the state the club is really in; at the inflection the takeaway is at its
+    peak acceleration and the shaft is not in quasi-static equilibrium.
+    It ends ``after`` seconds past the speed peak (or at ``end_frame``).
     Returns (trimmed set, first frame, last frame) in the input's frames.
     """
     still, speed, peak = static_phase(ms, markers, threshold, min_static)
-    cross = still.stop  # first frame above the threshold
-    acc2 = np.gradient(np.gradient(speed, ms.t), ms.t)
-    flips = np.nonzero(np.sign(acc2[cross:peak - 1]) != np.sign(acc2[cross + 1:peak]))[0]
-    start = cross + int(flips[0]) + 1 if flips.size else cross
+    if start == "inflection":
+        cross = still.stop  # first frame above the threshold
+        acc2 = np.gradient(np.gradient(speed, ms.t), ms.t)
+        flips = np.nonzero(np.sign(acc2[cross:peak - 1]) != np.sign(acc2[cross + 1:peak]))[0]
+        first = cross + int(flips[0]) + 1 if flips.size else cross
+    elif start == "address":
+        first = max(still.start, still.stop - 1 - int(round(address_lead * ms.rate)))
+    else:
+        raise ValueError(f"start must be 'inflection' or 'address', got {start!r}")
     last = end_frame if end_frame is not None else min(len(ms.t) - 1, peak + int(round(after * ms.rate)))
-    out = ms.copy(xyz=ms.xyz[start: last + 1], t=ms.t[start: last + 1])
-    return out, start, last
+    out = ms.copy(xyz=ms.xyz[first: last + 1], t=ms.t[first: last + 1])
+    return out, first, last

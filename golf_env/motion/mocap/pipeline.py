@@ -86,8 +86,17 @@ def lab_to_world(ms: MarkerSet, cal, still: slice, ball_radius: float = BALL_RAD
 
 
 def recover_swing(capture: MarkerSet, club, grip_markers, head_markers, calibration: MarkerSet | None = None,
-                  max_gap: float = 0.025, f_hi: float = 30.0, f_hi_head: float = 60.0) -> RecoveredSwing:
-    """Run the pipeline (see the module docstring and ``cleaning``)."""
+                  max_gap: float = 0.025, f_hi: float = 20.0, f_hi_head: float = 60.0,
+                  start: str = "address", address_lead: float = 0.1) -> RecoveredSwing:
+    """Run the pipeline (see the module docstring and ``cleaning``).
+
+    ``f_hi``: the grip triad's top cut-off (Hz; the filter rises to it from 5 Hz with marker speed).
+    20 Hz by default, below the paper's 30 Hz: on the synthetic capture (0.5 mm noise, 0.1 m triad)
+    30 Hz lets through enough orientation noise to move the simulated face at impact by up to
+    0.6 deg, while 20 Hz costs the noise-free motion 0.1 m/s and 0.2 % of grip angular speed
+    (``benchmarks/mocap_recovery.py``). ``f_hi_head``: the head markers' (measured head only).
+    ``start``/``address_lead``: where the grip motion starts (``cleaning.trim_waggle``).
+    """
     log = {}
     ms = capture
     for cluster in (grip_markers, head_markers):
@@ -99,8 +108,8 @@ def recover_swing(capture: MarkerSet, club, grip_markers, head_markers, calibrat
     sub, log["gaps_patched"] = cleaning.patch_gaps(sub, max_gap)
     strike = detect_strike(sub, head_markers)
     log["strike_frame"] = strike
-    sub = cleaning.velocity_filter(sub, list(grip_markers), f_hi=f_hi)
-    sub = cleaning.velocity_filter(sub, list(head_markers), f_hi=f_hi_head, split_frame=strike)
+    sub = cleaning.velocity_filter(sub, list(grip_markers), f_hi=f_hi, cluster=True)
+    sub = cleaning.velocity_filter(sub, list(head_markers), f_hi=f_hi_head, split_frame=strike, cluster=True)
     still, _, _ = cleaning.static_phase(sub, list(grip_markers))
     if calibration is None:
         missing = [m for m in CAL_MARKERS if m not in capture.labels]
@@ -116,7 +125,7 @@ def recover_swing(capture: MarkerSet, club, grip_markers, head_markers, calibrat
             full.labels.append(extra)
             full.xyz = np.concatenate([full.xyz, capture.get([extra])], axis=1)
     R_LW, origin = lab_to_world(full, cal, still)
-    trimmed, a, b = cleaning.trim_waggle(sub, list(grip_markers))
+    trimmed, a, b = cleaning.trim_waggle(sub, list(grip_markers), start=start, address_lead=address_lead)
     log["trim_frames"] = (a, b)
     butt, R, rms = club_frames(trimmed, cal)
     log["grip_fit_rms_m"] = float(np.mean(rms))

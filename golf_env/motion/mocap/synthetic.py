@@ -4,7 +4,8 @@
 backswing, downswing, follow-through), simulates the flexible club, and places three grip markers
 (a scalene clamp triad on the shaft just below the hands, rigid with the club frame) and three head
 markers (on the crown, riding on the flexible head). It then adds what the paper describes of a
-Vicon capture: bounded position noise with 5-250 Hz content (~0.7 mm RMS, clipped at 2 mm), a few
+Vicon capture: bounded position noise with 5-250 Hz content (0.5 mm RMS, bounded at 1 mm: the paper's
+"less than 1 mm"), a few
 dropouts of up to 25 ms and one label swap inside the grip triad.
 """
 
@@ -20,9 +21,11 @@ from golf_env.motion.mocap.markers import MarkerSet
 
 GRIP = ["GRIP1", "GRIP2", "GRIP3"]
 HEAD = ["HEAD1", "HEAD2", "HEAD3"]
-#: grip triad: a clamp at s = 0.25 m with three radial bolts of different length (m, rad)
+#: grip triad as in the paper's Fig. 1: a pipe clamp at s = 0.25 m (below the hands) with three
+#: 3.5 in bolts, the markers 0.1 m from the shaft axis; the bolts' uneven spacing makes the
+#: triangle scalene (sides 159, 173, 185 mm) so that a label swap shows in the distances (m, rad)
 TRIAD_S = 0.25
-TRIAD_BOLTS = [(0.050, 0.0), (0.090, np.radians(100.0)), (0.065, np.radians(230.0))]
+TRIAD_BOLTS = [(0.100, 0.0), (0.100, np.radians(105.0)), (0.100, np.radians(225.0))]
 #: head markers on the crown, in the head frame H (m from the shaft tip point)
 HEAD_MARKERS_H = np.array([[-0.015, -0.020, 0.030], [-0.075, -0.050, 0.028], [-0.030, -0.095, 0.026]])
 
@@ -80,9 +83,9 @@ def lab_frame(yaw_deg: float = 0.0, offset=(0.0, 0.0, 0.0)):
     return lambda p: p @ R.T + off
 
 
-def synthetic_capture(club=None, rate: float = 500.0, noise_mm: float = 0.7, seed: int = 0,
+def synthetic_capture(club=None, rate: float = 500.0, noise_mm: float = 0.5, seed: int = 0,
                       address_time: float = 1.4, gaps=None, swap=None, ball_markers: bool = True,
-                      lab=None, strike: float = 0.0) -> SyntheticCapture:
+                      lab=None, strike: float = 0.0, noise_bound_mm: float = 1.0) -> SyntheticCapture:
     """Make a synthetic capture of a full robot swing (see the module docstring).
 
     ``ball_markers`` adds a static BALL marker (the ball's centre) and a TARGET marker 1.5 m down the
@@ -115,7 +118,7 @@ def synthetic_capture(club=None, rate: float = 500.0, noise_mm: float = 0.7, see
     sos = butter(4, [5.0, min(250.0, 0.45 * rate)], btype="band", fs=rate, output="sos")
     noise = sosfiltfilt(sos, rng.standard_normal((n, k, 3)), axis=0)
     noise *= 1e-3 * noise_mm / noise.std()
-    noise = np.clip(noise, -2e-3, 2e-3)
+    noise = np.clip(noise, -1e-3 * noise_bound_mm, 1e-3 * noise_bound_mm)
     xyz = truth.xyz + noise
     t_top = int(round((0.0 - robot.t_start) * rate))
     gaps = gaps if gaps is not None else [("GRIP2", t_top - 120, 10), ("HEAD3", t_top + 40, 12), ("HEAD1", 300, 8)]
@@ -131,7 +134,8 @@ def synthetic_capture(club=None, rate: float = 500.0, noise_mm: float = 0.7, see
     labels = list(truth.labels)
     if ball_markers:
         static = np.array([[0.0, 0.0, 0.0], [1.5, 0.0, -0.02]])
-        extra = static[None] + np.clip(1e-3 * noise_mm * rng.standard_normal((n, 2, 3)), -2e-3, 2e-3)
+        bound = 1e-3 * noise_bound_mm
+        extra = static[None] + np.clip(1e-3 * noise_mm * rng.standard_normal((n, 2, 3)), -bound, bound)
         xyz = np.concatenate([xyz, extra], axis=1)
         labels += ["BALL", "TARGET"]
     if lab is not None:
@@ -174,8 +178,8 @@ def shaft_point_W(result, s: float) -> np.ndarray:
     return result.kin.position + np.einsum("nij,nj->ni", result.kin.R, p)
 
 
-def synthetic_calibration_trial(club=None, rate: float = 500.0, duration: float = 0.5, noise_mm: float = 0.7,
-                                seed: int = 1, lab=None) -> MarkerSet:
+def synthetic_calibration_trial(club=None, rate: float = 500.0, duration: float = 0.5, noise_mm: float = 0.5,
+                                seed: int = 1, lab=None, noise_bound_mm: float = 1.0) -> MarkerSet:
     """A static calibration trial: the club held at square address (sagging under gravity) with the
     grip triad, head markers, BUTT, TIP and the three FACE markers."""
     from golf_env.club.catalog import get_club
@@ -197,6 +201,7 @@ def synthetic_calibration_trial(club=None, rate: float = 500.0, duration: float 
     xyz = np.concatenate([cols[0], np.concatenate(cols[1:4], axis=1), butt, tip, np.concatenate(cols[4:], axis=1)],
                          axis=1)
     rng = np.random.default_rng(seed)
-    xyz = xyz + np.clip(1e-3 * noise_mm * rng.standard_normal(xyz.shape), -2e-3, 2e-3)
+    bound = 1e-3 * noise_bound_mm
+    xyz = xyz + np.clip(1e-3 * noise_mm * rng.standard_normal(xyz.shape), -bound, bound)
     labels = GRIP + HEAD + ["BUTT", "TIP", "FACE_C", "FACE_HEEL", "FACE_TOP"]
     return MarkerSet(t, xyz if lab is None else lab(xyz), labels, "<synthetic calibration trial>")
