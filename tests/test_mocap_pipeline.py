@@ -137,17 +137,22 @@ def test_ball_strike_does_not_smear_into_the_pre_impact_head_speed():
                                                                           - truth["club_speed_mps"])
 
 
-def test_same_capture_in_mm_y_up_csv_and_mm_z_up_c3d_gives_the_same_grip_motion():
+def test_same_capture_in_mm_y_up_csv_m_z_up_csv_and_mm_z_up_c3d_gives_the_same_grip_motion(tmp_path):
     from pathlib import Path
 
-    from golf_env.motion.mocap import read_markers
+    from golf_env.motion.mocap import read_markers, write_marker_csv
 
     data = Path(__file__).parent.parent / "examples" / "data"
     club = get_club()
     trial = read_markers(data / "synthetic_calibration.c3d")
-    a = recover_swing(read_markers(data / "synthetic_swing.c3d"), club, GRIP, HEAD, calibration=trial)
-    b = recover_swing(read_markers(data / "synthetic_swing.csv"), club, GRIP, HEAD, calibration=trial)
+    c3d = read_markers(data / "synthetic_swing.c3d")  # mm, Z up
+    write_marker_csv(tmp_path / "swing_m_z.csv", c3d, units="m", vertical="z")
+    a = recover_swing(c3d, club, GRIP, HEAD, calibration=trial)
     t = a.grip._t
-    ka, kb = a.grip.kinematics(t), b.grip.kinematics(t)
-    assert np.allclose(ka.position, kb.position, atol=2e-5)  # file precision: float32 C3D, 1e-6 m CSV
-    assert np.allclose(ka.R, kb.R, atol=2e-4)
+    ka = a.grip.kinematics(t)
+    for path in (data / "synthetic_swing.csv", tmp_path / "swing_m_z.csv"):  # mm Y up (shipped); m Z up
+        b = recover_swing(read_markers(path), club, GRIP, HEAD, calibration=trial)
+        assert np.array_equal(b.grip._t, t)
+        kb = b.grip.kinematics(t)
+        assert np.allclose(ka.position, kb.position, atol=2e-5), path  # file precision: float32 C3D, 1e-6 m CSV
+        assert np.allclose(ka.R, kb.R, atol=2e-4), path

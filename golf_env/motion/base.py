@@ -199,20 +199,23 @@ class MotionBatch:
 
     def member(self, b: int) -> GripMotion:
         """Member b as an ordinary GripMotion."""
-        return _Member(self, b)
+        hint = self.base.t_impact_hint
+        one = lambda: MotionBatch(self.base, speed_scale=self.speed_scale[b: b + 1],  # noqa: E731
+                                  time_shift=self.time_shift[b: b + 1], offset=self.offset[b: b + 1])
+        return BatchMember(self, b, one, None if hint is None else float(self.time_shift[b] + hint / self.speed_scale[b]))
 
 
-class _Member(GripMotion):
-    def __init__(self, batch: MotionBatch, b: int):
-        self.batch, self.b = batch, b
+class BatchMember(GripMotion):
+    """Member ``b`` of a batch motion (``t_start``/``t_end`` arrays, ``base``) as an ordinary
+    GripMotion: its kinematics are those of ``one_member()``, a batch of just that member."""
+
+    def __init__(self, batch, b: int, one_member, t_impact_hint: float | None = None):
+        self._one = one_member
         self.t_start, self.t_end = float(batch.t_start[b]), float(batch.t_end[b])
-        hint = batch.base.t_impact_hint
-        self.t_impact_hint = None if hint is None else float(batch.time_shift[b] + hint / batch.speed_scale[b])
+        self.t_impact_hint = t_impact_hint
         self.name = f"{batch.base.name}[{b}]"
+        self.handedness = getattr(batch, "handedness", getattr(batch.base, "handedness", "right"))
 
     def kinematics(self, t) -> FrameKinematics:
         t = np.atleast_1d(np.asarray(t, dtype=float))
-        one = MotionBatch(self.batch.base, speed_scale=self.batch.speed_scale[self.b: self.b + 1],
-                          time_shift=self.batch.time_shift[self.b: self.b + 1],
-                          offset=self.batch.offset[self.b: self.b + 1])
-        return one.kinematics(t[None]).select(0)
+        return self._one().kinematics(t[None]).select(0)

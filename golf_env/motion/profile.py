@@ -466,21 +466,9 @@ class RobotBatch:
                                alpha=shape(rot(k.alpha)))
 
     def member(self, b: int):
-        from golf_env.motion.base import GripMotion
+        """Member b as an ordinary GripMotion."""
+        from golf_env.motion.base import BatchMember
 
-        batch = self
-
-        class _M(GripMotion):
-            name = f"{batch.base.name}[{b}]"
-            t_start = float(batch.t_start[b])
-            t_end = float(batch.t_end[b])
-            t_impact_hint = None
-            handedness = batch.handedness
-
-            def kinematics(self, t):
-                t = np.atleast_1d(np.asarray(t, dtype=float))
-                one = RobotBatch(batch.base, batch.perturbed, batch.speed[b: b + 1], batch.timing[b: b + 1],
-                                 batch.offset[b: b + 1], batch.aim[b: b + 1])
-                return one.kinematics(t[None]).select(0)
-
-        return _M()
+        return BatchMember(self, b, lambda: RobotBatch(self.base, self.perturbed, self.speed[b: b + 1],
+                                                       self.timing[b: b + 1], self.offset[b: b + 1],
+                                                       self.aim[b: b + 1]))
