@@ -16,7 +16,6 @@ import numpy as np
 
 from golf_env.club.catalog import get_club
 from golf_env.impact import find_impact
-from golf_env.motion import TranslatedGripMotion
 from golf_env.motion.mocap.pipeline import recover_swing
 from golf_env.motion.mocap.synthetic import GRIP, HEAD, synthetic_calibration_trial, synthetic_capture
 from golf_env.simulate import simulate
@@ -33,20 +32,15 @@ def recovery_errors(club, seed, noise_mm, bound_mm, f_hi, start):
     trial = synthetic_calibration_trial(club, noise_mm=noise_mm, noise_bound_mm=bound_mm)
     rec = recover_swing(cap.captured, club, GRIP, HEAD, calibration=trial, f_hi=f_hi, start=start)
     t0 = cap.motion.t_start  # capture time 0 is the known motion's start
-    known = TranslatedGripMotion(cap.motion)
-    known.t_start, known.t_end = rec.grip.t_start + t0, rec.grip.t_end + t0
+    known = cap.known_over(rec.grip)
     ref = find_impact(simulate(club, known))
     got = find_impact(simulate(club, rec.grip))
     ti = np.array([ref["time_s"]])
     k0, k1 = known.kinematics(ti), rec.grip.kinematics(ti - t0)
-    t = rec.grip._t
-    kt, kr = known.kinematics(t + t0), rec.grip.kinematics(t)
-    e = np.linalg.norm(kr.position - kt.position, axis=1)
-    dR = np.einsum("nji,njk->nik", kt.R, kr.R)
-    ang = np.degrees(np.arccos(np.clip((np.trace(dR, axis1=1, axis2=2) - 1) / 2, -1, 1)))
+    butt_rms, ang_rms = cap.pose_errors(rec.grip)
     pct = lambda a, b: 100 * (np.linalg.norm(a) / np.linalg.norm(b) - 1)  # noqa: E731
     return np.array([got[k] - ref[k] for k in KEYS] + [pct(k1.omega, k0.omega), pct(k1.velocity, k0.velocity),
-                                                      1e3 * np.sqrt(np.mean(e**2)), np.sqrt(np.mean(ang**2))])
+                                                      1e3 * butt_rms, ang_rms])
 
 
 def main():

@@ -6,7 +6,6 @@ import pytest
 from golf_env.club.catalog import get_club
 from golf_env.errors import ConfigError
 from golf_env.impact import find_impact
-from golf_env.motion import TranslatedGripMotion
 from golf_env.motion.mocap.pipeline import recover_swing
 from golf_env.motion.mocap.synthetic import GRIP, HEAD, lab_frame, synthetic_calibration_trial, synthetic_capture
 from golf_env.simulate import simulate
@@ -20,27 +19,14 @@ def recovered(noise, seed=0, **kw):
     cap = synthetic_capture(club, noise_mm=noise, lab=LAB, seed=seed)
     rec = recover_swing(cap.captured, club, GRIP, HEAD, calibration=synthetic_calibration_trial(club, noise_mm=noise,
                                                                                                lab=LAB), **kw)
-    t = rec.grip._t
-    known = cap.motion.kinematics(t + cap.motion.t_start)
-    got = rec.grip.kinematics(t)
-    e = np.linalg.norm(got.position - known.position, axis=1)
-    dR = np.einsum("nji,njk->nik", known.R, got.R)
-    ang = np.degrees(np.arccos(np.clip((np.trace(dR, axis1=1, axis2=2) - 1) / 2, -1, 1)))
-    return club, cap, rec, np.sqrt(np.mean(e**2)), np.sqrt(np.mean(ang**2))
-
-
-def window_of(cap, rec):
-    """The known motion over the recovered motion's time span (capture time + the motion's start)."""
-    w = TranslatedGripMotion(cap.motion)
-    w.t_start, w.t_end = float(rec.grip.t_start + cap.motion.t_start), float(rec.grip.t_end + cap.motion.t_start)
-    return w
+    return (club, cap, rec, *cap.pose_errors(rec.grip))
 
 
 @pytest.fixture(scope="module")
 def noisy():
     """The default synthetic capture: 0.5 mm RMS noise bounded at 1 mm, gaps, a swap, lab turned."""
     club, cap, rec, butt_rms, ang_rms = recovered(0.5)
-    return club, cap, rec, butt_rms, ang_rms, find_impact(simulate(club, window_of(cap, rec)))
+    return club, cap, rec, butt_rms, ang_rms, find_impact(simulate(club, cap.known_over(rec.grip)))
 
 
 def test_noise_free_capture_gives_back_the_known_grip_motion_and_impact():
@@ -48,7 +34,7 @@ def test_noise_free_capture_gives_back_the_known_grip_motion_and_impact():
     capture's sampling (500 Hz) and the filter (its top cut-off at 30 Hz here)."""
     club, cap, rec, butt_rms, ang_rms = recovered(0.0, f_hi=30.0)
     assert butt_rms < 0.5e-3 and ang_rms < 0.05
-    a = find_impact(simulate(club, window_of(cap, rec)))
+    a = find_impact(simulate(club, cap.known_over(rec.grip)))
     b = find_impact(simulate(club, rec.grip))
     t0 = cap.motion.t_start  # the recovered motion runs on capture time
     assert b["time_s"] == pytest.approx(a["time_s"] - t0, abs=1e-3)
@@ -61,7 +47,7 @@ def test_noise_free_capture_gives_back_the_known_grip_motion_and_impact():
     truth = find_impact(cap.result)
     assert a["club_speed_mps"] == pytest.approx(truth["club_speed_mps"], abs=0.1)
     _, _, rec_i, _, _ = recovered(0.0, f_hi=30.0, start="inflection")
-    late = find_impact(simulate(club, window_of(cap, rec_i)))
+    late = find_impact(simulate(club, cap.known_over(rec_i.grip)))
     assert abs(late["club_speed_mps"] - truth["club_speed_mps"]) > 1.0
     # the measured head (head markers -> face) gives the known head's speed at impact within 1 %
     meas = rec.measured_impact()
@@ -98,7 +84,7 @@ def test_the_targets_hold_over_noise_seeds():
     at impact within 1 % (measured max over 10 seeds: 0.24 m/s, 0.13 deg, 0.74 %)."""
     for seed in range(1, 6):
         club, cap, rec, _, _ = recovered(0.5, seed=seed)
-        ref = find_impact(simulate(club, window_of(cap, rec)))
+        ref = find_impact(simulate(club, cap.known_over(rec.grip)))
         got = find_impact(simulate(club, rec.grip))
         assert abs(got["club_speed_mps"] - ref["club_speed_mps"]) < 0.3, seed
         assert abs(got["face_angle_deg"] - ref["face_angle_deg"]) < 0.3, seed

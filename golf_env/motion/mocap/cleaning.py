@@ -146,9 +146,9 @@ def velocity_filter(ms: MarkerSet, markers: list[str] | None = None, f_lo: float
         raise ConfigError("patch gaps before filtering", ms.source, "markers")
     bank_f = f_lo * (f_hi / f_lo) ** np.linspace(0, 1, n_bank)
 
-    def schedule(x):
-        """Bank position (n,) in [0, n_bank - 1] for a trajectory x (n, 3)."""
-        speed = np.linalg.norm(np.gradient(butterworth(x, f_lo, rate), ms.t, axis=0), axis=1)
+    def schedule(slow):
+        """Bank position (n,) in [0, n_bank - 1] from a trajectory (n, 3) low-passed at f_lo."""
+        speed = np.linalg.norm(np.gradient(slow, ms.t, axis=0), axis=1)
         if window > 0:
             speed = maximum_filter1d(speed, size=2 * int(round(window * rate)) + 1, mode="nearest")
         logf = np.log(cutoff_for_speed(speed, f_lo, f_hi, v_lo, v_hi))
@@ -156,18 +156,19 @@ def velocity_filter(ms: MarkerSet, markers: list[str] | None = None, f_lo: float
             logf = gaussian_filter1d(logf, smooth * rate, mode="nearest")
         return (n_bank - 1) * (logf - np.log(f_lo)) / max(np.log(f_hi / f_lo), 1e-12)
 
-    common = schedule(ms.get(names).mean(axis=1)) if cluster else None
-    for name in names:
-        k = ms.index(name)
-        x = ms.xyz[:, k]
-        pos = common if cluster else schedule(x)
-        bank = np.stack([butterworth(x, f, rate) for f in bank_f])  # (n_bank, n, 3)
+    # (k, n_bank, n, 3); member 0 (f_lo) is also the pre-filter the schedule needs (the filter is
+    # linear, so the centroid's pre-filtered path is the mean of the markers')
+    banks = np.stack([np.stack([butterworth(ms.xyz[:, ms.index(name)], f, rate) for f in bank_f]) for name in names])
+    common = schedule(banks[:, 0].mean(axis=0)) if cluster else None
+    rows = np.arange(ms.t.size)
+    for bank, name in zip(banks, names):
+        pos = common if cluster else schedule(bank[0])
         base = np.floor(pos).astype(int)
-        acc = np.zeros_like(x)
+        acc = np.zeros((ms.t.size, 3))
         for d in (-1, 0, 1, 2):  # the four members under the cubic B-spline at pos
             j = base + d
-            acc += _bspline3(pos - j)[:, None] * bank[np.clip(j, 0, n_bank - 1), np.arange(x.shape[0])]
-        out.xyz[:, k] = acc
+            acc += _bspline3(pos - j)[:, None] * bank[np.clip(j, 0, n_bank - 1), rows]
+        out.xyz[:, ms.index(name)] = acc
     return out
 
 

@@ -74,6 +74,25 @@ class SyntheticCapture:
     gaps: list  # (marker, first frame, last frame)
     swap: tuple  # (marker a, marker b, first frame, last frame)
 
+    def known_over(self, grip: GripMotion) -> GripMotion:
+        """The known motion over the span of ``grip``, a motion recovered from this capture (which
+        runs on capture time: capture time 0 is the known motion's ``t_start``), on its own clock."""
+        from golf_env.motion.base import TranslatedGripMotion
+
+        w = TranslatedGripMotion(self.motion)
+        w.t_start, w.t_end = float(grip.t_start + self.motion.t_start), float(grip.t_end + self.motion.t_start)
+        return w
+
+    def pose_errors(self, grip) -> tuple[float, float]:
+        """(butt position RMS (m), orientation RMS (deg)) of a recovered ``SampledGripMotion`` against
+        the known motion, over the recovered motion's samples."""
+        t = grip._t
+        known, got = self.motion.kinematics(t + self.motion.t_start), grip.kinematics(t)
+        e = np.linalg.norm(got.position - known.position, axis=1)
+        dR = np.einsum("nji,njk->nik", known.R, got.R)
+        ang = np.degrees(np.arccos(np.clip((np.trace(dR, axis1=1, axis2=2) - 1) / 2, -1, 1)))
+        return float(np.sqrt(np.mean(e**2))), float(np.sqrt(np.mean(ang**2)))
+
 
 def lab_frame(yaw_deg: float = 0.0, offset=(0.0, 0.0, 0.0)):
     """A lab frame turned ``yaw_deg`` about the vertical and shifted: returns f(p_W) -> p_lab."""
