@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from golf_env.motion.base import FrameKinematics
+from golf_env.motion.splines import cubic_hermite_basis, cubic_hermite_root
 
 BALL_RADIUS = 0.021335  # m
 WINDOW = 0.1  # m
@@ -160,7 +161,7 @@ def _hermite(t, y, yd, tstar):
     h = t[rows, i + 1] - t[rows, i]
     u = ((tstar - t[rows, i]) / h)[:, None]
     h = h[:, None]
-    h00, h10, h01, h11 = 2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u, -2 * u**3 + 3 * u**2, u**3 - u**2
+    h00, h10, h01, h11 = cubic_hermite_basis(u)
     return h00 * y[rows, i] + h10 * h * yd[rows, i] + h01 * y[rows, i + 1] + h11 * h * yd[rows, i + 1]
 
 
@@ -199,14 +200,7 @@ def find_impacts(res, ball_radius: float = BALL_RADIUS, window: float = WINDOW) 
         # root of the Hermite track of x on [t_n, t_n+1] by bisection
         ta, tb = sw.t[b, n], sw.t[b, n + 1]
         h = tb - ta
-        x0, x1, d0, d1 = g[n], g[n + 1], v[b, n, 0] * h, v[b, n + 1, 0] * h
-        lo, hi = 0.0, 1.0
-        for _ in range(60):
-            u = 0.5 * (lo + hi)
-            val = ((2 * u**3 - 3 * u**2 + 1) * x0 + (u**3 - 2 * u**2 + u) * d0 + (-2 * u**3 + 3 * u**2) * x1
-                   + (u**3 - u**2) * d1)
-            lo, hi = (u, hi) if val < 0 else (lo, u)
-        tstar[b] = ta + 0.5 * (lo + hi) * h
+        tstar[b] = ta + cubic_hermite_root(g[n], v[b, n, 0] * h, g[n + 1], v[b, n + 1, 0] * h) * h
     live = np.nonzero(np.isfinite(tstar))[0]
     if live.size:
         ts = tstar[live]

@@ -23,6 +23,7 @@ from golf_env.dynamics.integrator import ClubStepper
 from golf_env.dynamics.model import N_DRIVE, ClubModel, ModelOptions, cross3
 from golf_env.errors import ConfigError
 from golf_env.motion.base import FrameKinematics, GripMotion
+from golf_env.motion.splines import cubic_hermite_basis
 
 DEFAULT_DT = 1e-3  # s
 
@@ -115,7 +116,7 @@ class SwingResult:
         i = int(np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(self.t) - 2))
         h = self.t[i + 1] - self.t[i]
         u = (t - self.t[i]) / h
-        h00, h10, h01, h11 = 2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u, -2 * u**3 + 3 * u**2, u**3 - u**2
+        h00, h10, h01, h11 = cubic_hermite_basis(u)
         q = h00 * self.q[i] + h10 * h * self.qd[i] + h01 * self.q[i + 1] + h11 * h * self.qd[i + 1]
         qd = h00 * self.qd[i] + h10 * h * self.qdd[i] + h01 * self.qd[i + 1] + h11 * h * self.qdd[i + 1]
         return q, qd

@@ -37,7 +37,7 @@ import numpy as np
 from golf_env.club.head import address_rotation
 from golf_env.dynamics.model import cross3
 from golf_env.motion.base import FrameKinematics, GripMotion
-from golf_env.motion.splines import QuinticHermite
+from golf_env.motion.splines import QuinticHermite, cubic_hermite_root
 
 BALL_RADIUS = 0.021335
 _S = np.array([1.0, -1.0, 1.0])  # mirror in the XZ-plane
@@ -132,13 +132,7 @@ class PendulumDrive:
             raise RuntimeError("passive-wrist drive: the club never reached the ball within 1 s; raise the hub torque")
         i = int(idx[0])
         # impact time: root of the cubic Hermite of the club angle on [t_i, t_i+1]
-        lo, hi = 0.0, 1.0
-        y0, y1, d0, d1 = g[i], g[i + 1], Y[i, 3] * step, Y[i + 1, 3] * step
-        for _ in range(60):
-            u = 0.5 * (lo + hi)
-            val = (2 * u**3 - 3 * u**2 + 1) * y0 + (u**3 - 2 * u**2 + u) * d0 + (-2 * u**3 + 3 * u**2) * y1 + (u**3 - u**2) * d1
-            lo, hi = (u, hi) if val < 0 else (lo, u)
-        T = float(t[i] + 0.5 * (lo + hi) * step)
+        T = float(t[i] + cubic_hermite_root(g[i], Y[i, 3] * step, g[i + 1], Y[i + 1, 3] * step) * step)
         last = min(n, int(np.ceil((T + follow_through + 0.02) / step)))
         sl = slice(0, last + 1, 5)  # 0.5 ms knots of the C2 quintic Hermite resampling
         paths = JointPaths(QuinticHermite(t[sl], Y[sl, 0], Y[sl, 2], A[sl, 0]),

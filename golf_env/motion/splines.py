@@ -20,6 +20,23 @@ _BASIS = np.array([
 ], dtype=float).T
 
 
+def cubic_hermite_basis(u):
+    """The cubic Hermite basis (h00, h10, h01, h11) at u in [0, 1]: a curve with values y0, y1 and
+    rates y0', y1' over a step h is h00 y0 + h10 h y0' + h01 y1 + h11 h y1'."""
+    return 2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u, -2 * u**3 + 3 * u**2, u**3 - u**2
+
+
+def cubic_hermite_root(y0, d0, y1, d1, iterations: int = 60) -> float:
+    """u in [0, 1] where the cubic Hermite with values y0 < 0 <= y1 and scaled rates d0 = h y0',
+    d1 = h y1' crosses zero (bisection, 2^-60)."""
+    lo, hi = 0.0, 1.0
+    for _ in range(iterations):
+        u = 0.5 * (lo + hi)
+        h00, h10, h01, h11 = cubic_hermite_basis(u)
+        lo, hi = (u, hi) if h00 * y0 + h10 * d0 + h01 * y1 + h11 * d1 < 0 else (lo, u)
+    return 0.5 * (lo + hi)
+
+
 class QuinticHermite:
     """Scalar trajectory through knots ``t`` with values ``y``, rates ``dy`` and accelerations ``ddy``.
 
