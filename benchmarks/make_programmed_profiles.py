@@ -17,7 +17,7 @@ from golf_env.motion.robot import PendulumDrive, SwingPlane
 def main():
     club = get_club()
     plane = SwingPlane.through_shaft(club.head.lie)
-    paths, T, _ = PendulumDrive().paths(club, plane, 0.62, 0.0, 0.09)
+    paths, T = PendulumDrive().paths(club, plane, 0.62, 0.0, 0.09)
     t = np.unique(np.concatenate([np.linspace(0.0, 0.6 * T, 7), np.linspace(0.65 * T, T + 0.06, 13)]))
     arm, club_a = np.degrees(paths.arm(t)), np.degrees(paths.club(t))
     print(f"impact at {T:.4f} s")

@@ -73,7 +73,7 @@ def _cmd_clubs(args) -> int:
 def _cmd_profiles(args) -> int:
     from golf_env.club.spec import load_club
     from golf_env.impact import find_impact
-    from golf_env.motion.profile import list_profiles, load_profile
+    from golf_env.motion.profile import MPH, list_profiles, load_profile
     from golf_env.simulate import simulate
 
     club = load_club(args.club)
@@ -85,7 +85,7 @@ def _cmd_profiles(args) -> int:
         motion = p.motion(club)
         rep = find_impact(simulate(p.mounted(club), motion))
         v = rep["club_speed_mps"]
-        print(f"{name:<15} {p.style:<14} {p.target_speed_mph:5.1f} mph     {v:7.3f} m/s ({v / 0.44704:6.2f} mph) "
+        print(f"{name:<15} {p.style:<14} {p.target_speed_mph:5.1f} mph     {v:7.3f} m/s ({v / MPH:6.2f} mph) "
               f"{rep['downswing_time_s']:8.3f} s {rep['attack_angle_deg']:6.2f} deg {rep['club_path_deg']:6.2f} deg "
               f"{rep['face_angle_deg']:6.2f} deg")
     return 0

@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from golf_env.club.head import MIRROR, mirror_matrix
 from golf_env.motion.base import FrameKinematics
 from golf_env.motion.splines import cubic_hermite_basis, cubic_hermite_root
 
@@ -184,11 +185,9 @@ def find_impacts(res, ball_radius: float = BALL_RADIUS, window: float = WINDOW) 
     r, v = r.reshape(B, n1, 3), v.reshape(B, n1, 3)
     reports = [None] * B
     tstar = np.full(B, np.nan)
-    tops = np.zeros(B, dtype=int)
-    all_tops = downswing_start(v)
+    tops = downswing_start(v)
     for b in range(B):
-        j0 = int(all_tops[b])
-        tops[b] = j0
+        j0 = int(tops[b])
         g = r[b, :, 0] + ball_radius
         near = (np.abs(r[b, :, 1]) < window) & (np.abs(r[b, :, 2]) < window)
         idx = np.nonzero((g[j0:-1] < 0) & (g[j0 + 1:] >= 0) & (near[j0:-1] | near[j0 + 1:])
@@ -215,7 +214,7 @@ def find_impacts(res, ball_radius: float = BALL_RADIUS, window: float = WINDOW) 
             if abs(s["face_center"][1]) >= window or abs(s["face_center"][2]) >= window or s["face_velocity"][0] <= 0:
                 reports[b] = _miss(sw.t[b], r[b], v[b], r[b, :, 0] + ball_radius, tops[b])
                 continue
-            reports[b] = ImpactReport(True, impact_metrics(None, s, ball_radius, t_top=sw.t[b, tops[b]],
+            reports[b] = ImpactReport(True, impact_metrics(s, ball_radius, t_top=sw.t[b, tops[b]],
                                                            handedness=model.club.head.handedness))
     return reports
 
@@ -260,11 +259,10 @@ def find_impact(result, ball_radius: float = BALL_RADIUS, window: float = WINDOW
 
 def _mirror_state(s: dict) -> dict:
     """A left-handed state seen in the mirror (XZ-plane): the right-handed swing it is the image of."""
-    S = np.array([1.0, -1.0, 1.0])
     out = dict(s)
     for k in ("face_normal", "face_velocity", "cg_velocity", "face_center", "cg"):
-        out[k] = S * s[k]
-    out["R_WC"] = S[:, None] * s["R_WC"] * S[None, :]
+        out[k] = MIRROR * s[k]
+    out["R_WC"] = mirror_matrix(s["R_WC"])
     out["tip_rotation"] = np.array([-1.0, 1.0, -1.0]) * s["tip_rotation"]  # a pseudo-vector in the mirrored C
     out["tip_deflection"] = np.array([-1.0, 1.0]) * s["tip_deflection"]
     return out
@@ -290,9 +288,9 @@ def face_metrics(face_normal, face_velocity) -> dict:
     }
 
 
-def impact_metrics(result, s: dict, ball_radius: float = BALL_RADIUS, t_top: float | None = None,
+def impact_metrics(s: dict, ball_radius: float = BALL_RADIUS, t_top: float | None = None,
                    handedness: str = "right") -> dict:
-    """All impact metrics from the state dict ``result.at(t)`` at the impact time.
+    """All impact metrics from the head state dict at the impact time (as ``SwingResult.at(t)`` gives it).
 
     For a left-handed club the metrics are those of the mirror-image (right-handed) swing, so signs
     read the same for both hands (face open positive, path in-to-out positive, toe-down positive).

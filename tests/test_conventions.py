@@ -29,7 +29,7 @@ def swinging_kin(model):
 def metrics_for(model, q_modal):
     kin = swinging_kin(model)
     s = head_state(model, kin, q_modal, np.zeros_like(q_modal))
-    return impact_metrics(None, s), s
+    return impact_metrics(s), s
 
 
 def static_bend(model, accel_C):

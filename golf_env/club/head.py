@@ -19,6 +19,11 @@ _FIELDS = {"mass", "cg", "inertia", "face_center", "loft_deg", "lie_deg", "face_
 MIRROR = np.array([1.0, -1.0, 1.0])  # reflection in the XZ-plane (and of the C-frame y axis)
 
 
+def mirror_matrix(M):
+    """A matrix (..., 3, 3) (rotation or inertia) seen in the XZ-plane mirror: S M S, S = diag(MIRROR)."""
+    return MIRROR[:, None] * M * MIRROR[None, :]
+
+
 def address_rotation(lie: float) -> np.ndarray:
     """R_WC of the club frame at square address for a lie angle ``lie`` (rad).
 
@@ -75,11 +80,11 @@ class HeadSpec:
     def R_CH(self) -> np.ndarray:
         """Rotation from H to C (columns: H axes in C); follows from the lie angle and handedness."""
         R = address_rotation(self.lie).T
-        return R if self.handedness == "right" else MIRROR[:, None] * R * MIRROR[None, :]
+        return R if self.handedness == "right" else mirror_matrix(R)
 
     def mirrored(self) -> "HeadSpec":
         """The mirror-image head of the other hand (same loft, lie, face angle and mass)."""
-        return HeadSpec(mass=self.mass, cg=MIRROR * self.cg, inertia=MIRROR[:, None] * self.inertia * MIRROR[None, :],
+        return HeadSpec(mass=self.mass, cg=MIRROR * self.cg, inertia=mirror_matrix(self.inertia),
                         face_center=MIRROR * self.face_center, loft_deg=self.loft_deg, lie_deg=self.lie_deg,
                         face_angle_deg=self.face_angle_deg,
                         handedness="left" if self.handedness == "right" else "right")

@@ -379,7 +379,7 @@ def calibrate(profile: RobotProfile, club, use_cache: bool = True, full_swing: b
             fhi = f(hi)
         k = brentq(f, lo, hi, xtol=1e-6, rtol=1e-7)
         rep = measure(k)
-        s = _impact_frame(state["robot"], rep)
+        s = _impact_frame(rep)
         toe, up = s
         d_toe, d_high = rep["impact_toe_offset_m"], rep["impact_high_offset_m"]
         d_att = profile.attack_deg - rep["attack_angle_deg"]
@@ -399,7 +399,7 @@ def calibrate(profile: RobotProfile, club, use_cache: bool = True, full_swing: b
     return cal
 
 
-def _impact_frame(robot, rep):
+def _impact_frame(rep):
     """Toe and up directions of the face at impact, in W (as the impact metrics define them),
     rebuilt from the reported dynamic loft and face angle."""
     lo, fa = np.radians(rep["dynamic_loft_deg"]), np.radians(rep["face_angle_deg"])

@@ -34,13 +34,12 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from golf_env.club.head import address_rotation
+from golf_env.club.head import MIRROR, address_rotation, mirror_matrix
 from golf_env.dynamics.model import cross3
 from golf_env.motion.base import FrameKinematics, GripMotion
 from golf_env.motion.splines import QuinticHermite, cubic_hermite_root
 
 BALL_RADIUS = 0.021335
-_S = np.array([1.0, -1.0, 1.0])  # mirror in the XZ-plane
 
 
 def _rz(a):
@@ -121,7 +120,7 @@ class PendulumDrive:
     def paths(self, club, plane: SwingPlane, arm_length: float, theta_imp: float, follow_through: float,
               step: float = 1e-4):
         """Integrate the pendulum from rest at the top (fixed-step RK4, 0.1 ms: ~1e-10 rad); return
-        (JointPaths, impact time, wrist-torque function)."""
+        (JointPaths, impact time)."""
         prm = self.params(club, plane, arm_length)
         n = int(round(1.0 / step))
         Y, A = _pendulum_rk4(prm, np.array([self.arm_top, self.arm_top + self.beta0, 0.0, 0.0]), step, n)
@@ -137,8 +136,7 @@ class PendulumDrive:
         sl = slice(0, last + 1, 5)  # 0.5 ms knots of the C2 quintic Hermite resampling
         paths = JointPaths(QuinticHermite(t[sl], Y[sl, 0], Y[sl, 2], A[sl, 0]),
                            QuinticHermite(t[sl], Y[sl, 1], Y[sl, 3], A[sl, 1]))
-        wrist = lambda tt: np.interp(tt, t, _wrist_torques(prm, Y, t))  # noqa: E731
-        return paths, T, wrist
+        return paths, T
 
 
 def _pendulum_accel_py(p, t, y, out):
@@ -196,24 +194,6 @@ def _pendulum_rk4_py(p, y0, h, n):
     return Y, A
 
 
-def _wrist_torques_py(p, Y, t):
-    out = np.empty(t.size)
-    acc = np.empty(2)
-    for i in range(t.size):
-        out[i] = _pendulum_accel(p, t[i], Y[i], acc)
-    return out
-
-
-try:
-    import numba as _nb0
-
-    _pendulum_accel = _nb0.njit(cache=True)(_pendulum_accel_py)
-    _pendulum_rk4 = _nb0.njit(cache=True)(_pendulum_rk4_py)
-    _wrist_torques = _nb0.njit(cache=True)(_wrist_torques_py)
-except ImportError:  # pragma: no cover
-    _pendulum_accel, _pendulum_rk4, _wrist_torques = _pendulum_accel_py, _pendulum_rk4_py, _wrist_torques_py
-
-
 @dataclass(frozen=True)
 class ProgrammedDrive:
     """Servo drive: joint angles (rad) through keyframes at times t (s after the top).
@@ -254,7 +234,7 @@ class ProgrammedDrive:
         if T + follow_through > t[-1]:
             raise RuntimeError(f"programmed drive: keyframes end {t[-1] - T:.3f} s after impact, "
                                f"{follow_through:.3f} s of follow-through are needed")
-        return paths, T, None
+        return paths, T
 
 
 def rigid_club_about_butt(club, plane: SwingPlane):
@@ -303,9 +283,11 @@ def _planar_two_link_py(hub, e1, e2, nrm, R0, arm, ta, wa, aa, tc, wc, ac):
 try:
     import numba as _nb
 
+    _pendulum_accel = _nb.njit(cache=True)(_pendulum_accel_py)
+    _pendulum_rk4 = _nb.njit(cache=True)(_pendulum_rk4_py)
     _planar_two_link = _nb.njit(cache=True)(_planar_two_link_py)
 except ImportError:  # pragma: no cover
-    _planar_two_link = _planar_two_link_py
+    _pendulum_accel, _pendulum_rk4, _planar_two_link = _pendulum_accel_py, _pendulum_rk4_py, _planar_two_link_py
 
 
 class SwingRobot(GripMotion):
@@ -349,7 +331,7 @@ class SwingRobot(GripMotion):
         self.plane = pl = SwingPlane.through_shaft(club.head.lie, np.radians(path_deg))
         self.theta_imp = np.radians(attack_deg) / np.sin(club.head.lie)
         self.roll0 = np.radians(face_roll_deg)
-        self.paths, T, self.wrist_torque = drive.paths(club, pl, r, self.theta_imp, follow_through)
+        self.paths, T = drive.paths(club, pl, r, self.theta_imp, follow_through)
         (ta_T, _, _), (tc_T, _, _), roll_T = self.paths.evaluate(np.array([T]))
         ta_T, tc_T = float(ta_T[0]), float(tc_T[0])
         rho_T = self.roll0 + (float(roll_T[0][0]) if roll_T is not None else 0.0)
@@ -364,13 +346,13 @@ class SwingRobot(GripMotion):
         self.downswing_time = T
         self.shaft_lean_deg = float(np.degrees(ta_T - tc_T))
         if full_swing:
-            self._back = self._backswing(ta_T, tc_T, backswing_time, address_time)
+            self._back = self._backswing(ta_T, backswing_time, address_time)
             self.t_start = -backswing_time - address_time
         else:
             self._back = None
             self.t_start = 0.0
 
-    def _backswing(self, ta_T, tc_T, back, addr):
+    def _backswing(self, ta_T, back, addr):
         """Keyframes from address (at rest, impact lean, face ~1.4 cm behind the ball) to the top."""
         (a0, _, aa0), (c0, _, ac0), _ = self.paths.evaluate(np.array([0.0]))
         c_addr = self.theta_imp - 0.012
@@ -412,9 +394,9 @@ class SwingRobot(GripMotion):
             om = om + wr[:, None] * x
             al = al + ar[:, None] * x + (wr * wc)[:, None] * cross3(pl.normal, x)
         if self.handedness == "left":
-            pos, vel, acc = pos * _S, vel * _S, acc * _S
-            R = _S[None, :, None] * R * _S[None, None, :]
-            om, al = -om * _S, -al * _S
+            pos, vel, acc = pos * MIRROR, vel * MIRROR, acc * MIRROR
+            R = mirror_matrix(R)
+            om, al = -om * MIRROR, -al * MIRROR
         return FrameKinematics(t=t, position=pos, R=R, velocity=vel, acceleration=acc, omega=om, alpha=al)
 
 
