@@ -9,6 +9,8 @@ well conditioned up to ~10 functions per field (plain monomials are not).
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 from numpy.polynomial import legendre as L
 from numpy.polynomial import polynomial as P
@@ -57,5 +59,11 @@ class ShapeBasis:
 
 def gauss(a: float, b: float, n: int) -> tuple[np.ndarray, np.ndarray]:
     """Gauss-Legendre nodes and weights on [a, b]."""
-    x, w = L.leggauss(n)
+    x, w = _leggauss(n)
     return 0.5 * (b - a) * (x + 1.0) + a, 0.5 * (b - a) * w
+
+
+@lru_cache(maxsize=None)
+def _leggauss(n: int):
+    """numpy's Legendre nodes and weights on [-1, 1], kept (2.5 ms for n = 64; read-only use)."""
+    return L.leggauss(n)

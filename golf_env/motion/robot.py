@@ -35,6 +35,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from golf_env.club.head import MIRROR, address_rotation, mirror_matrix
+from golf_env.dynamics.basis import gauss
 from golf_env.dynamics.model import cross3
 from golf_env.motion.base import FrameKinematics, GripMotion
 from golf_env.motion.splines import QuinticHermite, cubic_hermite_root
@@ -240,9 +241,7 @@ class ProgrammedDrive:
 def rigid_club_about_butt(club, plane: SwingPlane):
     """Mass (kg), CG distance from the butt (m) and inertia about the hinge axis (kg m^2) of the rigid club."""
     sh, hd = club.shaft, club.head
-    s, w = np.polynomial.legendre.leggauss(64)
-    s = 0.5 * sh.length * (s + 1)
-    w = 0.5 * sh.length * w
+    s, w = gauss(0.0, sh.length, 64)
     mu = sh.mass_per_length(s)
     ms = float(np.sum(w * mu))
     cg_C = np.array([sh.length, 0.0, 0.0]) + hd.R_CH @ hd.cg

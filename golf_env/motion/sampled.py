@@ -68,6 +68,7 @@ class SampledGripMotion(GripMotion):
             om = np.asarray(omega, dtype=float)
             self._om = (CubicHermiteSpline(t, om, np.asarray(alpha, dtype=float)) if alpha is not None
                         else make_interp_spline(t, om, k=3))
+            self._al = self._om.derivative()
         else:
             self._om = None
 
@@ -76,10 +77,10 @@ class SampledGripMotion(GripMotion):
         if np.any(t < self.t_start - 1e-12) or np.any(t > self.t_end + 1e-12):
             raise ValueError(f"{self.source}: t outside the motion's range [{self.t_start}, {self.t_end}] s")
         t = np.clip(t, self.t_start, self.t_end)
-        Rm, om, al = self._rot(t)
-        if self._om is not None:
-            om = self._om(t)
-            al = self._om.derivative()(t)
+        if self._om is not None:  # given rates: the rotation spline gives only the attitude
+            Rm, om, al = self._rot.rotation(t), self._om(t), self._al(t)
+        else:
+            Rm, om, al = self._rot(t)
         return FrameKinematics(t=t, position=self._pos(t), R=Rm, velocity=self._vel(t), acceleration=self._acc(t),
                                omega=om, alpha=al)
 
@@ -154,6 +155,11 @@ class QuaternionSpline:
         self._p = make_interp_spline(t, q, k=5)
         self._p1 = self._p.derivative()
         self._p2 = self._p1.derivative()
+
+    def rotation(self, t):
+        """R_WC (n, 3, 3) alone."""
+        p = self._p(t)
+        return Rotation.from_quat(p / np.linalg.norm(p, axis=1, keepdims=True)).as_matrix()
 
     def __call__(self, t):
         p, p1, p2 = self._p(t), self._p1(t), self._p2(t)
