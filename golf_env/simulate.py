@@ -305,19 +305,34 @@ def _as_motion(motion, club: ClubSpec) -> GripMotion:
         from golf_env.motion import get_motion
 
         motion = get_motion(motion, club)
+    _check_hand(motion, club)
+    return motion
+
+
+def _check_hand(motion, club: ClubSpec) -> None:
+    """A motion (or batch) with a ``handedness`` must match the club's."""
     hand = getattr(motion, "handedness", None)
     if hand is not None and hand != club.head.handedness:
         raise ConfigError(f"a {hand}-handed swing needs a {hand}-handed club, got {club.name} "
                           f"({club.head.handedness}-handed); use club.mirrored()", motion.name, "handedness")
-    return motion
+
+
+def _n_steps(duration: float, dt: float, source: str, what: str = "motion lasts") -> int:
+    """Whole RK4 steps of ``dt`` in ``duration`` (s); an error when there is not one."""
+    N = int(np.floor(duration / dt + 1e-9))
+    if N < 1:
+        raise ConfigError(f"{what} {duration:g} s, shorter than one step of {dt:g} s", source, "t")
+    return N
+
+
+def _stage_times(t_start, N: int, dt: float):
+    """The 2N+1 RK4 stage times (nodes and half steps) from ``t_start`` (scalar or (B, 1))."""
+    return t_start + 0.5 * dt * np.arange(2 * N + 1)
 
 
 def _drive_grid(motion: GripMotion, dt: float, gravity: float, n_steps: int | None = None):
-    N = int(np.floor(motion.duration / dt + 1e-9)) if n_steps is None else n_steps
-    if N < 1:
-        raise ConfigError(f"motion lasts {motion.duration:g} s, shorter than one step of {dt:g} s", motion.name, "t")
-    t_half = motion.t_start + 0.5 * dt * np.arange(2 * N + 1)
-    kin = motion.kinematics(t_half)
+    N = _n_steps(motion.duration, dt, motion.name) if n_steps is None else n_steps
+    kin = motion.kinematics(_stage_times(motion.t_start, N, dt))
     return N, kin, kin.drive(gravity)
 
 
@@ -412,12 +427,11 @@ def _batch_drive(motions, dt: float, gravity: float):
     if hasattr(motions, "member"):
         t0 = np.asarray(motions.t_start, dtype=float)
         dur = np.asarray(motions.t_end, dtype=float) - t0
-        N = int(np.floor(dur.min() / dt + 1e-9))
-        if N < 1:
-            raise ConfigError(f"motions last {dur.min():g} s, shorter than one step of {dt:g} s", motions.name, "t")
-        t = t0[:, None] + 0.5 * dt * np.arange(2 * N + 1)[None, :]
+        N = _n_steps(float(dur.min()), dt, motions.name, "motions last")
+        t = _stage_times(t0[:, None], N, dt)
         return N, t, motions.kinematics(t).drive(gravity)
-    N = min(int(np.floor(m.duration / dt + 1e-9)) for m in motions)
+    shortest = min(motions, key=lambda m: m.duration)
+    N = _n_steps(shortest.duration, dt, shortest.name)
     grids = [_drive_grid(m, dt, gravity, N) for m in motions]
     return N, np.stack([g[1].t for g in grids]), np.stack([g[2] for g in grids])
 
@@ -432,8 +446,8 @@ def simulate_batch(club="driver-S", motions=(), *, dt: float = DEFAULT_DT, optio
     mdl = _as_model(club, options, model)
     if not hasattr(motions, "member"):
         motions = [_as_motion(m, mdl.club) for m in motions]
-    elif len(motions):
-        _as_motion(motions.member(0), mdl.club)  # handedness check
+    else:
+        _check_hand(motions if hasattr(motions, "handedness") else motions.base, mdl.club)
     if len(motions) == 0:
         raise ValueError("simulate_batch needs at least one motion")
     N, t, drive = _batch_drive(motions, dt, mdl.options.gravity)

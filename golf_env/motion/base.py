@@ -200,14 +200,14 @@ class MotionBatch:
     def member(self, b: int) -> GripMotion:
         """Member b as an ordinary GripMotion."""
         hint = self.base.t_impact_hint
-        one = lambda: MotionBatch(self.base, speed_scale=self.speed_scale[b: b + 1],  # noqa: E731
-                                  time_shift=self.time_shift[b: b + 1], offset=self.offset[b: b + 1])
+        one = MotionBatch(self.base, speed_scale=self.speed_scale[b: b + 1], time_shift=self.time_shift[b: b + 1],
+                          offset=self.offset[b: b + 1])
         return BatchMember(self, b, one, None if hint is None else float(self.time_shift[b] + hint / self.speed_scale[b]))
 
 
 class BatchMember(GripMotion):
     """Member ``b`` of a batch motion (``t_start``/``t_end`` arrays, ``base``) as an ordinary
-    GripMotion: its kinematics are those of ``one_member()``, a batch of just that member."""
+    GripMotion: its kinematics are those of ``one_member``, a batch of just that member."""
 
     def __init__(self, batch, b: int, one_member, t_impact_hint: float | None = None):
         self._one = one_member
@@ -218,4 +218,4 @@ class BatchMember(GripMotion):
 
     def kinematics(self, t) -> FrameKinematics:
         t = np.atleast_1d(np.asarray(t, dtype=float))
-        return self._one().kinematics(t[None]).select(0)
+        return self._one.kinematics(t[None]).select(0)

@@ -469,6 +469,5 @@ class RobotBatch:
         """Member b as an ordinary GripMotion."""
         from golf_env.motion.base import BatchMember
 
-        return BatchMember(self, b, lambda: RobotBatch(self.base, self.perturbed, self.speed[b: b + 1],
-                                                       self.timing[b: b + 1], self.offset[b: b + 1],
-                                                       self.aim[b: b + 1]))
+        return BatchMember(self, b, RobotBatch(self.base, self.perturbed, self.speed[b: b + 1], self.timing[b: b + 1],
+                                               self.offset[b: b + 1], self.aim[b: b + 1]))
