@@ -29,7 +29,7 @@ def _cmd_simulate(args) -> int:
     motion = get_motion(args.motion, club)
     hand = getattr(motion, "handedness", club.head.handedness)
     if hand != club.head.handedness:
-        club = club.mirrored()
+        club = club.for_hand(hand)
         print(f"note: the {hand}-handed robot swings the mirror-image club {club.name}")
     opts = ModelOptions(n_modes=args.modes)
     result = simulate(club, motion, dt=args.dt, options=opts)

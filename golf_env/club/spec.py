@@ -45,6 +45,10 @@ class ClubSpec:
     def handedness(self) -> str:
         return self.head.handedness
 
+    def for_hand(self, hand: str) -> "ClubSpec":
+        """This club if it is ``hand``-ed ("right" or "left"), else its mirror image."""
+        return self if self.head.handedness == hand else self.mirrored()
+
     def mirrored(self) -> "ClubSpec":
         """The same club for the other hand: mirrored head, spine angle reflected."""
         from dataclasses import replace

@@ -26,7 +26,7 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
@@ -106,7 +106,7 @@ class RobotProfile:
     # ---- building swings ---------------------------------------------------------------------
     def mounted(self, club):
         """The club as this robot mounts it: mirrored when the robot's hand differs from the club's."""
-        return club if club.head.handedness == self.handedness else club.mirrored()
+        return club.for_hand(self.handedness)
 
     def robot(self, club, scale: float = 1.0, placement=(0.0, 0.0, 0.0), attack_deg: float | None = None,
               full_swing: bool = False, timing: float = 0.0) -> SwingRobot:
@@ -114,7 +114,7 @@ class RobotProfile:
         club = self.mounted(club)
         drive = self.drive.scaled(scale)
         if timing:
-            drive = _delay_release(drive, timing)
+            drive = drive.delayed(timing)
         return SwingRobot(club, drive, arm_length=self.arm_length, path_deg=self.path_deg,
                           attack_deg=self.attack_deg if attack_deg is None else attack_deg,
                           face_roll_deg=self.face_roll_deg, handedness=self.handedness, placement=placement,
@@ -180,15 +180,6 @@ def _speed_sensitivities(profile, club, cal, base, perturbed):
         _SENSITIVITY[key] = (float(e), float(dv))
     e, dv = _SENSITIVITY[key]
     return e, (dv if perturbed is not None else 0.0)
-
-
-def _delay_release(drive, delay: float):
-    """The same drive with the wrist released ``delay`` seconds later."""
-    if isinstance(drive, PendulumDrive):
-        return replace(drive, release_time=drive.release_time + delay)
-    t = np.asarray(drive.t, dtype=float)
-    club = np.interp(t - delay, t, np.asarray(drive.club, dtype=float))
-    return replace(drive, club=tuple(club))
 
 
 # ---- loading -----------------------------------------------------------------------------------

@@ -109,6 +109,10 @@ class PendulumDrive:
                        brake_width=self.brake_width / k, release_width=self.release_width / k,
                        hold_stiffness=self.hold_stiffness * k * k, hold_damping=self.hold_damping * k)
 
+    def delayed(self, delay: float) -> "PendulumDrive":
+        """The same drive with the wrist released ``delay`` seconds later."""
+        return replace(self, release_time=self.release_time + delay)
+
     def params(self, club, plane: SwingPlane, arm_length: float) -> np.ndarray:
         """Flat parameter vector of the pendulum kernel."""
         m2, l2, I2 = rigid_club_about_butt(club, plane)
@@ -211,6 +215,11 @@ class ProgrammedDrive:
     def scaled(self, k: float) -> "ProgrammedDrive":
         return replace(self, t=tuple(float(x) / k for x in self.t))
 
+    def delayed(self, delay: float) -> "ProgrammedDrive":
+        """The same program with the club (wrist) keyframes ``delay`` seconds later."""
+        t = np.asarray(self.t, dtype=float)
+        return replace(self, club=tuple(np.interp(t - delay, t, np.asarray(self.club, dtype=float))))
+
     def paths(self, club, plane: SwingPlane, arm_length: float, theta_imp: float, follow_through: float):
         from scipy.interpolate import make_interp_spline
         from scipy.optimize import brentq
@@ -227,7 +236,7 @@ class ProgrammedDrive:
         paths = JointPaths(curve(self.arm), curve(self.club), curve(self.roll) if self.roll is not None else None)
         g = lambda x: float(paths.club(x)) - theta_imp  # noqa: E731
         grid = np.linspace(t[0], t[-1], 400)
-        vals = np.array([g(x) for x in grid])
+        vals = paths.club(grid) - theta_imp
         idx = np.nonzero((vals[:-1] < 0) & (vals[1:] >= 0))[0]
         if not idx.size:
             raise RuntimeError("programmed drive: the club angle never reaches the ball")
@@ -325,7 +334,7 @@ class SwingRobot(GripMotion):
         self.club, self.drive = club, drive
         self.handedness = handedness
         # everything below is built for the right-handed image and mirrored at the end for "left"
-        club = club if club.head.handedness == "right" else club.mirrored()
+        club = club.for_hand("right")
         self.arm_length = r = float(arm_length)
         self.plane = pl = SwingPlane.through_shaft(club.head.lie, np.radians(path_deg))
         self.theta_imp = np.radians(attack_deg) / np.sin(club.head.lie)
