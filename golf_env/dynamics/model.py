@@ -52,6 +52,7 @@ from golf_env.dynamics.basis import ShapeBasis, gauss
 
 N_DRIVE = 12  # A (3), alpha (3), omega products (6)
 PAIRS = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]
+_PAIRS = np.array(PAIRS)
 
 
 def skew(v) -> np.ndarray:
@@ -108,9 +109,8 @@ def _frame_drive_py(R, a, al, w, g):
             out[p, i] = Ai
             out[p, 3 + i] = ali
             out[p, 12 + i] = wi
-        wx, wy, wz = out[p, 12], out[p, 13], out[p, 14]
-        out[p, 6], out[p, 7], out[p, 8] = wx * wx, wy * wy, wz * wz
-        out[p, 9], out[p, 10], out[p, 11] = wx * wy, wx * wz, wy * wz
+        for k in range(6):  # the omega products, in the order of PAIRS (as drive_coefficients)
+            out[p, 6 + k] = out[p, 12 + _PAIRS[k, 0]] * out[p, 12 + _PAIRS[k, 1]]
     return out
 
 
