@@ -9,64 +9,42 @@ tests/test_rotating_base.py and tests/test_frequency.py; this script prints the 
 import numpy as np
 from scipy.optimize import brentq
 
-from golf_env.club import ClubSpec, HeadSpec, Property, ShaftSpec
 from golf_env.club.catalog import list_clubs
-from golf_env.dynamics import ClubModel, ModelOptions
 from golf_env.dynamics.model import drive_coefficients
+from golf_env.dynamics.verification import beam, build, mode_families, rotating_frequencies, tip_body
 from golf_env.frequency import shaft_frequency
 
 
-def beam(EI=1.0, mu=1.0, GJ=1.0, rhoJ=1e-6, L=1.0):
-    c = Property.constant
-    return ShaftSpec(length=L, clamp=0.0, EI_y=c(EI), EI_z=c(EI), GJ=c(GJ), EA=c(1e8), mass_per_length=c(mu),
-                     rotary_inertia=c(0.0), polar_inertia=c(rhoJ), damping_ratio=0.0)
-
-
 def tip(mass=0.0, J=0.0):
-    return HeadSpec(mass=mass, cg=np.zeros(3), inertia=np.eye(3) * J, face_center=np.zeros(3), loft_deg=10,
-                    lie_deg=60)
-
-
-def model(shaft, head, **kw):
-    opt = dict(n_bend=8, n_torsion=2, n_modes=None, gravity=0.0)
-    opt.update(kw)
-    return ClubModel.build(ClubSpec("v", shaft, head), ModelOptions(**opt))
-
-
-def families(m):
-    nb = m.options.n_bend
-    b = np.sum(m.Phi[: 2 * nb] ** 2, 0) > np.sum(m.Phi[2 * nb:] ** 2, 0)
-    w = np.sqrt(m.omega2)
-    return w[b], w[~b]
+    """A tip body with an isotropic inertia J (kg m^2)."""
+    return tip_body(mass=mass, inertia=np.eye(3) * J)
 
 
 def rot_freqs(m, W):
-    K, G, _ = m.system_matrices(drive_coefficients(np.zeros(3), np.zeros(3), np.array([0, 0, W])))
-    n = m.n_modes
-    ev = np.linalg.eigvals(np.block([[np.zeros((n, n)), np.eye(n)], [-K, -G]]))
-    return np.sort(np.abs(ev.imag[ev.imag > 1e-9]))
+    """Frequencies (rad/s) about a steady spin W (rad/s) about z_C."""
+    return rotating_frequencies(m, drive_coefficients(np.zeros(3), np.zeros(3), np.array([0.0, 0.0, W])))
 
 
 def main():
     print("uniform cantilever, beta_n L (exact 1.8751, 4.6941, 7.8548):")
-    b, _ = families(model(beam(), tip()))
+    b, _ = mode_families(build(beam(), tip()))
     lam = np.sqrt(b[::2][:3])
     print("   model", np.round(lam, 5), " rel. error", np.round(lam / [1.8751, 4.6941, 7.8548] - 1, 6))
     print("tip mass mu and rotary inertia j, lambda_1..3 (model vs frequency-equation table):")
     table = {(1.0, 0.0): [1.2479, 4.0311, 7.1341], (5.0, 0.0): [0.8700, 3.9500, 7.0825],
              (1.0, 0.1): [1.1957, 2.5051, 4.9751]}
     for (mu, j), ref in table.items():
-        b, _ = families(model(beam(GJ=1e3), tip(mass=mu, J=max(j, 1e-12)), n_bend=10))
+        b, _ = mode_families(build(beam(GJ=1e3), tip(mass=mu, J=max(j, 1e-12)), n_bend=10))
         lam = np.sqrt(b[::2][:3])
         print(f"   mu={mu:g} j={j:g}: {np.round(lam, 4)}  max rel. error {np.max(np.abs(lam / ref - 1)):.2e}")
     roots = [brentq(lambda x: x * np.tan(x) - 1.0, a, c) for a, c in [(0.1, 1.5), (3.2, 4.6), (6.3, 7.8)]]
-    _, t = families(model(beam(GJ=2.0, rhoJ=0.5, EI=1e4), tip(mass=1e-9, J=0.5), n_bend=3, n_torsion=6))
+    _, t = mode_families(build(beam(GJ=2.0, rhoJ=0.5, EI=1e4), tip(mass=1e-9, J=0.5), n_bend=3, n_torsion=6))
     x = t[:3] * np.sqrt(0.5 / 2.0)
     print(f"torsion with tip inertia (x tan x = 1): {np.round(x, 5)} vs {np.round(roots, 5)}, "
           f"max rel. error {np.max(np.abs(x / roots - 1)):.2e}")
     print("rotating cantilever, first flapwise (Hamza-Cherif & Houmat):")
     flap = {2: 4.1373, 4: 5.5850, 6: 7.3603, 8: 9.2568, 10: 11.2023, 50: 51.0805}
-    m = model(beam(), tip(), n_torsion=1)
+    m = build(beam(), tip(), n_torsion=1)
     for W, ref in flap.items():
         w = rot_freqs(m, W)
         got = w[np.argmin(np.abs(w - ref))]

@@ -5,9 +5,9 @@ import pytest
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-from conftest import beam, build, mode_families, rotating_frequencies, tip_body
 from golf_env.club import Property
 from golf_env.dynamics.model import drive_coefficients
+from golf_env.dynamics.verification import beam, build, mode_families, rotating_frequencies, tip_body
 
 BETA_L = [1.8751, 4.6941, 7.8548]  # uniform cantilever, reference-numbers section 6
 

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from conftest import beam
 from golf_env.club.catalog import FLEX_CPM_TARGET, get_club, list_clubs
+from golf_env.dynamics.verification import beam
 from golf_env.frequency import INCH, shaft_frequency
 
 

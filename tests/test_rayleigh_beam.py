@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from conftest import beam, build, mode_families
+from golf_env.dynamics.verification import beam, build, mode_families
 
 BETA_L = [1.8751, 4.6941, 7.8548]  # Euler-Bernoulli uniform cantilever
 L, EI, RHO_A = 1.0, 1.0, 1.0

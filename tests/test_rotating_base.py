@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_bvp
 
-from conftest import beam, build
 from golf_env.club.catalog import get_club
 from golf_env.club.head import address_rotation
 from golf_env.dynamics import ClubModel, ModelOptions
+from golf_env.dynamics.verification import beam, build
 from golf_env.errors import SimulationError
 from golf_env.motion.base import FrameKinematics, GripMotion, HeldGripMotion
 from golf_env.simulate import simulate
