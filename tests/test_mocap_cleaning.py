@@ -100,6 +100,12 @@ def test_filter_cut_off_rises_with_marker_speed():
     assert gain[10.0] == pytest.approx(1 / (1 + (2 * (2**0.5 - 1) ** 0.125) ** 8), rel=0.05)
 
 
+def test_impossible_cut_offs_are_refused(capture):
+    for f_hi in (0.0, 2.0, 300.0):  # not positive, below f_lo (5 Hz), above Nyquist (250 Hz at 500 Hz)
+        with pytest.raises(ConfigError, match=r"synthetic capture.*f_hi.*0 < f_lo <= f_hi < rate / 2 = 250 Hz"):
+            velocity_filter(capture.captured, GRIP, f_hi=f_hi)
+
+
 def test_changing_cut_off_adds_no_acceleration_spikes():
     """A noisy marker at rest, then moving: while the cut-off starts to rise ahead of the motion, the
     filtered marker's acceleration stays well below the noise of the 20 Hz fixed filter (0.18 of it

@@ -142,6 +142,9 @@ def velocity_filter(ms: MarkerSet, markers: list[str] | None = None, f_lo: float
         out.xyz = np.concatenate([a.xyz, b.xyz])
         return out
     rate = ms.rate
+    if not (0.0 < f_lo <= f_hi < 0.5 * rate):
+        raise ConfigError(f"cut-offs must satisfy 0 < f_lo <= f_hi < rate / 2 = {0.5 * rate:g} Hz, got f_lo = {f_lo:g}, "
+                          f"f_hi = {f_hi:g} Hz", ms.source, "f_hi")
     if not np.all(np.isfinite(ms.get(names))):
         raise ConfigError("patch gaps before filtering", ms.source, "markers")
     bank_f = f_lo * (f_hi / f_lo) ** np.linspace(0, 1, n_bank)
