@@ -9,7 +9,7 @@ import time
 import numpy as np
 
 from golf_env.club.catalog import get_club
-from golf_env.motion.profile import calibrate, list_profiles, load_profile
+from golf_env.robots.profile import calibrate, list_profiles, load_profile
 from golf_env.simulate import simulate_batch
 
 

@@ -16,8 +16,8 @@ import numpy as np
 
 from golf_env.club.catalog import get_club
 from golf_env.impact import find_impact
-from golf_env.motion.mocap.pipeline import recover_swing
-from golf_env.motion.mocap.synthetic import GRIP, HEAD, synthetic_calibration_trial, synthetic_capture
+from golf_env.mocap.pipeline import recover_swing
+from golf_env.mocap.synthetic import GRIP, HEAD, synthetic_calibration_trial, synthetic_capture
 from golf_env.simulate import simulate
 
 KEYS = ["club_speed_mps", "dynamic_loft_deg", "face_angle_deg", "club_path_deg", "attack_angle_deg"]

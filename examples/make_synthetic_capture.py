@@ -9,8 +9,8 @@ same capture as CSV in mm, Y up), plus the static calibration trial.
 import sys
 from pathlib import Path
 
-from golf_env.motion.mocap import write_c3d, write_marker_csv
-from golf_env.motion.mocap.synthetic import lab_frame, synthetic_calibration_trial, synthetic_capture
+from golf_env.mocap import write_c3d, write_marker_csv
+from golf_env.mocap.synthetic import lab_frame, synthetic_calibration_trial, synthetic_capture
 
 out = Path(sys.argv[1] if len(sys.argv) > 1 else Path(__file__).parent / "data")
 out.mkdir(parents=True, exist_ok=True)

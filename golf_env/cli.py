@@ -19,20 +19,20 @@ from golf_env.errors import GolfEnvError
 
 
 def _cmd_simulate(args) -> int:
-    from golf_env.club.spec import load_club
+    from golf_env.club.catalog import load_club
     from golf_env.dynamics.model import ModelOptions
     from golf_env.impact import find_impact
-    from golf_env.motion import get_motion
+    from golf_env.robots import get_motion
     from golf_env.simulate import simulate
 
     club = load_club(args.club)
     motion = get_motion(args.motion, club)
-    hand = getattr(motion, "handedness", club.head.handedness)
+    hand = motion.handedness or club.head.handedness
     if hand != club.head.handedness:
         club = club.for_hand(hand)
         print(f"note: the {hand}-handed robot swings the mirror-image club {club.name}")
     opts = ModelOptions(n_modes=args.modes)
-    result = simulate(club, motion, dt=args.dt, options=opts)
+    result = simulate(club, motion, dt=args.dt, options=opts, full_history=True)
     report = find_impact(result)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -46,7 +46,7 @@ def _cmd_simulate(args) -> int:
 
 
 def _cmd_frequency(args) -> int:
-    from golf_env.club.spec import load_club
+    from golf_env.club.catalog import load_club
     from golf_env.frequency import INCH, shaft_frequency
 
     club = load_club(args.club)
@@ -71,9 +71,10 @@ def _cmd_clubs(args) -> int:
 
 
 def _cmd_profiles(args) -> int:
-    from golf_env.club.spec import load_club
+    from golf_env.club.catalog import load_club
+    from golf_env.constants import MPH
     from golf_env.impact import find_impact
-    from golf_env.motion.profile import MPH, list_profiles, load_profile
+    from golf_env.robots import list_profiles, load_profile
     from golf_env.simulate import simulate
 
     club = load_club(args.club)
@@ -94,9 +95,9 @@ def _cmd_profiles(args) -> int:
 def _cmd_mocap(args) -> int:
     import json
 
-    from golf_env.club.spec import load_club
-    from golf_env.motion.mocap import read_markers
-    from golf_env.motion.mocap.pipeline import compare, recover_swing
+    from golf_env.club.catalog import load_club
+    from golf_env.mocap import read_markers
+    from golf_env.mocap.pipeline import compare, recover_swing
     from golf_env.motion.sampled import write_grip_csv
 
     club = load_club(args.club)
@@ -108,7 +109,7 @@ def _cmd_mocap(args) -> int:
                         f_hi=args.f_hi, start=args.start)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    write_grip_csv(out / "grip.csv", rec.grip.kinematics(rec.grip._t))
+    write_grip_csv(out / "grip.csv", rec.grip.kinematics(rec.grip.times))
     import numpy as np
 
     np.savetxt(out / "measured_head.csv", np.column_stack([rec.t, rec.face_center, rec.face_normal]), delimiter=",",

@@ -15,8 +15,11 @@ import numpy as np
 
 from golf_env.club.head import HeadSpec
 from golf_env.club.shaft import ShaftSpec
+from golf_env.club.spec import ClubSpec
+from golf_env.constants import INCH
+from golf_env.dynamics.model import ClubModel, ModelOptions
 
-INCH = 0.0254
+__all__ = ["FrequencyResult", "shaft_frequency", "INCH"]
 
 
 @dataclass(frozen=True)
@@ -36,9 +39,6 @@ class FrequencyResult:
 def shaft_frequency(shaft: ShaftSpec, clamp_length: float = 5 * INCH, tip_mass: float = 0.205,
                     n_bend: int = 8) -> FrequencyResult:
     """Cycles per minute of the shaft in a frequency analyser (butt clamp, point tip weight)."""
-    from golf_env.club.spec import ClubSpec
-    from golf_env.dynamics.model import ClubModel, ModelOptions
-
     test_shaft = replace(shaft, clamp=clamp_length, damping_ratio=0.0)
     test_shaft.validate("<frequency test>", "shaft")
     weight = HeadSpec(mass=tip_mass, cg=np.zeros(3), inertia=np.zeros((3, 3)), face_center=np.zeros(3),

@@ -3,10 +3,17 @@
 World frame W: ball centre at the origin, X toward the target, Z up, Y toward a right-handed
 golfer. **Impact** is the first time *in the downswing* that the face centre, moving toward the
 target (v_x > 0), passes the plane ``x = -R_b`` while within ``window`` (0.1 m) of the ball in y and
-z. The downswing starts at the top of the backswing: the last reversal of the head's motion before
-the head's speed peak. The crossing time is found by root finding (Brent) on the
-continuous solution (Hermite interpolation of the club state, exact grip motion), not by picking
-a sample. No crossing -> ``ImpactReport(impact=False, reason=..., closest approach)``.
+z. The downswing starts at the top of the backswing: the last reversal of the head's motion (or
+speed minimum below 5 % of the peak) before the head's speed peak. The crossing is bracketed on the
+integrator's nodes, located on the cubic Hermite track of the face centre, then polished by Newton
+iterations on the continuous solution (Hermite club state, exact grip motion at the root, expanded to
+first order for the ~1e-10 s Newton corrections) to |x + R_b| < 1e-10 m. No crossing ->
+``ImpactReport(impact=False, reason=..., closest approach)``.
+
+The integrator runs the same rule as a *streaming* detector (``golf_env.dynamics.integrator``) to
+stop a swing a few steps after its strike; here the rule is applied to the whole face track that was
+integrated, and where the two disagree (a top found only in hindsight) the member's bracketing
+states come from its history or a re-integration, so a report never depends on where a swing stopped.
 
 Metrics (signs for a right-handed golfer; ``n`` the face normal, ``v`` the face-centre velocity):
 
@@ -17,10 +24,14 @@ Metrics (signs for a right-handed golfer; ``n`` the face normal, ``v`` the face-
 * ``dynamic_lie_deg``: angle of the tip section of the shaft above the ground, in the vertical
   plane across the target line (the face-on view);
 * ``impact_toe_offset_m`` / ``impact_high_offset_m``: where the ball touches the face relative to
-  the face centre, along the face's toe and up directions;
+  the face centre, along the face's toe and up directions (``golf_env.geometry.face_frame``);
 * deformation, from the tip-section rotation vector phi (in C) relative to the undeformed club:
   ``loft_change_deg`` = -phi_y, ``droop_deg`` = phi_z (toe-down +), ``closure_deg`` = -phi_x (closing +),
-  ``lead_deflection_m`` (along z_C), ``toe_down_deflection_m`` (along y_C).
+  ``lead_deflection_m`` (along z_C), ``toe_down_deflection_m`` (along y_C);
+* ``grip_speed_mps``, ``grip_angular_speed_radps`` of the club frame; ``downswing_time_s`` from the top.
+
+A left-handed club's metrics are those of the mirror-image (right-handed) swing, so signs read the
+same for both hands.
 """
 
 from __future__ import annotations
@@ -30,13 +41,22 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from golf_env.club.head import MIRROR, mirror_matrix
-from golf_env.motion.base import FrameKinematics
-from golf_env.motion.splines import cubic_hermite_basis, cubic_hermite_root
+from golf_env.constants import BALL_RADIUS, IMPACT_WINDOW, MPH
+from golf_env.dynamics.integrator import SLOW_FRACTION, point_W
+from golf_env.dynamics.model import ClubModel
+from golf_env.simulate import BatchResult, SwingResult, simulate_batch
 
-BALL_RADIUS = 0.021335  # m
-WINDOW = 0.1  # m
-MPS_TO_MPH = 1.0 / 0.44704
+WINDOW = IMPACT_WINDOW
+MPS_TO_MPH = 1.0 / MPH
+
+#: the metrics of a report, in order (``ImpactReport.metrics`` keys)
+METRICS = ("time_s", "club_speed_mps", "cg_speed_mps", "dynamic_loft_deg", "face_angle_deg", "attack_angle_deg",
+           "club_path_deg", "face_to_path_deg", "spin_loft_deg", "dynamic_lie_deg", "impact_toe_offset_m",
+           "impact_high_offset_m", "loft_change_deg", "droop_deg", "closure_deg", "lead_deflection_m",
+           "toe_down_deflection_m", "grip_speed_mps", "grip_angular_speed_radps", "downswing_time_s")
+FACE_METRICS = ("club_speed_mps", "dynamic_loft_deg", "face_angle_deg", "attack_angle_deg", "club_path_deg",
+                "face_to_path_deg", "spin_loft_deg")
+_DEG = 180.0 / np.pi
 
 
 @dataclass
@@ -92,155 +112,379 @@ def _split_unit(key: str):
     return key, ""
 
 
-def downswing_start(fc_velocity: np.ndarray):
-    """Node index of the top of the backswing, from face-centre velocities (N+1, 3) or (B, N+1, 3):
-    the last reversal of the head's motion (or speed minimum below 5 % of the peak) before the
-    downswing's speed peak; 0 when the motion starts at the top. A waggle or a slow pass near the
-    ball at address comes before the top, so it is never taken for the strike."""
-    v = np.asarray(fc_velocity)
-    one = v.ndim == 2
-    v = v[None] if one else v
-    speed = np.linalg.norm(v, axis=2)
-    i_peak = np.argmax(speed, axis=1)
-    vmax = speed[np.arange(len(v)), i_peak]
-    dots = np.einsum("bij,bij->bi", v[:, :-1], v[:, 1:])
-    j = np.arange(1, speed.shape[1] - 1)
-    reversal = dots[:, 1:] <= 0.0
-    slow_min = ((speed[:, 1:-1] <= speed[:, :-2]) & (speed[:, 1:-1] <= speed[:, 2:])
-                & (speed[:, 1:-1] < 0.05 * vmax[:, None]))
-    ok = (reversal | slow_min) & (j[None] < i_peak[:, None])
-    top = np.where(ok, j[None], 0).max(axis=1)
-    return int(top[0]) if one else top
-
-
-class _Swings:
-    """A SwingResult or BatchResult seen as B swings: node arrays and exact kinematics at any time."""
-
-    def __init__(self, res):
-        from golf_env.simulate import BatchResult
-
-        self.model = res.model
-        m = self.model.n_modes
-        if isinstance(res, BatchResult):
-            self.t, self.q, self.qd, self.qdd = res.t, res.Y[..., :m], res.Y[..., m:], res.Ydd
-            N = res.t.shape[1] - 1
-            self.drive = res.drive[:, 0: 2 * N + 1: 2]
-            self._batch = res
-            mot = res.motions
-            if hasattr(mot, "member"):
-                self._kin = lambda tt: mot.kinematics(tt).map(lambda a: a.reshape((-1,) + a.shape[2:]))
-            else:
-                self._kin = lambda tt: FrameKinematics.concatenate([res.motion(b).kinematics(tt[b])
-                                                                    for b in range(len(tt))])
-        else:
-            self.t, self.q, self.qd, self.qdd = res.t[None], res.q[None], res.qd[None], res.qdd[None]
-            self.drive = res.drive[None]
-            self._batch = None
-            self._kin = lambda tt: res.motion.kinematics(tt[0])
-            self._node_kin = res.kin
-        self.B = self.t.shape[0]
-
-    def node_kinematics(self):
-        if self._batch is None:
-            return self._node_kin
-        return self._kin(self.t)
-
-    def kinematics_at(self, tstar):
-        return self._kin(np.asarray(tstar, dtype=float)[:, None])
-
-
-
-
-
-
-def _hermite(t, y, yd, tstar):
-    """Cubic Hermite between nodes for each member: t (B, N+1) uniform, y/yd (B, N+1, k), tstar (B,)."""
-    B = t.shape[0]
-    step = t[:, 1] - t[:, 0]
-    i = np.clip(np.floor((tstar - t[:, 0]) / step + 1e-9).astype(int), 0, t.shape[1] - 2)
-    rows = np.arange(B)
-    h = t[rows, i + 1] - t[rows, i]
-    u = ((tstar - t[rows, i]) / h)[:, None]
-    h = h[:, None]
-    h00, h10, h01, h11 = cubic_hermite_basis(u)
-    return h00 * y[rows, i] + h10 * h * yd[rows, i] + h01 * y[rows, i + 1] + h11 * h * yd[rows, i + 1]
-
-
-def find_impacts(res, ball_radius: float = BALL_RADIUS, window: float = WINDOW) -> list:
-    """ImpactReports for a SwingResult (one) or a BatchResult (every member), vectorised over members.
-
-    The crossing is bracketed on the node values, located on the cubic Hermite track of the face
-    centre, then polished by Newton iterations on the exact continuous solution (Hermite club state,
-    exact grip motion) to |x + R_b| < 1e-10 m.
-    """
-    from golf_env.simulate import _head_point
-
-    sw = _Swings(res)
-    model, B = sw.model, sw.B
-    n1 = sw.t.shape[1]
-    m = model.n_modes
-    kin = sw.node_kinematics()
-    fc = model.club.head.face_center
-    r, v = _head_point(model, kin, sw.q.reshape(-1, m), sw.qd.reshape(-1, m), sw.drive.reshape(-1, 15), fc)
-    r, v = r.reshape(B, n1, 3), v.reshape(B, n1, 3)
-    reports = [None] * B
-    tstar = np.full(B, np.nan)
-    tops = downswing_start(v)
+# ---- the rule on a face track (compiled) --------------------------------------------------------
+def _detect_py(face, n_valid, ball_radius, window, top, cross):
+    """The rule of the module docstring on face tracks (B, n, 6) [r, v] over the first n_valid[b]
+    nodes: top[b] = node of the top of the backswing, cross[b] = node before the crossing or -1."""
+    B = face.shape[0]
     for b in range(B):
-        j0 = int(tops[b])
-        g = r[b, :, 0] + ball_radius
-        near = (np.abs(r[b, :, 1]) < window) & (np.abs(r[b, :, 2]) < window)
-        idx = np.nonzero((g[j0:-1] < 0) & (g[j0 + 1:] >= 0) & (near[j0:-1] | near[j0 + 1:])
-                         & ((v[b, j0:-1, 0] > 0) | (v[b, j0 + 1:, 0] > 0)))[0]
-        if idx.size == 0:
-            reports[b] = _miss(sw.t[b], r[b], v[b], g, j0)
+        n = n_valid[b]
+        vmax = -1.0
+        ipk = 0
+        for k in range(n):
+            s = np.sqrt(face[b, k, 3] ** 2 + face[b, k, 4] ** 2 + face[b, k, 5] ** 2)
+            if s > vmax:
+                vmax, ipk = s, k
+        t_b = 0
+        for j in range(1, min(ipk, n - 1)):
+            dot = face[b, j, 3] * face[b, j + 1, 3] + face[b, j, 4] * face[b, j + 1, 4] + face[b, j, 5] * face[b, j + 1, 5]
+            sj = np.sqrt(face[b, j, 3] ** 2 + face[b, j, 4] ** 2 + face[b, j, 5] ** 2)
+            sa = np.sqrt(face[b, j - 1, 3] ** 2 + face[b, j - 1, 4] ** 2 + face[b, j - 1, 5] ** 2)
+            sc = np.sqrt(face[b, j + 1, 3] ** 2 + face[b, j + 1, 4] ** 2 + face[b, j + 1, 5] ** 2)
+            if dot <= 0.0 or (sj <= sa and sj <= sc and sj < SLOW_FRACTION * vmax):
+                t_b = j
+        top[b] = t_b
+        cross[b] = -1
+        for k in range(t_b, n - 1):
+            g0 = face[b, k, 0] + ball_radius
+            g1 = face[b, k + 1, 0] + ball_radius
+            near = ((abs(face[b, k, 1]) < window and abs(face[b, k, 2]) < window)
+                    or (abs(face[b, k + 1, 1]) < window and abs(face[b, k + 1, 2]) < window))
+            if g0 < 0.0 and g1 >= 0.0 and near and (face[b, k, 3] > 0.0 or face[b, k + 1, 3] > 0.0):
+                cross[b] = k
+                break
+
+
+def _hermite_root_py(y0, d0, y1, d1):
+    """u in [0, 1] where the cubic Hermite with values y0 < 0 <= y1 and scaled rates d0, d1 crosses
+    zero (bisection to 2^-60, as ``motion.splines.cubic_hermite_root``)."""
+    lo, hi = 0.0, 1.0
+    for _ in range(60):
+        u = 0.5 * (lo + hi)
+        f = ((2 * u ** 3 - 3 * u ** 2 + 1) * y0 + (u ** 3 - 2 * u ** 2 + u) * d0 + (-2 * u ** 3 + 3 * u ** 2) * y1
+             + (u ** 3 - u ** 2) * d1)
+        if f < 0:
+            lo = u
+        else:
+            hi = u
+    return 0.5 * (lo + hi)
+
+
+def _hermite_at_py(Yc, h, u, m, out):
+    """Modal [q, qd] (2m,) at fraction u of a step h between bracket nodes Yc (2, 3m) [q, qd, qdd]."""
+    h00 = 2 * u ** 3 - 3 * u ** 2 + 1
+    h10 = u ** 3 - 2 * u ** 2 + u
+    h01 = -2 * u ** 3 + 3 * u ** 2
+    h11 = u ** 3 - u ** 2
+    for i in range(m):
+        out[i] = h00 * Yc[0, i] + h10 * h * Yc[0, m + i] + h01 * Yc[1, i] + h11 * h * Yc[1, m + i]
+        out[m + i] = h00 * Yc[0, m + i] + h10 * h * Yc[0, 2 * m + i] + h01 * Yc[1, m + i] + h11 * h * Yc[1, 2 * m + i]
+
+
+def _frame_at(kin, dt, out):
+    """The club-frame sample kin (24,) [pos, R, vel, acc, omega, alpha] moved by dt (s) to first
+    order (the Newton corrections are ~1e-10 s): out (24,)."""
+    for i in range(24):
+        out[i] = kin[i]
+    w0, w1, w2 = kin[18], kin[19], kin[20]
+    for a in range(3):
+        out[a] = kin[a] + dt * kin[12 + a] + 0.5 * dt * dt * kin[15 + a]
+        out[12 + a] = kin[12 + a] + dt * kin[15 + a]
+        out[18 + a] = kin[18 + a] + dt * kin[21 + a]
+    for j in range(3):  # dR/dt = omega~ R, column by column
+        c0, c1, c2 = kin[3 + j], kin[6 + j], kin[9 + j]
+        out[3 + j] = c0 + dt * (w1 * c2 - w2 * c1)
+        out[6 + j] = c1 + dt * (w2 * c0 - w0 * c2)
+        out[9 + j] = c2 + dt * (w0 * c1 - w1 * c0)
+
+
+def _drive_of(k, g, out):
+    """Drive coefficients (15,) of a packed club-frame sample k (24,)."""
+    for i in range(3):
+        out[i] = k[3 + i] * k[15] + k[6 + i] * k[16] + k[9 + i] * (k[17] + g)
+        out[3 + i] = k[3 + i] * k[21] + k[6 + i] * k[22] + k[9 + i] * k[23]
+        out[12 + i] = k[3 + i] * k[18] + k[6 + i] * k[19] + k[9 + i] * k[20]
+    out[6] = out[12] * out[12]
+    out[7] = out[13] * out[13]
+    out[8] = out[14] * out[14]
+    out[9] = out[12] * out[13]
+    out[10] = out[12] * out[14]
+    out[11] = out[13] * out[14]
+
+
+def _interval(ts, t0, step, n, imax):
+    """Which bracket interval (0: nodes n-1..n, 1: n..n+1, 2: n+1..n+2) holds time ts: the node grid's
+    interval floor((ts - t0) / step + 1e-9), clipped to the grid, as ``SwingResult.state_at``."""
+    i = int(np.floor((ts - t0) / step + 1e-9))
+    i = min(max(i, 0), imax)
+    return min(max(i - n, -1), 1) + 1
+
+
+def _polish_py(live, Yc, tb, t0, step, n, imax, t_root, kin0, g, ball_radius, fm, cm, P2, J3, R_CH, n_H, left, t_top,
+               out, state, iterations):
+    """Newton polish and metrics of every live member: Yc (B, 4, 3m) the states [q, qd, qdd] at the
+    nodes n-1 .. n+2 around the crossing (node n), tb (B, 4) their times, t0, step (B,) the node grid,
+    imax (B,) its last interval, t_root (B,) start times, kin0 (B, 24) the exact club frame at t_root;
+    fm / cm the face-centre / CG point maps (tuples); P2 (2, m) tip deflection, J3 (3, m) tip rotation.
+    out (B, len(METRICS)) metrics; state (B, 12) [face r, face v, cg v, t*, ...] for the window check.
+    The club frame between t_root and the polished time is kin0 to first order in the difference."""
+    B = Yc.shape[0]
+    m = J3.shape[1]
+    y = np.empty(2 * m)
+    d = np.empty(15)
+    kk = np.empty(24)
+    face = np.empty(9)
+    cg = np.empty(9)
+    for b in range(B):
+        if not live[b]:
             continue
-        n = j0 + idx[0]
-        # root of the Hermite track of x on [t_n, t_n+1] by bisection
-        ta, tb = sw.t[b, n], sw.t[b, n + 1]
-        h = tb - ta
-        tstar[b] = ta + cubic_hermite_root(g[n], v[b, n, 0] * h, g[n + 1], v[b, n + 1, 0] * h) * h
-    live = np.nonzero(np.isfinite(tstar))[0]
-    if live.size:
-        ts = tstar[live]
-        for _ in range(2):  # Newton polish on the exact continuous solution (from a ~1e-8 m start)
-            r_fc, v_fc = _states_at(sw, live, ts, face_only=True)
-            ts = ts - (r_fc[:, 0] + ball_radius) / v_fc[:, 0]
-        st = _states_at(sw, live, ts)
-        for k, b in enumerate(live):
-            s = {key: (val[k] if isinstance(val, np.ndarray) else val) for key, val in st.items() if key != "kin"}
-            s["kin"] = st["kin"].select(slice(k, k + 1))
-            s["t"] = float(ts[k])
-            if abs(s["face_center"][1]) >= window or abs(s["face_center"][2]) >= window or s["face_velocity"][0] <= 0:
-                reports[b] = _miss(sw.t[b], r[b], v[b], r[b, :, 0] + ball_radius, tops[b])
-                continue
-            reports[b] = ImpactReport(True, impact_metrics(s, ball_radius, t_top=sw.t[b, tops[b]],
-                                                           handedness=model.club.head.handedness))
-    return reports
+        ts = t_root[b]
+        for it in range(iterations + 1):  # Newton on x + R_b = 0 along the continuous solution, then the state
+            j = _interval(ts, t0[b], step[b], n[b], imax[b])
+            hb = tb[b, j + 1] - tb[b, j]
+            _hermite_at_py(Yc[b, j: j + 2], hb, (ts - tb[b, j]) / hb, m, y)
+            _frame_at(kin0[b], ts - t_root[b], kk)
+            _drive_of(kk, g, d)
+            point_W(y[:m], y[m:], d, kk[0:3], kk[3:12].reshape((3, 3)), kk[12:15], kk[18:21], fm[0], fm[1], fm[2],
+                    fm[3], fm[4], fm[5], fm[6], face)
+            if it < iterations:
+                ts = ts - (face[0] + ball_radius) / face[3]
+        R = kk[3:12].reshape((3, 3))
+        point_W(y[:m], y[m:], d, kk[0:3], R, kk[12:15], kk[18:21], cm[0], cm[1], cm[2], cm[3], cm[4], cm[5], cm[6],
+                cg)
+        phi = np.zeros(3)
+        tip = np.zeros(2)
+        for j in range(m):
+            for a in range(3):
+                phi[a] += J3[a, j] * y[j]
+            for a in range(2):
+                tip[a] += P2[a, j] * y[j]
+        # head rotation R_WH = R_WC exp(phi~) R_CH, face normal n = R_WH n_H
+        Rphi = _rotvec(phi)
+        nrm = np.zeros(3)
+        tangent = np.zeros(3)
+        for a in range(3):
+            for i in range(3):
+                ri = 0.0
+                for j in range(3):
+                    rj = 0.0
+                    for k in range(3):
+                        rj += R_CH[j, k] * n_H[k]
+                    ri += Rphi[i, j] * rj
+                nrm[a] += R[a, i] * ri
+                tangent[a] += R[a, i] * Rphi[i, 0]
+        for a in range(3):
+            state[b, a] = face[a]
+            state[b, 3 + a] = face[3 + a]
+            state[b, 6 + a] = cg[3 + a]
+        state[b, 9] = ts
+        _metrics_py(ts, face[0:3], face[3:6], cg[3:6], nrm, tangent, phi, tip, kk[12:15], kk[18:21], ball_radius,
+                    left, t_top[b], out[b])
 
 
-def _states_at(sw, members, ts, face_only: bool = False):
-    """Head states of ``members`` at times ``ts`` on the continuous solution (or, with ``face_only``,
-    just the face centre's position and velocity)."""
-    from golf_env.simulate import _head_point, head_states
+def _rotvec(phi):
+    """Rotation matrix of a rotation vector (Rodrigues)."""
+    th = np.sqrt(phi[0] ** 2 + phi[1] ** 2 + phi[2] ** 2)
+    K = np.zeros((3, 3))
+    K[0, 1], K[0, 2], K[1, 0], K[1, 2], K[2, 0], K[2, 1] = -phi[2], phi[1], phi[2], -phi[0], -phi[1], phi[0]
+    if th < 1e-12:
+        return np.eye(3) + K + 0.5 * (K @ K)
+    return np.eye(3) + (np.sin(th) / th) * K + ((1.0 - np.cos(th)) / (th * th)) * (K @ K)
 
-    q = _hermite(sw.t[members], sw.q[members], sw.qd[members], ts)
-    qd = _hermite(sw.t[members], sw.qd[members], sw.qdd[members], ts)
-    tt = np.full(sw.B, np.nan)
-    tt[members] = ts
-    if sw._batch is None:
-        kin = sw.kinematics_at(ts)
+
+def _face_metrics_py(n, v, out):
+    """The TrackMan-style delivery metrics of a face (FACE_METRICS order) into out (7,)."""
+    nn = np.sqrt(n[0] ** 2 + n[1] ** 2 + n[2] ** 2)
+    n0, n1, n2 = n[0] / nn, n[1] / nn, n[2] / nn
+    speed = np.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)
+    face = np.arctan2(-n1, n0) * _DEG
+    path = np.arctan2(-v[1], v[0]) * _DEG
+    out[0] = speed
+    out[1] = np.arctan2(n2, np.hypot(n0, n1)) * _DEG
+    out[2] = face
+    out[3] = np.arctan2(v[2], np.hypot(v[0], v[1])) * _DEG
+    out[4] = path
+    out[5] = face - path
+    c = (n0 * v[0] + n1 * v[1] + n2 * v[2]) / speed
+    out[6] = np.arccos(min(1.0, max(-1.0, c))) * _DEG
+
+
+def _metrics_py(t, fc, fv, cv, n, tangent, phi, tip, grip_v, grip_w, ball_radius, left, t_top, out):
+    """Every metric (METRICS order) of one head state into out: face centre fc, its velocity fv, the
+    CG velocity cv, face normal n, tip-section tangent (all W), tip rotation phi (C), tip deflection
+    (toe-down, lead), grip velocity and angular velocity (W). ``left``: report the mirror image."""
+    S = -1.0 if left else 1.0  # the XZ-plane mirror flips y; phi is a pseudo-vector in the mirrored C
+    fc1, fv1, cv1, n1, tg1 = S * fc[1], S * fv[1], S * cv[1], S * n[1], S * tangent[1]
+    ph0, ph2, td = S * phi[0], S * phi[2], S * tip[0]
+    nn = np.sqrt(n[0] ** 2 + n1 ** 2 + n[2] ** 2)
+    u0, u1, u2 = n[0] / nn, n1 / nn, n[2] / nn
+    fm = np.empty(7)
+    _face_metrics_py(np.array([u0, u1, u2]), np.array([fv[0], fv1, fv[2]]), fm)
+    lie = np.arctan2(-tangent[2], abs(tg1)) * _DEG
+    # where the ball touches the face: the face's up (Z on the face plane) and toe = n x up
+    up0, up1, up2 = -u2 * u0, -u2 * u1, 1.0 - u2 * u2
+    un = np.sqrt(up0 ** 2 + up1 ** 2 + up2 ** 2)
+    up0, up1, up2 = up0 / un, up1 / un, up2 / un
+    to0, to1, to2 = u1 * up2 - u2 * up1, u2 * up0 - u0 * up2, u0 * up1 - u1 * up0
+    d0, d1, d2 = -ball_radius * u0 - fc[0], -ball_radius * u1 - fc1, -ball_radius * u2 - fc[2]
+    out[0] = t
+    out[1] = fm[0]
+    out[2] = np.sqrt(cv[0] ** 2 + cv1 ** 2 + cv[2] ** 2)
+    for i in range(1, 7):
+        out[2 + i] = fm[i]
+    out[9] = lie
+    out[10] = d0 * to0 + d1 * to1 + d2 * to2
+    out[11] = d0 * up0 + d1 * up1 + d2 * up2
+    out[12] = -phi[1] * _DEG
+    out[13] = ph2 * _DEG
+    out[14] = -ph0 * _DEG
+    out[15] = tip[1]
+    out[16] = td
+    out[17] = np.sqrt(grip_v[0] ** 2 + grip_v[1] ** 2 + grip_v[2] ** 2)
+    out[18] = np.sqrt(grip_w[0] ** 2 + grip_w[1] ** 2 + grip_w[2] ** 2)
+    out[19] = t - t_top
+
+
+try:
+    import numba as _nb
+
+    detect = _nb.njit(cache=True)(_detect_py)
+    _hermite_at_py = _nb.njit(cache=True)(_hermite_at_py)
+    _frame_at = _nb.njit(cache=True)(_frame_at)
+    _drive_of = _nb.njit(cache=True)(_drive_of)
+    _rotvec = _nb.njit(cache=True)(_rotvec)
+    _face_metrics_py = _nb.njit(cache=True)(_face_metrics_py)
+    _metrics_py = _nb.njit(cache=True)(_metrics_py)
+    _hermite_root = _nb.njit(cache=True)(_hermite_root_py)
+    _interval = _nb.njit(cache=True)(_interval)
+    _polish = _nb.njit(cache=True)(_polish_py)
+except ImportError:  # pragma: no cover
+    detect, _hermite_root, _polish = _detect_py, _hermite_root_py, _polish_py
+
+
+# ---- reports -------------------------------------------------------------------------------------
+@dataclass
+class ImpactTable:
+    """Impact metrics of B swings as columns (the robot-test campaign's input).
+
+    ``impact`` (B,) bool; ``metrics``: name -> (B,) array (NaN for a miss); ``reports`` builds the
+    per-swing ``ImpactReport`` list (misses with their reason and closest approach).
+    """
+
+    impact: np.ndarray
+    metrics: dict
+    misses: dict  # member -> ImpactReport of the miss
+
+    def __len__(self) -> int:
+        return self.impact.size
+
+    def reports(self) -> list:
+        names = list(METRICS)
+        rows = np.column_stack([self.metrics[k] for k in names]).tolist()
+        return [ImpactReport(True, dict(zip(names, row))) if hit else self.misses[b]
+                for b, (hit, row) in enumerate(zip(self.impact.tolist(), rows))]
+
+
+def _tracks(res):
+    """(face (B, n, 6), n_valid (B,), node times (B, n), per-member bracket source) of a result."""
+    if isinstance(res, SwingResult):
+        if res.face is not None:
+            face = res.face[None]
+        else:
+            r, v = res.face_center
+            face = np.concatenate([r, v], axis=1)[None]
+        return np.ascontiguousarray(face), np.array([len(res.t)], dtype=np.int64), res.t[None]
+    n_valid = np.where(res.diverged, 0, res.n_done).astype(np.int64)
+    return res.face, n_valid, res.t
+
+
+def _brackets(res, cross, n_valid):
+    """States [q, qd, qdd] (B, 4, 3m) at the nodes cross - 1 .. cross + 2 of every member with a crossing
+    (zeros where a node does not exist)."""
+    m = res.model.n_modes
+    B = cross.size
+    Yc = np.zeros((B, 4, 3 * m))
+    live = np.nonzero(cross >= 0)[0]
+    if isinstance(res, SwingResult):
+        hist = (np.concatenate([res.q, res.qd], axis=1)[None], res.qdd[None])
+    elif res.Y is not None:
+        hist = (res.Y, res.Ydd)
     else:
-        full = np.where(np.isfinite(tt), tt, sw.t[:, 0])
-        kin = sw.kinematics_at(full).select(members)
-    if face_only:
-        return _head_point(sw.model, kin, q, qd, kin.drive(sw.model.options.gravity), sw.model.club.head.face_center)
-    return head_states(sw.model, kin, q, qd)
+        same = (res.crossing == cross) & (cross >= 0)
+        Yc[same] = res.bracket[same]
+        redo = np.nonzero((cross >= 0) & ~same)[0]
+        if not redo.size:
+            return Yc
+        # the streaming detector saw another crossing: integrate those members again, whole
+        again = simulate_batch(model=res.model, motions=res.motions.subset(redo), dt=res.dt, keep="all",
+                               on_divergence="mask")
+        Y = np.zeros((B,) + again.Y.shape[1:])
+        Ydd = np.zeros((B,) + again.Ydd.shape[1:])
+        Y[redo], Ydd[redo] = again.Y, again.Ydd
+        hist, live = (Y, Ydd), redo
+    Y, Ydd = hist
+    for j in range(4):
+        k = cross[live] - 1 + j
+        ok = (k >= 0) & (k < n_valid[live])
+        b, k = live[ok], k[ok]
+        Yc[b, j, :2 * m] = Y[b, k]
+        Yc[b, j, 2 * m:] = Ydd[b, k]
+    return Yc
 
 
+def _exact_frames(res, t_star, live, t_nodes):
+    """The exact club frame (B, 24) packed [pos, R, vel, acc, omega, alpha] at t_star (live members)."""
+    B = t_star.size
+    tt = np.where(live, t_star, t_nodes[:, 0])
+    if isinstance(res, SwingResult):
+        k = res.motion.kinematics(tt)
+    else:
+        k = res.motions.kinematics(tt[:, None]).select((slice(None), 0))
+    return np.ascontiguousarray(np.concatenate([k.position, k.R.reshape(B, 9), k.velocity, k.acceleration, k.omega,
+                                                k.alpha], axis=1))
 
 
-def _miss(t, r, v, g, j0) -> ImpactReport:
+def impact_table(res, ball_radius: float = BALL_RADIUS, window: float = WINDOW) -> ImpactTable:
+    """Impact metrics of a SwingResult (one row) or a BatchResult (every member), vectorised in compiled
+    code over the members (see the module docstring)."""
+    model: ClubModel = res.model
+    face, n_valid, t = _tracks(res)
+    B = face.shape[0]
+    top = np.zeros(B, dtype=np.int64)
+    cross = np.zeros(B, dtype=np.int64)
+    detect(face, n_valid, float(ball_radius), float(window), top, cross)
+    live = cross >= 0
+    rows = np.arange(B)
+    n0 = np.maximum(cross, 0)
+    t_n = t[rows, n0]
+    h = t[rows, np.minimum(n0 + 1, t.shape[1] - 1)] - t_n
+    u = np.zeros(B)
+    for b in np.nonzero(live)[0]:
+        n = cross[b]
+        u[b] = _hermite_root(face[b, n, 0] + ball_radius, face[b, n, 3] * h[b], face[b, n + 1, 0] + ball_radius,
+                             face[b, n + 1, 3] * h[b])
+    Yc = _brackets(res, cross, n_valid)
+    nodes = np.clip(cross[:, None] + np.arange(-1, 3), 0, t.shape[1] - 1)
+    tb = np.ascontiguousarray(t[rows[:, None], nodes])
+    head = model.club.head
+    fm = model.point_map(head.face_center).arrays()
+    cm = model.point_map(head.cg).arrays()
+    P2 = np.ascontiguousarray(model.raw["P_tip"][1:] @ model.Phi)
+    J3 = np.ascontiguousarray(model.raw["J_tip"] @ model.Phi)
+    out = np.full((B, len(METRICS)), np.nan)
+    state = np.zeros((B, 12))
+    grid = (tb, np.ascontiguousarray(t[:, 0]), np.ascontiguousarray(t[:, 1] - t[:, 0]), cross, n_valid - 2)
+    args = (float(model.options.gravity), float(ball_radius), fm, cm, P2, J3, np.ascontiguousarray(head.R_CH),
+            np.ascontiguousarray(head.face_normal), head.handedness == "left", t[rows, top].copy(), out, state)
+    # Newton from the Hermite root with the exact grip motion there, then again from the first iterate
+    # (~1e-9 s away) with the exact motion there; the last correction (~1e-17 s) expands it to first order
+    t_root = t_n + u * h
+    _polish(live, Yc, *grid, t_root, _exact_frames(res, t_root, live, t), *args, 1)
+    t_root = np.where(live, state[:, 9], t_root)
+    _polish(live, Yc, *grid, t_root, _exact_frames(res, t_root, live, t), *args, 1)
+    inside = (np.abs(state[:, 1]) < window) & (np.abs(state[:, 2]) < window) & (state[:, 3] > 0)
+    hit = live & inside
+    out[~hit] = np.nan
+    misses = {int(b): _miss(t[b, :n_valid[b]], face[b, :n_valid[b]], ball_radius, int(top[b]), diverged=n_valid[b] == 0)
+              for b in np.nonzero(~hit)[0]}
+    return ImpactTable(hit, {k: out[:, i] for i, k in enumerate(METRICS)}, misses)
+
+
+def _miss(t, face, ball_radius, j0, diverged=False) -> ImpactReport:
+    if diverged or face.shape[0] == 0:
+        return ImpactReport(False, reason="the simulation diverged", closest_approach={})
+    r, v = face[:, :3], face[:, 3:]
+    g = r[:, 0] + ball_radius
     dist = np.linalg.norm(r, axis=1)
     k = int(np.argmin(dist))
     crossed = np.any((g[j0:-1] < 0) & (g[j0 + 1:] >= 0))
@@ -252,85 +496,51 @@ def _miss(t, r, v, g, j0) -> ImpactReport:
         "club_speed_mps": float(np.linalg.norm(v[k]))})
 
 
+def find_impacts(res, ball_radius: float = BALL_RADIUS, window: float = WINDOW) -> list:
+    """ImpactReports for a SwingResult (one) or a BatchResult (every member)."""
+    return impact_table(res, ball_radius, window).reports()
+
+
 def find_impact(result, ball_radius: float = BALL_RADIUS, window: float = WINDOW) -> ImpactReport:
     """Detect impact on one SwingResult and compute its report."""
     return find_impacts(result, ball_radius, window)[0]
 
 
-def _mirror_state(s: dict) -> dict:
-    """A left-handed state seen in the mirror (XZ-plane): the right-handed swing it is the image of."""
-    out = dict(s)
-    for k in ("face_normal", "face_velocity", "cg_velocity", "face_center", "cg"):
-        out[k] = MIRROR * s[k]
-    out["R_WC"] = mirror_matrix(s["R_WC"])
-    out["tip_rotation"] = np.array([-1.0, 1.0, -1.0]) * s["tip_rotation"]  # a pseudo-vector in the mirrored C
-    out["tip_deflection"] = np.array([-1.0, 1.0]) * s["tip_deflection"]
-    return out
+def downswing_start(fc_velocity: np.ndarray):
+    """Node index of the top of the backswing from face-centre velocities (N+1, 3) or (B, N+1, 3)
+    (the rule of the module docstring); 0 when the motion starts at the top."""
+    v = np.asarray(fc_velocity, dtype=float)
+    one = v.ndim == 2
+    v = v[None] if one else v
+    face = np.ascontiguousarray(np.concatenate([np.full(v.shape, -1.0), v], axis=2))  # positions never cross
+    top = np.zeros(len(v), dtype=np.int64)
+    detect(face, np.full(len(v), v.shape[1], dtype=np.int64), 0.0, 0.0, top, np.zeros(len(v), dtype=np.int64))
+    return int(top[0]) if one else top
 
 
 def face_metrics(face_normal, face_velocity) -> dict:
     """The TrackMan-style delivery metrics of a face (normal n, face-centre velocity v, both in W):
     club speed, dynamic loft, face angle, attack angle, club path, face to path, spin loft."""
-    n = np.asarray(face_normal, dtype=float)
-    n = n / np.linalg.norm(n)
-    v = np.asarray(face_velocity, dtype=float)
-    speed = float(np.linalg.norm(v))
-    face = np.degrees(np.arctan2(-n[1], n[0]))
-    path = np.degrees(np.arctan2(-v[1], v[0]))
-    return {
-        "club_speed_mps": speed,
-        "dynamic_loft_deg": float(np.degrees(np.arctan2(n[2], np.hypot(n[0], n[1])))),
-        "face_angle_deg": float(face),
-        "attack_angle_deg": float(np.degrees(np.arctan2(v[2], np.hypot(v[0], v[1])))),
-        "club_path_deg": float(path),
-        "face_to_path_deg": float(face - path),
-        "spin_loft_deg": float(np.degrees(np.arccos(np.clip(np.dot(n, v) / speed, -1.0, 1.0)))),
-    }
+    out = np.empty(len(FACE_METRICS))
+    _face_metrics_py(np.asarray(face_normal, dtype=float), np.asarray(face_velocity, dtype=float), out)
+    return dict(zip(FACE_METRICS, out.tolist()))
 
 
 def impact_metrics(s: dict, ball_radius: float = BALL_RADIUS, t_top: float | None = None,
                    handedness: str = "right") -> dict:
-    """All impact metrics from the head state dict at the impact time (as ``SwingResult.at(t)`` gives it).
-
-    For a left-handed club the metrics are those of the mirror-image (right-handed) swing, so signs
-    read the same for both hands (face open positive, path in-to-out positive, toe-down positive).
-    """
-    if handedness == "left":
-        s = _mirror_state(s)
-    n = s["face_normal"] / np.linalg.norm(s["face_normal"])
-    vc = s["cg_velocity"]
-    phi = s["tip_rotation"]
-    fm = face_metrics(n, s["face_velocity"])
-    # lower-shaft tangent (butt -> tip) of the deformed tip section, in W
-    R_WC = s["R_WC"]
-    from scipy.spatial.transform import Rotation
-
-    tangent = R_WC @ Rotation.from_rotvec(phi).apply(np.array([1.0, 0.0, 0.0]))
-    lie = np.degrees(np.arctan2(-tangent[2], abs(tangent[1])))
-    # where the ball touches the face, relative to the face centre
-    up = np.array([0.0, 0.0, 1.0]) - n[2] * n
-    up /= np.linalg.norm(up)
-    toe = np.cross(n, up)
-    contact = -ball_radius * n  # ball centre (origin) minus R_b along the face normal
-    d = contact - s["face_center"]
+    """All impact metrics from a head state dict at the impact time (as ``SwingResult.at(t)`` or
+    ``golf_env.dynamics.outputs.head_state`` give it)."""
+    R = np.asarray(s["R_WC"], dtype=float)
+    Rphi = _rotvec(np.asarray(s["tip_rotation"], dtype=float))
     kin = s["kin"]
-    m = {
-        "time_s": float(s["t"]),
-        "club_speed_mps": fm["club_speed_mps"],
-        "cg_speed_mps": float(np.linalg.norm(vc)),
-        **{k: fm[k] for k in ("dynamic_loft_deg", "face_angle_deg", "attack_angle_deg", "club_path_deg",
-                              "face_to_path_deg", "spin_loft_deg")},
-        "dynamic_lie_deg": float(lie),
-        "impact_toe_offset_m": float(d @ toe),
-        "impact_high_offset_m": float(d @ up),
-        "loft_change_deg": float(-np.degrees(phi[1])),
-        "droop_deg": float(np.degrees(phi[2])),
-        "closure_deg": float(-np.degrees(phi[0])),
-        "lead_deflection_m": float(s["tip_deflection"][1]),
-        "toe_down_deflection_m": float(s["tip_deflection"][0]),
-        "grip_speed_mps": float(np.linalg.norm(kin.velocity[0])),
-        "grip_angular_speed_radps": float(np.linalg.norm(kin.omega[0])),
-    }
-    if t_top is not None:
-        m["downswing_time_s"] = float(s["t"] - t_top)
+    out = np.empty(len(METRICS))
+    _metrics_py(float(s["t"]), *(np.asarray(s[k], dtype=float) for k in ("face_center", "face_velocity",
+                                                                          "cg_velocity", "face_normal")),
+                R @ Rphi[:, 0], np.asarray(s["tip_rotation"], dtype=float),
+                np.asarray(s["tip_deflection"], dtype=float), np.asarray(kin.velocity[0], dtype=float),
+                np.asarray(kin.omega[0], dtype=float), float(ball_radius), handedness == "left",
+                float(s["t"]) if t_top is None else float(t_top), out)
+    m = dict(zip(METRICS, out.tolist()))
+    if t_top is None:
+        del m["downswing_time_s"]
     return m

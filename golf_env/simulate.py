@@ -1,31 +1,37 @@
 """simulate(club, motion) -> SwingResult: the one entry point from a club and a grip motion to a
-dense, saved time series.
+dense, saved time series; ``simulate_batch`` for many swings of one club.
 
-``simulate`` samples the grip motion at every RK4 stage time, turns it into the model's drive
-coefficients, starts from quasi-static equilibrium (gravity and the initial frame acceleration)
-and advances the state with ``ClubStepper`` (the same stepper a Gymnasium environment drives one
-control step at a time). ``SwingResult`` derives every output from the stored modal states, so
-outputs are consistent with the dynamics by construction.
+``simulate`` samples the grip motion at every RK4 stage time and steps a ``ClubPhysics`` (the same
+object a Gymnasium environment steps one control interval at a time) from quasi-static
+equilibrium (gravity and the initial frame acceleration). By default it stops a few steps after
+the face centre's strike (the streaming impact detector of ``golf_env.dynamics.integrator``);
+``full_history=True`` keeps the whole motion for viewers and plots. ``SwingResult`` derives every
+output from the stored modal states, so outputs are consistent with the dynamics by construction.
 """
 
 from __future__ import annotations
 
 import csv
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
-from pathlib import Path
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
-from golf_env.club.spec import ClubSpec, load_club
-from golf_env.dynamics.integrator import ClubStepper
-from golf_env.dynamics.model import N_DRIVE, ClubModel, ModelOptions, cross3
+from golf_env.club.catalog import load_club
+from golf_env.club.spec import ClubSpec
+from golf_env.dynamics.drive import N_DRIVE, FrameKinematics, n_steps, stage_times
+from golf_env.dynamics.model import ClubModel, ModelOptions
+from golf_env.dynamics.outputs import club_energies, grip_wrench, head_point, head_rotation, head_state
+from golf_env.dynamics.physics import DEFAULT_DT, DIVERGED, STOPPED, ClubPhysics
 from golf_env.errors import ConfigError
-from golf_env.motion.base import FrameKinematics, GripMotion
-from golf_env.motion.splines import cubic_hermite_basis
+from golf_env.motion import get_motion
+from golf_env.motion.base import BatchMotion, GripMotion, MotionList
+from golf_env.motion.splines import hermite_state
 
-DEFAULT_DT = 1e-3  # s
+#: steps simulated after the strike before ``simulate`` stops (the impact finder needs one)
+STOP_AFTER = 2
+#: members per chunk of ``simulate_batch`` (motion evaluated and integrated chunk by chunk)
+CHUNK = 256
 
 
 @dataclass
@@ -39,6 +45,8 @@ class SwingResult:
     kin : FrameKinematics of the club frame C at the nodes
     drive : (N+1, 15) drive coefficients at the nodes
     model, motion : the club model and the grip motion (for exact evaluation between nodes)
+    face : (N+1, 6) face-centre position and velocity in W, from the integrator
+    complete : False when the swing was stopped a few steps after impact (``simulate``'s default)
     """
 
     t: np.ndarray
@@ -50,7 +58,8 @@ class SwingResult:
     model: ClubModel
     motion: GripMotion | None = None
     dt: float = DEFAULT_DT
-    _cache: dict = field(default_factory=dict, repr=False)
+    face: np.ndarray | None = None
+    complete: bool = True
 
     @property
     def club(self) -> ClubSpec:
@@ -69,11 +78,13 @@ class SwingResult:
 
     def head_point(self, offset_H):
         """Position and velocity in W (N+1, 3) of a head point given by its offset from the tip in H."""
-        return _head_point(self.model, self.kin, self.q, self.qd, self.drive, offset_H)
+        return head_point(self.model, self.kin, self.q, self.qd, self.drive, offset_H)
 
     @cached_property
     def face_center(self):
         """(position, velocity) of the face centre in W, each (N+1, 3)."""
+        if self.face is not None:
+            return self.face[:, :3], self.face[:, 3:]
         return self.head_point(self.club.head.face_center)
 
     @cached_property
@@ -84,7 +95,7 @@ class SwingResult:
     @cached_property
     def head_rotation(self) -> np.ndarray:
         """R_WH (N+1, 3, 3) of the head."""
-        return _head_rotation(self.model, self.kin.R, self.tip_rotation)
+        return head_rotation(self.model, self.kin.R, self.tip_rotation)
 
     @cached_property
     def face_normal(self) -> np.ndarray:
@@ -115,10 +126,8 @@ class SwingResult:
         """Modal (q, qd) at time t: cubic Hermite between nodes (q with qd, qd with qdd)."""
         i = int(np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(self.t) - 2))
         h = self.t[i + 1] - self.t[i]
-        u = (t - self.t[i]) / h
-        h00, h10, h01, h11 = cubic_hermite_basis(u)
-        q = h00 * self.q[i] + h10 * h * self.qd[i] + h01 * self.q[i + 1] + h11 * h * self.qd[i + 1]
-        qd = h00 * self.qd[i] + h10 * h * self.qdd[i] + h01 * self.qd[i + 1] + h11 * h * self.qdd[i + 1]
+        q, qd = hermite_state(self.q[i], self.qd[i], self.qdd[i], self.q[i + 1], self.qd[i + 1], self.qdd[i + 1],
+                              h, (t - self.t[i]) / h)
         return q, qd
 
     def kinematics_at(self, t: float) -> FrameKinematics:
@@ -168,132 +177,6 @@ class SwingResult:
                 w.writerow([f"{x:.9g}" for x in row])
 
 
-# ---------------------------------------------------------------------------------------------
-def head_states(model: ClubModel, kin: FrameKinematics, q, qd) -> dict:
-    """Head outputs for n states: modal q, qd (n, m) with kinematics ``kin`` of length n.
-
-    Keys (arrays with leading n): q, qd, kin, R_WC, face_center, face_velocity, cg, cg_velocity
-    (W; m, m/s), tip_deflection (toe-down, lead; m), tip_rotation (phi in C, rad), head_rotation
-    (R_WH), face_normal (W).
-    """
-    head = model.club.head
-    d = kin.drive(model.options.gravity)
-    q, qd = np.atleast_2d(q), np.atleast_2d(qd)
-    fc = _head_point(model, kin, q, qd, d, head.face_center)
-    cg = _head_point(model, kin, q, qd, d, head.cg)
-    tip, phi = model.tip_displacement(q)
-    Rh = _head_rotation(model, kin.R, phi)
-    return dict(q=q, qd=qd, kin=kin, face_center=fc[0], face_velocity=fc[1], cg=cg[0], cg_velocity=cg[1],
-                tip_deflection=tip, tip_rotation=phi, head_rotation=Rh, face_normal=Rh @ head.face_normal,
-                R_WC=kin.R)
-
-
-def head_state(model: ClubModel, kin: FrameKinematics, q, qd, t: float = 0.0) -> dict:
-    """``head_states`` for a single state (kinematics of length 1), with scalar time ``t``."""
-    s = head_states(model, kin, q, qd)
-    out = {k: (v if k == "kin" else v[0]) for k, v in s.items()}
-    out["t"] = t
-    return out
-
-
-def _head_point(model, kin, q, qd, drive, offset_H):
-    p_C, _ = model.point_in_C(q, offset_H, drive)
-    v_rel = model.point_velocity_in_C(q, qd, offset_H)
-    r = kin.position + np.einsum("nij,nj->ni", kin.R, p_C)
-    Rp = np.einsum("nij,nj->ni", kin.R, p_C)
-    v = kin.velocity + cross3(kin.omega, Rp) + np.einsum("nij,nj->ni", kin.R, v_rel)
-    return r, v
-
-
-def _head_rotation(model, R_WC, phi):
-    return R_WC @ Rotation.from_rotvec(phi).as_matrix() @ model.raw["R_CH"]
-
-
-def _elements(model, q, qd, qdd=None):
-    """Per-node element positions/velocities/accelerations in C (first order) for whole-club sums."""
-    raw = model.raw
-    Phi = model.Phi
-    qr, qdr = q @ Phi.T, qd @ Phi.T
-    P, J = raw["P_el"], raw["J_el"]
-    p = raw["p0_el"][None] + np.einsum("eai,ni->nea", P, qr)
-    pd = np.einsum("eai,ni->nea", P, qdr)
-    phid = np.einsum("eai,ni->nea", J, qdr)
-    out = dict(p=p, pd=pd, phid=phid)
-    if qdd is not None:
-        qddr = qdd @ Phi.T
-        out["pdd"] = np.einsum("eai,ni->nea", P, qddr)
-        out["phidd"] = np.einsum("eai,ni->nea", J, qddr)
-    return out
-
-
-def _all_masses(model):
-    raw = model.raw
-    m = np.concatenate([raw["m_el"], raw["m_clamp"]])
-    inertia = np.concatenate([raw["I_el"], raw["I_clamp"]], axis=0)
-    return m, inertia
-
-
-def grip_wrench(model, kin, q, qd, qdd):
-    """Force and moment (about the butt) the hands apply, in W: Newton-Euler over every element."""
-    raw = model.raw
-    g = np.array([0.0, 0.0, -model.options.gravity])
-    el = _elements(model, q, qd, qdd)
-    nc = raw["m_clamp"].size
-    n = q.shape[0]
-    z = np.zeros((n, nc, 3))
-    p = np.concatenate([el["p"], np.broadcast_to(raw["p0_clamp"], (n, nc, 3))], axis=1)
-    pd = np.concatenate([el["pd"], z], axis=1)
-    pdd = np.concatenate([el["pdd"], z], axis=1)
-    phid = np.concatenate([el["phid"], z], axis=1)
-    phidd = np.concatenate([el["phidd"], z], axis=1)
-    m, inertia = _all_masses(model)
-    RT = np.swapaxes(kin.R, 1, 2)
-    w = np.einsum("nij,nj->ni", RT, kin.omega)
-    al = np.einsum("nij,nj->ni", RT, kin.alpha)
-    A = np.einsum("nij,nj->ni", RT, kin.acceleration - g)
-    # absolute acceleration minus gravity, in C
-    acc = (A[:, None] + cross3(al[:, None], p) + cross3(w[:, None], cross3(w[:, None], p))
-           + 2 * cross3(w[:, None], pd) + pdd)
-    f = m[None, :, None] * acc
-    F_C = f.sum(axis=1)
-    Om = w[:, None] + phid
-    Omd = al[:, None] + phidd + cross3(w[:, None], phid)
-    IOm = np.einsum("eab,neb->nea", inertia, Om)
-    M_C = (cross3(p, f).sum(axis=1) + np.einsum("eab,neb->na", inertia, Omd)
-           + cross3(Om, IOm).sum(axis=1))
-    return np.einsum("nij,nj->ni", kin.R, F_C), np.einsum("nij,nj->ni", kin.R, M_C)
-
-
-def club_energies(model, kin, q, qd):
-    """Absolute kinetic, strain and gravitational potential energy (J) at each node."""
-    raw = model.raw
-    el = _elements(model, q, qd)
-    n = q.shape[0]
-    nc = raw["m_clamp"].size
-    p = np.concatenate([el["p"], np.broadcast_to(raw["p0_clamp"], (n, nc, 3))], axis=1)
-    pd = np.concatenate([el["pd"], np.zeros((n, nc, 3))], axis=1)
-    phid = np.concatenate([el["phid"], np.zeros((n, nc, 3))], axis=1)
-    m, inertia = _all_masses(model)
-    RT = np.swapaxes(kin.R, 1, 2)
-    w = np.einsum("nij,nj->ni", RT, kin.omega)
-    v0 = np.einsum("nij,nj->ni", RT, kin.velocity)
-    v = v0[:, None] + cross3(w[:, None], p) + pd
-    Om = w[:, None] + phid
-    ke = 0.5 * np.einsum("e,nea,nea->n", m, v, v) + 0.5 * np.einsum("nea,eab,neb->n", Om, inertia, Om)
-    # gravity potential to second order: first-order CG height + geometric term of the gravity load
-    gz = model.options.gravity
-    r = kin.position[:, None] + np.einsum("nij,nej->nei", kin.R, p)
-    pe = gz * np.einsum("e,ne->n", m, r[..., 2])
-    if gz:
-        d_grav = np.zeros((n, N_DRIVE))
-        d_grav[:, :3] = np.einsum("nij,j->ni", RT, np.array([0.0, 0.0, gz]))
-        qr = q @ model.Phi.T
-        Kg = np.einsum("nk,kij->nij", d_grav, raw["Kg"])
-        pe = pe + 0.5 * np.einsum("ni,nij,nj->n", qr, Kg, qr)
-    return {"kinetic": ke, "strain": model.strain_energy(q), "gravity": pe}
-
-
-# ---------------------------------------------------------------------------------------------
 def _as_model(club, options: ModelOptions | None, model: ClubModel | None) -> ClubModel:
     if model is not None:
         return model
@@ -302,53 +185,27 @@ def _as_model(club, options: ModelOptions | None, model: ClubModel | None) -> Cl
 
 def _as_motion(motion, club: ClubSpec) -> GripMotion:
     if not isinstance(motion, GripMotion):
-        from golf_env.motion import get_motion
-
         motion = get_motion(motion, club)
-    _check_hand(motion, club)
+    check_hand(motion, club)
     return motion
 
 
-def _check_hand(motion, club: ClubSpec) -> None:
-    """A motion (or batch) with a ``handedness`` must match the club's."""
-    hand = getattr(motion, "handedness", None)
+def check_hand(motion, club: ClubSpec) -> None:
+    """A motion (or batch) of a known hand must swing a club of that hand."""
+    hand = motion.handedness
     if hand is not None and hand != club.head.handedness:
         raise ConfigError(f"a {hand}-handed swing needs a {hand}-handed club, got {club.name} "
                           f"({club.head.handedness}-handed); use club.mirrored()", motion.name, "handedness")
 
 
-def _n_steps(duration: float, dt: float, source: str, what: str = "motion lasts") -> int:
-    """Whole RK4 steps of ``dt`` in ``duration`` (s); an error when there is not one."""
-    N = int(np.floor(duration / dt + 1e-9))
-    if N < 1:
-        raise ConfigError(f"{what} {duration:g} s, shorter than one step of {dt:g} s", source, "t")
-    return N
-
-
-def _stage_times(t_start, N: int, dt: float):
-    """The 2N+1 RK4 stage times (nodes and half steps) from ``t_start`` (scalar or (B, 1))."""
-    return t_start + 0.5 * dt * np.arange(2 * N + 1)
-
-
-def _drive_grid(motion: GripMotion, dt: float, gravity: float, n_steps: int | None = None):
-    N = _n_steps(motion.duration, dt, motion.name) if n_steps is None else n_steps
-    kin = motion.kinematics(_stage_times(motion.t_start, N, dt))
-    return N, kin, kin.drive(gravity)
-
-
-def _initial(stepper: ClubStepper, drive0, initial_state):
-    if initial_state is None or (isinstance(initial_state, str) and initial_state == "quasi-static"):
-        return stepper.initial_state(drive0)
-    if isinstance(initial_state, str) and initial_state == "rest":
-        return np.zeros((np.atleast_2d(drive0).shape[0], stepper.n_state))
-    y0 = np.atleast_2d(np.asarray(initial_state, dtype=float))
-    if y0.shape[-1] != stepper.n_state:
-        raise ValueError(f"initial_state needs {stepper.n_state} modal values [q, qd], got {y0.shape[-1]}")
-    return y0
+def _physics(model, n, dt, full_history: bool, parallel) -> ClubPhysics:
+    phys = ClubPhysics(model, n, dt, parallel=parallel)
+    phys.stop_after = -1 if full_history else STOP_AFTER
+    return phys
 
 
 def simulate(club="driver-S", motion="default", *, dt: float = DEFAULT_DT, options: ModelOptions | None = None,
-             model: ClubModel | None = None, initial_state=None) -> SwingResult:
+             model: ClubModel | None = None, initial_state=None, full_history: bool = False) -> SwingResult:
     """Simulate one swing.
 
     Parameters
@@ -366,17 +223,27 @@ def simulate(club="driver-S", motion="default", *, dt: float = DEFAULT_DT, optio
     initial_state : None, "quasi-static", "rest" or array (2m,)
         Start in quasi-static equilibrium under gravity and the initial frame acceleration (default),
         undeformed at rest relative to C, or from given modal [q, qd].
+    full_history : bool
+        Integrate the whole motion (for viewers, plots and saved time series). By default the swing
+        stops ``STOP_AFTER`` steps after the face centre's strike (the report is the same).
     """
     mdl = _as_model(club, options, model)
     mot = _as_motion(motion, mdl.club)
-    N, kin, drive = _drive_grid(mot, dt, mdl.options.gravity)
-    stepper = ClubStepper(mdl, dt)
-    y0 = _initial(stepper, drive[0], initial_state)
-    Y, Ydd = stepper.advance(y0, drive[None], t0=mot.t_start, parallel=False)
+    N = n_steps(mot.duration, dt, mot.name)
+    kin = mot.kinematics(stage_times(mot.t_start, N, dt)).map(lambda a: a[None])
+    phys = _physics(mdl, 1, dt, full_history, parallel=False)
+    phys.reset(kin, state=initial_state)
+    hist = phys.step(kin, history=True)
+    phys.raise_if_diverged(mot.name)
+    n = int(hist.n_done[0])
+    nodes = kin.select((0, slice(0, 2 * n - 1, 2)))
     m = mdl.n_modes
-    nodes = slice(0, 2 * N + 1, 2)
-    return SwingResult(t=kin.t[nodes], q=Y[0, :, :m], qd=Y[0, :, m:], qdd=Ydd[0], kin=kin.select(nodes),
-                       drive=drive[nodes], model=mdl, motion=mot, dt=dt)
+    return SwingResult(t=nodes.t, q=hist.Y[0, :n, :m], qd=hist.Y[0, :n, m:], qdd=hist.Ydd[0, :n], kin=nodes,
+                       drive=hist.drive[0, :n], model=mdl, motion=mot, dt=dt, face=hist.face[0, :n],
+                       complete=bool(phys.status[0] != STOPPED))
+
+
+KEEP = ("impact", "all", "report")
 
 
 @dataclass
@@ -386,72 +253,111 @@ class BatchResult:
     Attributes
     ----------
     t : (B, N+1) node times (s)
-    Y : (B, N+1, 2m) modal states [q, qd]; Ydd : (B, N+1, m) modal accelerations
-    drive : (B, 2N+1, 15) drive coefficients at the RK4 stage times
-    motions : MotionBatch or list of GripMotion
+    Y : (B, N+1, 2m) modal states [q, qd]; Ydd : (B, N+1, m) modal accelerations; drive (B, N+1, 15)
+        at the nodes. None with ``keep="report"``.
+    face : (B, N+1, 6) face-centre position and velocity in W
+    n_done : (B,) nodes integrated per member (fewer than N+1 when stopped after impact or diverged)
+    status : (B,) ``ClubPhysics`` status (RUNNING = complete, STOPPED after impact, DIVERGED)
+    crossing : (B,) the streaming detector's crossing node n (or -1); bracket (B, 4, 3m) the states
+        [q, qd, qdd] at the nodes n - 1 .. n + 2
+    motions : BatchMotion
     """
 
     t: np.ndarray
-    Y: np.ndarray
-    Ydd: np.ndarray
-    drive: np.ndarray
+    Y: np.ndarray | None
+    Ydd: np.ndarray | None
+    drive: np.ndarray | None
+    face: np.ndarray
+    n_done: np.ndarray
+    status: np.ndarray
+    crossing: np.ndarray
+    bracket: np.ndarray
     model: ClubModel
-    motions: object
+    motions: BatchMotion
     dt: float
+    keep: str = "impact"
 
     def __len__(self) -> int:
-        return self.Y.shape[0]
+        return self.t.shape[0]
+
+    @property
+    def diverged(self) -> np.ndarray:
+        return self.status == DIVERGED
 
     def motion(self, b: int) -> GripMotion:
-        m = self.motions
-        return m.member(b) if hasattr(m, "member") else m[b]
+        return self.motions.member(b)
 
     def result(self, b: int) -> SwingResult:
         """Member b as a SwingResult (all outputs, saving, single-swing impact)."""
+        if self.Y is None:
+            raise ValueError("this batch kept only the impact reports (keep='report'); simulate with keep='impact'")
         m = self.model.n_modes
+        n = int(self.n_done[b])
         mot = self.motion(b)
-        N = self.Y.shape[1] - 1
-        kin = mot.kinematics(self.t[b])
-        return SwingResult(t=self.t[b], q=self.Y[b, :, :m], qd=self.Y[b, :, m:], qdd=self.Ydd[b], kin=kin,
-                           drive=self.drive[b, 0: 2 * N + 1: 2], model=self.model, motion=mot, dt=self.dt)
-
-    def impacts(self) -> list:
-        """ImpactReport of every member (see ``golf_env.impact.find_impacts``)."""
-        from golf_env.impact import find_impacts
-
-        return find_impacts(self)
+        kin = mot.kinematics(self.t[b, :n])
+        return SwingResult(t=self.t[b, :n], q=self.Y[b, :n, :m], qd=self.Y[b, :n, m:], qdd=self.Ydd[b, :n], kin=kin,
+                           drive=self.drive[b, :n], model=self.model, motion=mot, dt=self.dt, face=self.face[b, :n],
+                           complete=bool(self.status[b] != STOPPED))
 
 
-def _batch_drive(motions, dt: float, gravity: float):
-    """Stage times (B, 2N+1) and drive (B, 2N+1, 15) for a MotionBatch (one vectorised call) or a list."""
-    if hasattr(motions, "member"):
-        t0 = np.asarray(motions.t_start, dtype=float)
-        dur = np.asarray(motions.t_end, dtype=float) - t0
-        N = _n_steps(float(dur.min()), dt, motions.name, "motions last")
-        t = _stage_times(t0[:, None], N, dt)
-        return N, t, motions.kinematics(t).drive(gravity)
-    shortest = min(motions, key=lambda m: m.duration)
-    N = _n_steps(shortest.duration, dt, shortest.name)
-    grids = [_drive_grid(m, dt, gravity, N) for m in motions]
-    return N, np.stack([g[1].t for g in grids]), np.stack([g[2] for g in grids])
+def as_batch(motions, club: ClubSpec) -> BatchMotion:
+    """A BatchMotion from a BatchMotion or a list of GripMotions / names, checked against the club's hand."""
+    if not isinstance(motions, BatchMotion):
+        motions = MotionList([_as_motion(m, club) for m in motions])
+    check_hand(motions, club)
+    return motions
 
 
 def simulate_batch(club="driver-S", motions=(), *, dt: float = DEFAULT_DT, options: ModelOptions | None = None,
-                   model: ClubModel | None = None, parallel: bool = True, initial_state=None) -> BatchResult:
-    """Simulate many swings of one club together (one RK4 kernel call over the batch).
+                   model: ClubModel | None = None, parallel: bool = True, initial_state=None, keep: str = "impact",
+                   on_divergence: str = "raise", chunk: int = CHUNK) -> BatchResult:
+    """Simulate many swings of one club together.
 
-    ``motions`` is a ``MotionBatch`` (evaluated in one vectorised call: the fast path) or a list of
-    GripMotions. All members are integrated for the same number of steps, set by the shortest.
+    ``motions`` is a ``BatchMotion`` (``MotionBatch``, a robot's repeats: evaluated in one vectorised
+    call per chunk) or a list of GripMotions; each member is integrated over its own duration (arrays
+    are sized by the longest; ``n_done`` says how many nodes each member has). ``keep``: "impact" (default) stops each member a few steps after its strike
+    and keeps its states; "all" integrates the whole motions; "report" stops after the strike and
+    keeps only what the impact reports need (fastest, least memory). ``on_divergence``: "raise"
+    (SimulationError) or "mask" (the member is flagged in ``status`` and the others go on). Members
+    are processed in chunks of ``chunk`` (cache-sized); ``parallel`` spreads each chunk over threads.
     """
+    if keep not in KEEP:
+        raise ValueError(f"keep must be one of {KEEP}, got {keep!r}")
+    if on_divergence not in ("raise", "mask"):
+        raise ValueError(f"on_divergence must be 'raise' or 'mask', got {on_divergence!r}")
     mdl = _as_model(club, options, model)
-    if not hasattr(motions, "member"):
-        motions = [_as_motion(m, mdl.club) for m in motions]
-    else:
-        _check_hand(motions if hasattr(motions, "handedness") else motions.base, mdl.club)
-    if len(motions) == 0:
+    motions = as_batch(motions, mdl.club)
+    B = len(motions)
+    if B == 0:
         raise ValueError("simulate_batch needs at least one motion")
-    N, t, drive = _batch_drive(motions, dt, mdl.options.gravity)
-    stepper = ClubStepper(mdl, dt)
-    y0 = _initial(stepper, drive[:, 0], initial_state)
-    Y, Ydd = stepper.advance(y0, drive, t0=float(t[0, 0]), parallel=parallel)
-    return BatchResult(t=t[:, ::2], Y=Y, Ydd=Ydd, drive=drive, model=mdl, motions=motions, dt=dt)
+    t0 = np.asarray(motions.t_start, dtype=float)
+    t_end = np.asarray(motions.t_end, dtype=float)
+    N_b = np.array([n_steps(d, dt, motions.name, "motions last") for d in (t_end - t0).tolist()], dtype=np.int64)
+    N = int(N_b.max())
+    m = mdl.n_modes
+    history = keep != "report"
+    Y = np.empty((B, N + 1, 2 * m)) if history else None
+    Ydd = np.empty((B, N + 1, m)) if history else None
+    drive = np.empty((B, N + 1, 15)) if history else None
+    face = np.empty((B, N + 1, 6))
+    n_done = np.zeros(B, dtype=np.int64)
+    status = np.zeros(B, dtype=np.int64)
+    crossing = np.full(B, -1, dtype=np.int64)
+    bracket = np.zeros((B, 4, 3 * m))
+    for a in range(0, B, chunk):
+        idx = np.arange(a, min(B, a + chunk))
+        part = motions if idx.size == B else motions.subset(idx)
+        kin = part.kinematics(np.minimum(stage_times(t0[idx, None], N, dt), t_end[idx, None]))
+        phys = _physics(mdl, idx.size, dt, keep == "all", parallel)
+        phys.last_node[:] = N_b[idx]
+        phys.reset(kin, state=initial_state)
+        h = phys.step(kin, history=True if history else "face")
+        if on_divergence == "raise":
+            phys.raise_if_diverged(motions.name)
+        if history:
+            Y[idx], Ydd[idx], drive[idx] = h.Y, h.Ydd, h.drive
+        face[idx], n_done[idx] = h.face, h.n_done
+        status[idx], crossing[idx], bracket[idx] = phys.status, phys.impact_node, phys.bracket
+    t = stage_times(t0[:, None], N, dt)[:, ::2]
+    return BatchResult(t=t, Y=Y, Ydd=Ydd, drive=drive, face=face, n_done=n_done, status=status, crossing=crossing,
+                       bracket=bracket, model=mdl, motions=motions, dt=dt, keep=keep)

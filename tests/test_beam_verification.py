@@ -6,7 +6,7 @@ from scipy.integrate import quad
 from scipy.optimize import brentq
 
 from golf_env.club import Property
-from golf_env.dynamics.model import drive_coefficients
+from golf_env.dynamics.drive import drive_coefficients
 from golf_env.dynamics.verification import beam, build, mode_families, rotating_frequencies, tip_body
 
 BETA_L = [1.8751, 4.6941, 7.8548]  # uniform cantilever, reference-numbers section 6

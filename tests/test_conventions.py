@@ -6,10 +6,11 @@ import pytest
 from golf_env.club.catalog import get_club
 from golf_env.club.head import address_rotation
 from golf_env.dynamics import ClubModel, ModelOptions
-from golf_env.dynamics.model import drive_coefficients
+from golf_env.dynamics.drive import drive_coefficients
 from golf_env.impact import impact_metrics
 from golf_env.motion.base import HeldGripMotion
-from golf_env.simulate import grip_wrench, head_state, simulate
+from golf_env.dynamics.outputs import grip_wrench, head_point, head_state
+from golf_env.simulate import simulate
 
 LIE = np.radians(58.0)
 
@@ -66,11 +67,9 @@ def test_toe_down_bend_gives_positive_droop_and_drops_the_toe(full_model):
     kin = swinging_kin(full_model)
     toe_H = full_model.club.head.face_center + np.array([0.0, -0.04, 0.0])
     s0 = head_state(full_model, kin, np.zeros_like(q), np.zeros_like(q))
-    from golf_env.simulate import _head_point
-
     d = kin.drive(0.0)
-    toe_bent = _head_point(full_model, kin, q[None], 0 * q[None], d, toe_H)[0][0]
-    toe_rest = _head_point(full_model, kin, 0 * q[None], 0 * q[None], d, toe_H)[0][0]
+    toe_bent = head_point(full_model, kin, q[None], 0 * q[None], d, toe_H)[0][0]
+    toe_rest = head_point(full_model, kin, 0 * q[None], 0 * q[None], d, toe_H)[0][0]
     # the toe drops more than the face centre does
     assert (toe_bent[2] - toe_rest[2]) < (s["face_center"][2] - s0["face_center"][2]) - 1e-4
 

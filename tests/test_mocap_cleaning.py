@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from golf_env.errors import ConfigError
-from golf_env.motion.mocap import MarkerSet, read_markers, write_c3d, write_marker_csv
-from golf_env.motion.mocap.cleaning import butterworth, fix_swaps, patch_gaps, trim_waggle, velocity_filter
-from golf_env.motion.mocap.synthetic import GRIP, HEAD, synthetic_capture
+from golf_env.mocap import MarkerSet, read_markers, write_c3d, write_marker_csv
+from golf_env.mocap.cleaning import butterworth, fix_swaps, patch_gaps, trim_waggle, velocity_filter
+from golf_env.mocap.synthetic import GRIP, HEAD, synthetic_capture
 
 pytest.importorskip("ezc3d")
 
@@ -148,8 +148,8 @@ def test_static_calibration_locates_butt_shaft_axis_and_face_from_off_axis_marke
     on the crown: the calibration finds the butt point, the shaft axis (the lie) and the club frame."""
     from golf_env.club.catalog import get_club
     from golf_env.club.head import address_rotation
-    from golf_env.motion.mocap.club_frame import calibrate_club_markers, club_frames
-    from golf_env.motion.mocap.synthetic import synthetic_calibration_trial
+    from golf_env.mocap.club_frame import calibrate_club_markers, club_frames
+    from golf_env.mocap.synthetic import synthetic_calibration_trial
 
     club = get_club()
     trial = synthetic_calibration_trial(club)

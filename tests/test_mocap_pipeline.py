@@ -6,8 +6,8 @@ import pytest
 from golf_env.club.catalog import get_club
 from golf_env.errors import ConfigError
 from golf_env.impact import find_impact
-from golf_env.motion.mocap.pipeline import recover_swing
-from golf_env.motion.mocap.synthetic import GRIP, HEAD, lab_frame, synthetic_calibration_trial, synthetic_capture
+from golf_env.mocap.pipeline import recover_swing
+from golf_env.mocap.synthetic import GRIP, HEAD, lab_frame, synthetic_calibration_trial, synthetic_capture
 from golf_env.simulate import simulate
 
 pytest.importorskip("ezc3d")
@@ -111,7 +111,7 @@ def test_ball_strike_does_not_smear_into_the_pre_impact_head_speed():
     meas = rec.measured_impact()
     assert meas["club_speed_mps"] == pytest.approx(truth["club_speed_mps"], rel=0.01)
     # the same capture filtered straight through the strike reads the speed low
-    from golf_env.motion.mocap import pipeline
+    from golf_env.mocap import pipeline
 
     orig = pipeline.detect_strike
     try:
@@ -126,7 +126,7 @@ def test_ball_strike_does_not_smear_into_the_pre_impact_head_speed():
 def test_same_capture_in_mm_y_up_csv_m_z_up_csv_and_mm_z_up_c3d_gives_the_same_grip_motion(tmp_path):
     from pathlib import Path
 
-    from golf_env.motion.mocap import read_markers, write_marker_csv
+    from golf_env.mocap import read_markers, write_marker_csv
 
     data = Path(__file__).parent.parent / "examples" / "data"
     club = get_club()

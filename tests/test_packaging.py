@@ -16,7 +16,7 @@ def test_every_subpackage_is_listed_for_the_wheel():
 
 
 def test_profiles_are_found_through_the_package():
-    from golf_env.motion.profile import list_profiles, profiles_dir
+    from golf_env.robots.profile import list_profiles, profiles_dir
 
     assert (profiles_dir() / "README.md").is_file()
     assert len(list_profiles()) >= 7

@@ -7,8 +7,9 @@ import yaml
 
 from golf_env.club.catalog import get_club, list_clubs
 from golf_env.errors import ConfigError
-from golf_env.impact import find_impact
-from golf_env.motion.profile import MPH, list_profiles, load_profile
+from golf_env.constants import MPH
+from golf_env.impact import find_impact, find_impacts
+from golf_env.robots import list_profiles, load_profile
 from golf_env.motion.robot import PendulumDrive, ProgrammedDrive, SwingPlane, SwingRobot
 from golf_env.simulate import simulate, simulate_batch
 
@@ -74,9 +75,9 @@ def test_passive_wrist_arm_conserves_energy_without_drive_or_damping():
     plane = SwingPlane.through_shaft(club.head.lie)
     free = PendulumDrive(hub_torque=0.0, release_time=-10.0, release_torque=0.0, hold_damping=0.0)
     prm = free.params(club, plane, 0.62)
-    from golf_env.motion.robot import _pendulum_rk4
+    from golf_env.motion.robot import pendulum_rk4
 
-    Y, _ = _pendulum_rk4(prm, np.array([-2.0, -3.2, 3.0, -4.0]), 1e-4, 3000)
+    Y, _ = pendulum_rk4(prm, np.array([-2.0, -3.2, 3.0, -4.0]), 1e-4, 3000)
     r, m2, l2, I2, m1, l1, I1, gp = prm[:8]
     th1, th2, w1, w2 = Y.T
     T = 0.5 * ((I1 + m2 * r * r) * w1**2 + 2 * m2 * r * l2 * np.cos(th1 - th2) * w1 * w2 + I2 * w2**2)
@@ -112,7 +113,7 @@ def test_repeat_swings_spread_like_the_profile_says():
     prof = load_profile("tour-average")
     club = get_club()
     batch = prof.sample(200, seed=7, club=club)
-    speeds = np.array([r["club_speed_mps"] for r in simulate_batch(club, batch).impacts()])
+    speeds = np.array([r["club_speed_mps"] for r in find_impacts(simulate_batch(club, batch))])
     sd = speeds.std(ddof=1) / speeds.mean()
     assert sd == pytest.approx(prof.repeatability.speed_sd_pct / 100, rel=0.15)
     again = prof.sample(200, seed=7, club=club)
@@ -130,14 +131,14 @@ def test_timing_jitter_changes_the_strike():
     batch.offset[:] = 0.0
     batch.aim[:] = 0.0
     batch.timing[:] = [-2e-3, 0.0, 2e-3]
-    reps = simulate_batch(club, batch).impacts()
+    reps = find_impacts(simulate_batch(club, batch))
     face = [r["face_angle_deg"] for r in reps]
     speed = [r["club_speed_mps"] for r in reps]
     assert abs(face[2] - face[0]) > 0.05 or abs(speed[2] - speed[0]) > 0.05
 
 
 def write_profile(tmp_path, mutate):
-    from golf_env.motion.profile import profiles_dir
+    from golf_env.robots.profile import profiles_dir
 
     d = yaml.safe_load((profiles_dir() / "iron-byron.yaml").read_text())
     mutate(d)

@@ -21,12 +21,14 @@ Sources (``shared/reference/golf-numbers.md``):
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from golf_env.club.head import HeadSpec
 from golf_env.club.properties import Property
 from golf_env.club.shaft import ShaftSpec
-from golf_env.club.spec import ClubSpec
+from golf_env.club.spec import ClubSpec, load_club_yaml
 from golf_env.errors import ConfigError
 
 LENGTH = 1.143  # 45 in
@@ -83,3 +85,17 @@ def get_club(name: str = DEFAULT_CLUB) -> ClubSpec:
 
 def list_clubs() -> list[ClubSpec]:
     return [get_club(n) for n in CATALOG]
+
+
+def load_club(name_or_path) -> ClubSpec:
+    """A club by catalogue name, by YAML path, or a ClubSpec passed through."""
+    if isinstance(name_or_path, ClubSpec):
+        return name_or_path
+    key = str(name_or_path)
+    if key in CATALOG:
+        return get_club(key)
+    p = Path(key)
+    if p.suffix.lower() in (".yaml", ".yml") or p.exists():
+        return load_club_yaml(p)
+    raise ConfigError(f"unknown club '{key}': not a catalogue name ({', '.join(sorted(CATALOG))}) "
+                      "and not a YAML file", "club")

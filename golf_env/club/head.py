@@ -14,14 +14,9 @@ import numpy as np
 
 from golf_env.club.properties import check_mapping, number_field
 from golf_env.errors import ConfigError
+from golf_env.geometry import MIRROR, mirror_matrix
 
 _FIELDS = {"mass", "cg", "inertia", "face_center", "loft_deg", "lie_deg", "face_angle_deg", "handedness"}
-MIRROR = np.array([1.0, -1.0, 1.0])  # reflection in the XZ-plane (and of the C-frame y axis)
-
-
-def mirror_matrix(M):
-    """A matrix (..., 3, 3) (rotation or inertia) seen in the XZ-plane mirror: S M S, S = diag(MIRROR)."""
-    return MIRROR[:, None] * M * MIRROR[None, :]
 
 
 def address_rotation(lie: float) -> np.ndarray:

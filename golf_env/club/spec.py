@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import yaml
@@ -51,8 +51,6 @@ class ClubSpec:
 
     def mirrored(self) -> "ClubSpec":
         """The same club for the other hand: mirrored head, spine angle reflected."""
-        from dataclasses import replace
-
         suffix = "-LH" if self.head.handedness == "right" else ""
         name = self.name[:-3] if self.name.endswith("-LH") and not suffix else self.name + suffix
         return replace(self, name=name, head=self.head.mirrored(),
@@ -77,20 +75,3 @@ def load_club_yaml(path) -> ClubSpec:
     except yaml.YAMLError as exc:
         raise ConfigError(f"not valid YAML: {exc}", src) from None
     return ClubSpec.from_dict(data, src)
-
-
-def load_club(name_or_path) -> ClubSpec:
-    """A club by catalogue name, by YAML path, or a ClubSpec passed through."""
-    if isinstance(name_or_path, ClubSpec):
-        return name_or_path
-    from golf_env.club.catalog import CATALOG, get_club
-
-    key = str(name_or_path)
-    if key in CATALOG:
-        return get_club(key)
-    p = Path(key)
-    if p.suffix.lower() in (".yaml", ".yml") or p.exists():
-        return load_club_yaml(p)
-    raise ConfigError(f"unknown club '{key}': not a catalogue name ({', '.join(sorted(CATALOG))}) "
-                      "and not a YAML file", "club")
-

@@ -1,20 +1,33 @@
-"""Fixed-step RK4 integration of a batch of modal club states (numba kernels).
+"""Fixed-step RK4 for a batch of modal club states, with the face centre and the impact detector
+updated at every step (numba kernels).
 
 The modal system of ``ClubModel`` is
 
     q'' = F(d) - (D + G(omega)) q' - (Omega^2 + K(d)) q,
 
-with drive coefficients ``d(t)`` (15 numbers: see ``golf_env.dynamics.model``) sampled at every RK4
-stage time: a control interval of ``k`` steps needs ``2k + 1`` drive samples (step starts,
-midpoints and ends). ``ClubStepper.advance`` is the one stepping interface: ``simulate`` calls it
-once over a whole swing; Gymnasium environments call it once per control step.
+with the drive coefficients ``d(t)`` (``golf_env.dynamics.drive``) computed here from the club
+frame's kinematics at every RK4 stage time: an interval of ``k`` steps needs ``2k + 1`` samples
+(step starts, midpoints and ends). The system matrices are assembled once per distinct sample (a
+step's midpoint and end), so a step costs two assemblies and four matrix-vector products.
+
+Layout for speed (one core, DESIGN section 8): members are integrated in *chunks of lanes*
+(structure of arrays: every modal quantity is an ``(m, L)`` block, lanes fastest), so the
+assembly of all lanes at one stage is a single matrix product ``(m m, 12) @ (12, L)`` (BLAS) and
+the matrix-vector products run over contiguous lanes (SIMD); chunks of ``LANES`` members are
+spread over threads (``numba.prange``). A chunk of fewer than ``BLAS_MIN`` lanes (a single swing,
+an environment with one club) assembles with plain loops instead of BLAS.
+
+At every node the kernel evaluates the face centre in W and updates a *streaming* impact
+detector per member (the rule of DESIGN section 5: ``golf_env.impact``), and may stop a member a
+few steps after its strike. Per-member status replaces exceptions: one diverging member is
+stopped and flagged while the others go on.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from golf_env.errors import SimulationError
+from golf_env.dynamics.drive import N_COEFF, N_DRIVE, drive_sample
 
 try:  # numba is a core dependency; the fallback keeps the package importable without it
     import numba
@@ -25,177 +38,430 @@ except ImportError:  # pragma: no cover
 
 #: Any modal coordinate beyond this (sqrt(kg) m; a metre of tip deflection is ~0.5) is divergence.
 DIVERGENCE_LIMIT = 1.0e3
+#: members per chunk of lanes (fits the per-chunk matrices in L2: 2 x 81 x 64 x 8 B = 83 kB)
+LANES = 64
+#: chunks with fewer lanes than this assemble with loops rather than BLAS
+BLAS_MIN = 8
+#: the slow-minimum threshold of the top-of-backswing rule (fraction of the peak face speed)
+SLOW_FRACTION = 0.05
+
+# member status codes
+RUNNING, DIVERGED, STOPPED = 0, 1, 2
+# integer detector state (per member): streaming top, pending candidate, peak node, crossing node
+DI_TOP, DI_PEND, DI_PEAK, DI_CROSS = 0, 1, 2, 3
+N_DI = 4
+# float detector state: vmax, face r and v at the previous node, speed two nodes back, crossing speed
+DF_VMAX, DF_R, DF_V, DF_S2, DF_VC = 0, 1, 4, 7, 8
+N_DF = 9
 
 
-def _assemble(d, damp, K, F, G, Aw, fw, Gw):
-    """System at one drive sample: Aw = sum d_k K_k, fw = sum d_k F_k, Gw = diag(damp) + sum w_k G_k."""
+def _stage(b0, L, B, s, R, acc, al, om, g, Kf, KfT, Ff, FfT, Gf, GfT, damp, d12, w3, Aw, Gw, fw, dn, blas):
+    """Drive of every lane at stage sample ``s`` and the assembled system: Aw (mm, L) = sum_k d_k K_k,
+    Gw = diag(damp) + sum_k omega_k G_k, fw (m, L) = sum_k d_k F_k. ``dn`` (15, L) receives the drive."""
     m = fw.shape[0]
-    for i in range(m):
-        acc = 0.0
+    mm = m * m
+    for l in range(L):
+        b = min(b0 + l, B - 1)  # padded lanes repeat the last member
+        drive_sample(R[b, s], acc[b, s], al[b, s], om[b, s], g, dn[:, l])
         for k in range(12):
-            acc += d[k] * F[k, i]
-        fw[i] = acc
+            d12[k, l] = dn[k, l]
+        for k in range(3):
+            w3[k, l] = dn[12 + k, l]
+    if blas:
+        np.dot(KfT, d12, Aw)
+        np.dot(GfT, w3, Gw)
+        np.dot(FfT, d12, fw)
+    else:
+        for l in range(L):
+            for p in range(mm):
+                Aw[p, l] = 0.0
+                Gw[p, l] = 0.0
+            for i in range(m):
+                fw[i, l] = 0.0
+            for k in range(12):
+                dk = d12[k, l]
+                for p in range(mm):
+                    Aw[p, l] += dk * Kf[k, p]
+                for i in range(m):
+                    fw[i, l] += dk * Ff[k, i]
+            for k in range(3):
+                wk = w3[k, l]
+                for p in range(mm):
+                    Gw[p, l] += wk * Gf[k, p]
+    for i in range(m):
+        for l in range(L):
+            Gw[i * m + i, l] += damp[i]
+
+
+def _accel(q, v, w2, Aw, Gw, fw, out):
+    """out = fw - Omega^2 q - Aw q - Gw v for every lane: q, v, out (m, L)."""
+    m, L = q.shape
+    for i in range(m):
+        for l in range(L):
+            out[i, l] = fw[i, l] - w2[i] * q[i, l]
         for j in range(m):
-            Aw[i, j] = 0.0
-            Gw[i, j] = 0.0
-        Gw[i, i] = damp[i]
+            ij = i * m + j
+            for l in range(L):
+                out[i, l] -= Aw[ij, l] * q[j, l] + Gw[ij, l] * v[j, l]
+
+
+def point_W(q, qd, dn, pos, R, vel, om, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, out):
+    """Position (out[0:3]) and velocity (out[3:6]) in W of a head point for one member: modal q, qd
+    (m,), drive ``dn`` (15,), the club frame's pos, R, vel, om; out has 9 places (6:9 scratch).
+
+    C-frame position (second order, ``ClubModel.point_in_C``): x = L + 1/2 q^T H q + d . U (axial
+    stretch), plus P q and the small rotation exp(phi~) c with phi = J q; relative velocity V qd.
+    """
+    m = pm_H.shape[0]
+    phi0 = 0.0
+    phi1 = 0.0
+    phi2 = 0.0
+    u0 = 0.0
+    u1 = 0.0
+    u2 = 0.0
+    r0 = 0.0
+    r1 = 0.0
+    r2 = 0.0
+    fore = 0.0
+    for j in range(m):
+        qj = q[j]
+        qdj = qd[j]
+        phi0 += pm_J[0, j] * qj
+        phi1 += pm_J[1, j] * qj
+        phi2 += pm_J[2, j] * qj
+        u0 += pm_P[0, j] * qj
+        u1 += pm_P[1, j] * qj
+        u2 += pm_P[2, j] * qj
+        r0 += pm_V[0, j] * qdj
+        r1 += pm_V[1, j] * qdj
+        r2 += pm_V[2, j] * qdj
+        hq = 0.0
+        for i in range(m):
+            hq += pm_H[j, i] * q[i]
+        fore += qj * hq
+    ax = 0.0
     for k in range(12):
-        dk = d[k]
-        if dk != 0.0:
-            for i in range(m):
-                for j in range(m):
-                    Aw[i, j] += dk * K[k, i, j]
-    for k in range(3):
-        wk = d[12 + k]
-        if wk != 0.0:
-            for i in range(m):
-                for j in range(m):
-                    Gw[i, j] += wk * G[k, i, j]
+        ax += dn[k] * pm_U[k]
+    c0, c1, c2 = pm_c[0], pm_c[1], pm_c[2]
+    pc0 = phi1 * c2 - phi2 * c1  # phi x c
+    pc1 = phi2 * c0 - phi0 * c2
+    pc2 = phi0 * c1 - phi1 * c0
+    ppc0 = phi1 * pc2 - phi2 * pc1  # phi x (phi x c)
+    ppc1 = phi2 * pc0 - phi0 * pc2
+    ppc2 = phi0 * pc1 - phi1 * pc0
+    p0 = (pm_L + 0.5 * fore) + ax + u0 + (c0 + pc0 + 0.5 * ppc0)
+    p1 = u1 + (c1 + pc1 + 0.5 * ppc1)
+    p2 = u2 + (c2 + pc2 + 0.5 * ppc2)
+    for a in range(3):
+        rp = R[a, 0] * p0 + R[a, 1] * p1 + R[a, 2] * p2
+        out[a] = pos[a] + rp
+        out[3 + a] = R[a, 0] * r0 + R[a, 1] * r1 + R[a, 2] * r2  # R v_rel (omega x R p added below)
+        out[6 + a] = rp
+    o0, o1, o2 = om[0], om[1], om[2]
+    x0, x1, x2 = out[6], out[7], out[8]
+    out[3] = vel[0] + (o1 * x2 - o2 * x1) + out[3]
+    out[4] = vel[1] + (o2 * x0 - o0 * x2) + out[4]
+    out[5] = vel[2] + (o0 * x1 - o1 * x0) + out[5]
 
 
-def _accel(q, v, w2, Aw, fw, Gw, out):
-    """out = fw - Omega^2 q - Aw q - Gw v (modal accelerations)."""
+def _put_state(q, v, a, l, out):
+    """Lane l of the (m, L) blocks q, v, a into out[0:3m] = [q, qd, qdd]."""
     m = q.shape[0]
     for i in range(m):
-        acc = fw[i] - w2[i] * q[i]
-        for j in range(m):
-            acc -= Aw[i, j] * q[j] + Gw[i, j] * v[j]
-        out[i] = acc
+        out[i] = q[i, l]
+        out[m + i] = v[i, l]
+        out[2 * m + i] = a[i, l]
 
 
-def _integrate(y0, D, h, w2, damp, K, F, G, Y, Ydd, status):
-    """RK4 for each batch member b: y0 (B, 2m), D (B, 2N+1, 15) -> Y (B, N+1, 2m), Ydd (B, N+1, m).
+def _put_frame(pos, R, vel, acc, om, al, out):
+    """Pack one club-frame sample into out (24,): pos, R (row-major), vel, acc, omega, alpha."""
+    for a in range(3):
+        out[a] = pos[a]
+        out[12 + a] = vel[a]
+        out[15 + a] = acc[a]
+        out[18 + a] = om[a]
+        out[21 + a] = al[a]
+        for j in range(3):
+            out[3 + 3 * a + j] = R[a, j]
 
-    The system matrices are assembled once per distinct drive sample (step midpoint and end), so a
-    step costs two assemblies and four matrix-vector evaluations. ``Ydd`` holds the modal
-    accelerations at the step nodes. status[b] = -1 on success, else the step that diverged.
+
+def points_W(y, dcur, kcur, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, out):
+    """A head point in W for every member at its current node: y (B, 2m), dcur (B, 15), kcur
+    (B, 24) as the kernel leaves them; out (B, 6) = [r, v]."""
+    B = y.shape[0]
+    m = pm_H.shape[0]
+    face = np.empty(9)
+    for b in range(B):
+        k = kcur[b]
+        point_W(y[b, :m], y[b, m:], dcur[b], k[0:3], k[3:12].reshape((3, 3)), k[12:15], k[18:21], pm_c, pm_P,
+                pm_J, pm_H, pm_U, pm_V, pm_L, face)
+        for a in range(6):
+            out[b, a] = face[a]
+
+
+def _detect_node(k, face, di, df, ball_radius, window):
+    """Update one member's streaming detector with its face centre (r, v) = face[0:6] at node k.
+
+    Streaming form of the rule in ``golf_env.impact`` (top of the backswing = last reversal or slow
+    speed minimum before the speed peak seen so far; impact = first crossing of x = -R_b toward the
+    target within the window after the top). Returns 1 when a crossing was recorded at this node.
     """
-    B = y0.shape[0]
+    s_k = np.sqrt(face[3] ** 2 + face[4] ** 2 + face[5] ** 2)
+    if k == 0:
+        df[DF_VMAX] = s_k
+        di[DI_PEAK] = 0
+        di[DI_TOP] = 0
+        di[DI_PEND] = -1
+        di[DI_CROSS] = -1
+        df[DF_S2] = s_k
+        for a in range(3):
+            df[DF_R + a] = face[a]
+            df[DF_V + a] = face[3 + a]
+        return 0
+    v_prev0, v_prev1, v_prev2 = df[DF_V], df[DF_V + 1], df[DF_V + 2]
+    s_prev = np.sqrt(v_prev0 ** 2 + v_prev1 ** 2 + v_prev2 ** 2)
+    vmax = df[DF_VMAX] if df[DF_VMAX] > s_k else s_k
+    if k >= 2:  # candidate top at j = k - 1
+        dot = v_prev0 * face[3] + v_prev1 * face[4] + v_prev2 * face[5]
+        slow = s_prev <= df[DF_S2] and s_prev <= s_k and s_prev < SLOW_FRACTION * vmax
+        if dot <= 0.0 or slow:
+            di[DI_PEND] = k - 1
+    if s_k > df[DF_VMAX]:
+        df[DF_VMAX] = s_k
+        di[DI_PEAK] = k
+        if di[DI_PEND] > di[DI_TOP]:
+            di[DI_TOP] = di[DI_PEND]
+            if di[DI_CROSS] >= 0 and di[DI_CROSS] < di[DI_TOP]:
+                di[DI_CROSS] = -1  # the strike came before the (new) top: not an impact
+    found = 0
+    n = k - 1
+    if di[DI_CROSS] < 0 and n >= di[DI_TOP]:
+        g0 = df[DF_R] + ball_radius
+        g1 = face[0] + ball_radius
+        near0 = abs(df[DF_R + 1]) < window and abs(df[DF_R + 2]) < window
+        near1 = abs(face[1]) < window and abs(face[2]) < window
+        if g0 < 0.0 and g1 >= 0.0 and (near0 or near1) and (v_prev0 > 0.0 or face[3] > 0.0):
+            di[DI_CROSS] = n
+            df[DF_VC] = s_k
+            found = 1
+    df[DF_S2] = s_prev
+    for a in range(3):
+        df[DF_R + a] = face[a]
+        df[DF_V + a] = face[3 + a]
+    return found
+
+
+def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
+               pos, R, vel, acc, om, al, g, h, first,
+               w2, damp, Kf, KfT, Ff, FfT, Gf, GfT,
+               pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L,
+               ball_radius, window, stop_after, strike_speed, last,
+               Y, Ydd, Dn, FTr, n_done, dcur, kcur, lanes):
+    """Advance every RUNNING member by ``(S - 1) / 2`` steps, S = pos.shape[1] stage samples.
+
+    State (in/out, per member b): y (B, 2m) [q, qd], ydd (B, m) modal accelerations, k0 (B,) node
+    counter, status (B,), detector di (B, 4) / df (B, 9), yprev (B, 6m) the previous two nodes'
+    [q, qd, qdd], Yc (B, 4, 3m) the nodes n - 1 .. n + 2 around the recorded crossing (from n to n + 1). ``first`` (reset):
+    sample 0 is the initial node (its accelerations, face and detector are computed); otherwise it
+    is the current node, already done. Outputs over the interval's nodes (sizes 0 to skip): Y
+    (B, k+1, 2m), Ydd (B, k+1, m), Dn (B, k+1, 15) drive, FTr (B, k+1, 6) face centre r, v in W;
+    n_done (B,) nodes of this interval completed; dcur (B, 15) and kcur (B, 24) the drive and the
+    club frame [pos, R, vel, acc, omega, alpha] at each member's current node. ``stop_after`` >= 0: a member stops that many
+    steps after its crossing (when the crossing speed >= ``strike_speed``); a member is complete (stays
+    RUNNING, integrates no further) at its node ``last[b]``.
+    """
+    B = y.shape[0]
     m = w2.shape[0]
-    N = (D.shape[1] - 1) // 2
-    for b in numba.prange(B):
-        q = np.empty(m)
-        v = np.empty(m)
-        qt = np.empty(m)
-        vt = np.empty(m)
-        v2 = np.empty(m)
-        v3 = np.empty(m)
-        a1 = np.empty(m)
-        a2 = np.empty(m)
-        a3 = np.empty(m)
-        a4 = np.empty(m)
-        Aw = np.empty((m, m))
-        Gw = np.empty((m, m))
-        fw = np.empty(m)
-        for i in range(m):
-            q[i] = y0[b, i]
-            v[i] = y0[b, m + i]
-            Y[b, 0, i] = q[i]
-            Y[b, 0, m + i] = v[i]
-        _assemble(D[b, 0], damp, K, F, G, Aw, fw, Gw)
-        _accel(q, v, w2, Aw, fw, Gw, a1)
-        for i in range(m):
-            Ydd[b, 0, i] = a1[i]
-        status[b] = -1
-        for n in range(N):
-            _assemble(D[b, 2 * n + 1], damp, K, F, G, Aw, fw, Gw)
+    mm = m * m
+    S = pos.shape[1]
+    N = (S - 1) // 2
+    keepY = Y.shape[0] > 0
+    keepYdd = Ydd.shape[0] > 0
+    keepD = Dn.shape[0] > 0
+    keepF = FTr.shape[0] > 0
+    nch = (B + lanes - 1) // lanes
+    for c in numba.prange(nch):
+        b0 = c * lanes
+        L = min(lanes, B - b0)
+        blas = L >= BLAS_MIN
+        q = np.empty((m, L))
+        v = np.empty((m, L))
+        qt = np.empty((m, L))
+        vt = np.empty((m, L))
+        v2 = np.empty((m, L))
+        v3 = np.empty((m, L))
+        a1 = np.empty((m, L))
+        a2 = np.empty((m, L))
+        a3 = np.empty((m, L))
+        a4 = np.empty((m, L))
+        d12 = np.empty((12, L))
+        w3 = np.empty((3, L))
+        dn = np.empty((N_COEFF, L))
+        Aw = np.empty((mm, L))
+        Gw = np.empty((mm, L))
+        fw = np.empty((m, L))
+        face = np.empty(9)
+        live = np.zeros(L, dtype=np.bool_)
+        for l in range(L):
+            b = b0 + l
+            live[l] = status[b] == RUNNING
+            n_done[b] = 0
             for i in range(m):
-                v2[i] = v[i] + 0.5 * h * a1[i]
-                qt[i] = q[i] + 0.5 * h * v[i]
-            _accel(qt, v2, w2, Aw, fw, Gw, a2)
-            for i in range(m):
-                v3[i] = v[i] + 0.5 * h * a2[i]
-                qt[i] = q[i] + 0.5 * h * v2[i]
-            _accel(qt, v3, w2, Aw, fw, Gw, a3)
-            _assemble(D[b, 2 * n + 2], damp, K, F, G, Aw, fw, Gw)
-            for i in range(m):
-                vt[i] = v[i] + h * a3[i]
-                qt[i] = q[i] + h * v3[i]
-            _accel(qt, vt, w2, Aw, fw, Gw, a4)
-            bad = False
-            for i in range(m):
-                q[i] += h / 6.0 * (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + vt[i])
-                v[i] += h / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])
-                if not (abs(q[i]) < DIVERGENCE_LIMIT and abs(v[i]) < 1.0e3 * DIVERGENCE_LIMIT):
-                    bad = True
-                Y[b, n + 1, i] = q[i]
-                Y[b, n + 1, m + i] = v[i]
-            if bad:
-                status[b] = n
+                q[i, l] = y[b, i]
+                v[i, l] = y[b, m + i]
+                a1[i, l] = ydd[b, i]
+        nlive = 0
+        for l in range(L):
+            if live[l]:
+                nlive += 1
+        if nlive == 0:
+            continue
+        hh = 0.5 * h
+        for n in range(N + 1):
+            if n == 0:
+                if not first:  # node 0 is the current node: only its outputs are written
+                    for l in range(L):
+                        if not live[l]:
+                            continue
+                        b = b0 + l
+                        n_done[b] = 1
+                        if keepY:
+                            for i in range(m):
+                                Y[b, 0, i] = q[i, l]
+                                Y[b, 0, m + i] = v[i, l]
+                        if keepYdd:
+                            for i in range(m):
+                                Ydd[b, 0, i] = a1[i, l]
+                        if keepD:
+                            for k in range(N_COEFF):
+                                Dn[b, 0, k] = dcur[b, k]
+                        if keepF:
+                            for a in range(3):
+                                FTr[b, 0, a] = df[b, DF_R + a]
+                                FTr[b, 0, 3 + a] = df[b, DF_V + a]
+                    continue
+                _stage(b0, L, B, 0, R, acc, al, om, g, Kf, KfT, Ff, FfT, Gf, GfT, damp, d12, w3, Aw, Gw, fw, dn,
+                       blas)
+                _accel(q, v, w2, Aw, Gw, fw, a1)
+            else:
+                _stage(b0, L, B, 2 * n - 1, R, acc, al, om, g, Kf, KfT, Ff, FfT, Gf, GfT, damp, d12, w3, Aw, Gw,
+                       fw, dn, blas)
+                for i in range(m):
+                    for l in range(L):
+                        v2[i, l] = v[i, l] + hh * a1[i, l]
+                        qt[i, l] = q[i, l] + hh * v[i, l]
+                _accel(qt, v2, w2, Aw, Gw, fw, a2)
+                for i in range(m):
+                    for l in range(L):
+                        v3[i, l] = v[i, l] + hh * a2[i, l]
+                        qt[i, l] = q[i, l] + hh * v2[i, l]
+                _accel(qt, v3, w2, Aw, Gw, fw, a3)
+                _stage(b0, L, B, 2 * n, R, acc, al, om, g, Kf, KfT, Ff, FfT, Gf, GfT, damp, d12, w3, Aw, Gw, fw,
+                       dn, blas)
+                for i in range(m):
+                    for l in range(L):
+                        vt[i, l] = v[i, l] + h * a3[i, l]
+                        qt[i, l] = q[i, l] + h * v3[i, l]
+                _accel(qt, vt, w2, Aw, Gw, fw, a4)
+                for i in range(m):
+                    for l in range(L):
+                        q[i, l] += h / 6.0 * (v[i, l] + 2.0 * v2[i, l] + 2.0 * v3[i, l] + vt[i, l])
+                        v[i, l] += h / 6.0 * (a1[i, l] + 2.0 * a2[i, l] + 2.0 * a3[i, l] + a4[i, l])
+                _accel(q, v, w2, Aw, Gw, fw, a1)
+            # per-member bookkeeping at node n of the interval (global node k0 + n)
+            for l in range(L):
+                if not live[l]:
+                    continue
+                b = b0 + l
+                bad = False
+                for i in range(m):
+                    if not (abs(q[i, l]) < DIVERGENCE_LIMIT and abs(v[i, l]) < 1.0e3 * DIVERGENCE_LIMIT):
+                        bad = True
+                if bad:
+                    status[b] = DIVERGED
+                    live[l] = False
+                    nlive -= 1
+                    for i in range(m):  # keep the state that diverged (for the error's state norm)
+                        y[b, i] = q[i, l]
+                        y[b, m + i] = v[i, l]
+                    continue
+                if keepY:
+                    for i in range(m):
+                        Y[b, n, i] = q[i, l]
+                        Y[b, n, m + i] = v[i, l]
+                if keepYdd:
+                    for i in range(m):
+                        Ydd[b, n, i] = a1[i, l]
+                if keepD:
+                    for k in range(N_COEFF):
+                        Dn[b, n, k] = dn[k, l]
+                s = 2 * n
+                point_W(q[:, l], v[:, l], dn[:, l], pos[b, s], R[b, s], vel[b, s], om[b, s], pm_c, pm_P, pm_J,
+                        pm_H, pm_U, pm_V, pm_L, face)
+                for k in range(N_COEFF):
+                    dcur[b, k] = dn[k, l]
+                _put_frame(pos[b, s], R[b, s], vel[b, s], acc[b, s], om[b, s], al[b, s], kcur[b])
+                if keepF:
+                    for a in range(6):
+                        FTr[b, n, a] = face[a]
+                k = k0[b] + n
+                if _detect_node(k, face, di[b], df[b], ball_radius, window):
+                    for i in range(3 * m):  # nodes n - 1, n (the crossing's start), n + 1
+                        Yc[b, 0, i] = yprev[b, 3 * m + i]
+                        Yc[b, 1, i] = yprev[b, i]
+                    _put_state(q, v, a1, l, Yc[b, 2])
+                elif di[b, DI_CROSS] >= 0 and k == di[b, DI_CROSS] + 2:
+                    _put_state(q, v, a1, l, Yc[b, 3])
+                for i in range(3 * m):
+                    yprev[b, 3 * m + i] = yprev[b, i]
+                _put_state(q, v, a1, l, yprev[b])
+                n_done[b] = n + 1
+                if k >= last[b]:  # the member's motion ends here
+                    live[l] = False
+                    nlive -= 1
+                    continue
+                cross = di[b, DI_CROSS]
+                if (stop_after >= 0 and cross >= 0 and k >= cross + 1 + stop_after
+                        and df[b, DF_VC] >= strike_speed):
+                    status[b] = STOPPED
+                    live[l] = False
+                    nlive -= 1
+            if nlive == 0:
                 break
-            _accel(q, v, w2, Aw, fw, Gw, a1)
+        for l in range(L):
+            b = b0 + l
+            if n_done[b] == 0 or status[b] == DIVERGED:  # not running, or kept its diverged state
+                continue
             for i in range(m):
-                Ydd[b, n + 1, i] = a1[i]
+                y[b, i] = q[i, l]
+                y[b, m + i] = v[i, l]
+                ydd[b, i] = a1[i, l]
+            k0[b] += n_done[b] - 1
 
 
 if _HAVE_NUMBA:
-    _assemble = numba.njit(cache=True)(_assemble)
+    _stage = numba.njit(cache=True)(_stage)
     _accel = numba.njit(cache=True)(_accel)
-    _integrate_serial = numba.njit(cache=True)(_integrate)
-    _integrate_parallel = numba.njit(cache=True, parallel=True)(_integrate)
+    point_W = numba.njit(cache=True)(point_W)
+    _put_frame = numba.njit(cache=True)(_put_frame)
+    _put_state = numba.njit(cache=True)(_put_state)
+    points_W = numba.njit(cache=True)(points_W)
+    _detect_node = numba.njit(cache=True)(_detect_node)
+    integrate_serial = numba.njit(cache=True)(_integrate)
+    integrate_parallel = numba.njit(cache=True, parallel=True)(_integrate)
 else:  # pragma: no cover
     class _np_shim:
         prange = range
 
     numba = _np_shim()  # type: ignore
-    _integrate_serial = _integrate_parallel = _integrate
+    integrate_serial = integrate_parallel = _integrate
 
 
-class ClubStepper:
-    """Advances a batch of modal club states with fixed-step RK4.
-
-    Parameters
-    ----------
-    model : ClubModel
-        The assembled club model.
-    dt : float
-        Integration step (s).
-
-    State layout: ``(B, 2 m)`` arrays ``[q, q']`` of modal coordinates.
-    """
-
-    def __init__(self, model, dt: float):
-        self.model = model
-        self.dt = float(dt)
-        self._args = (np.ascontiguousarray(model.omega2), np.ascontiguousarray(model.damping),
-                      model.K, model.F, model.G)
-
-    @property
-    def n_state(self) -> int:
-        return 2 * self.model.n_modes
-
-    def initial_state(self, drive0: np.ndarray) -> np.ndarray:
-        """Quasi-static state at rest relative to C for drive coefficients (B, 15) or (15,)."""
-        d = np.atleast_2d(drive0)
-        y = np.zeros((d.shape[0], self.n_state))
-        y[:, : self.model.n_modes] = self.model.quasi_static(d)
-        return y
-
-    def advance(self, y0: np.ndarray, drive: np.ndarray, t0: float = 0.0, parallel: bool | None = None):
-        """Integrate ``k`` steps: y0 (B, 2m), drive (B, 2k+1, 15) or (2k+1, 15) shared by the batch.
-
-        Returns ``(Y, Ydd)``: states (B, k+1, 2m) at the step nodes (Y[:, 0] = y0) and modal
-        accelerations (B, k+1, m). Raises SimulationError if any member diverges.
-        """
-        y0 = np.ascontiguousarray(np.atleast_2d(y0), dtype=float)
-        B = y0.shape[0]
-        drive = np.asarray(drive, dtype=float)
-        if drive.ndim == 2:
-            drive = np.broadcast_to(drive, (B,) + drive.shape)
-        drive = np.ascontiguousarray(drive)
-        k = (drive.shape[1] - 1) // 2
-        m = self.model.n_modes
-        Y = np.empty((B, k + 1, 2 * m))
-        Ydd = np.empty((B, k + 1, m))
-        status = np.empty(B, dtype=np.int64)
-        if not np.all(np.isfinite(drive)) or not np.all(np.isfinite(y0)):
-            raise SimulationError("non-finite grip motion or initial state", t0, float("nan"))
-        fn = _integrate_parallel if (parallel if parallel is not None else B > 1) else _integrate_serial
-        fn(y0, drive, self.dt, *self._args, Y, Ydd, status)
-        if np.any(status >= 0):
-            b = int(np.argmax(status >= 0))
-            n = int(status[b])
-            raise SimulationError(f"integration diverged in batch member {b} (step {self.dt:g} s; "
-                                  "reduce dt or n_modes)", t0 + (n + 1) * self.dt,
-                                  float(np.linalg.norm(Y[b, n + 1])))
-        return Y, Ydd
+def system_arrays(model):
+    """The model's matrices in the layouts the kernel reads (both row blocks and BLAS transposes)."""
+    m = model.n_modes
+    Kf = np.ascontiguousarray(model.K.reshape(N_DRIVE, m * m))
+    Gf = np.ascontiguousarray(model.G.reshape(3, m * m))
+    Ff = np.ascontiguousarray(model.F)
+    return (np.ascontiguousarray(model.omega2), np.ascontiguousarray(model.damping), Kf, np.ascontiguousarray(Kf.T),
+            Ff, np.ascontiguousarray(Ff.T), Gf, np.ascontiguousarray(Gf.T))

@@ -48,30 +48,10 @@ import numpy as np
 from golf_env.club.head import HeadSpec
 from golf_env.club.shaft import ShaftSpec
 from golf_env.club.spec import ClubSpec
+from golf_env.constants import GRAVITY
 from golf_env.dynamics.basis import ShapeBasis, gauss
-
-N_DRIVE = 12  # A (3), alpha (3), omega products (6)
-PAIRS = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]
-_PAIRS = np.array(PAIRS)
-
-
-def skew(v) -> np.ndarray:
-    """Cross-product matrix: skew(a) @ b == a x b (works on (..., 3))."""
-    v = np.asarray(v, dtype=float)
-    out = np.zeros(v.shape + (3,))
-    out[..., 0, 1], out[..., 0, 2] = -v[..., 2], v[..., 1]
-    out[..., 1, 0], out[..., 1, 2] = v[..., 2], -v[..., 0]
-    out[..., 2, 0], out[..., 2, 1] = -v[..., 1], v[..., 0]
-    return out
-
-
-def cross3(a, b) -> np.ndarray:
-    """a x b over the last axis (size 3), with broadcasting; cheaper than np.cross for small arrays."""
-    a, b = np.asarray(a), np.asarray(b)
-    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
-    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
-
+from golf_env.dynamics.drive import N_DRIVE, PAIRS
+from golf_env.geometry import cross3, skew
 
 _EYE = np.eye(3)
 _SK = [skew(_EYE[k]) for k in range(3)]
@@ -83,43 +63,6 @@ def _pair_terms(fn):
     for i, j in PAIRS:
         out.append(fn(i, i) if i == j else fn(i, j) + fn(j, i))
     return out
-
-
-def drive_coefficients(A, alpha, omega) -> np.ndarray:
-    """Drive coefficients (..., 15): the 12 of the module docstring plus omega (3), all in C."""
-    A, alpha, omega = (np.asarray(x, dtype=float) for x in (A, alpha, omega))
-    wp = [omega[..., i] * omega[..., j] for i, j in PAIRS]
-    return np.concatenate([A, alpha, np.stack(wp, axis=-1), omega], axis=-1)
-
-
-def frame_drive(R, acceleration, alpha, omega, gravity: float) -> np.ndarray:
-    """Drive coefficients (n, 15) from W-frame kinematics: R_WC (n, 3, 3), a0, alpha, omega (n, 3)."""
-    R, a, al, w = (np.ascontiguousarray(np.asarray(x, dtype=float)) for x in (R, acceleration, alpha, omega))
-    return _frame_drive(R, a, al, w, float(gravity))
-
-
-def _frame_drive_py(R, a, al, w, g):
-    n = R.shape[0]
-    out = np.empty((n, 15))
-    for p in range(n):
-        for i in range(3):  # C components: R^T x
-            Ai = R[p, 0, i] * a[p, 0] + R[p, 1, i] * a[p, 1] + R[p, 2, i] * (a[p, 2] + g)
-            ali = R[p, 0, i] * al[p, 0] + R[p, 1, i] * al[p, 1] + R[p, 2, i] * al[p, 2]
-            wi = R[p, 0, i] * w[p, 0] + R[p, 1, i] * w[p, 1] + R[p, 2, i] * w[p, 2]
-            out[p, i] = Ai
-            out[p, 3 + i] = ali
-            out[p, 12 + i] = wi
-        for k in range(6):  # the omega products, in the order of PAIRS (as drive_coefficients)
-            out[p, 6 + k] = out[p, 12 + _PAIRS[k, 0]] * out[p, 12 + _PAIRS[k, 1]]
-    return out
-
-
-try:
-    import numba as _nb
-
-    _frame_drive = _nb.njit(cache=True)(_frame_drive_py)
-except ImportError:  # pragma: no cover
-    _frame_drive = _frame_drive_py
 
 
 @dataclass
@@ -150,7 +93,7 @@ class ModelOptions:
     n_quad: int = 40
     geometric_stiffening: bool = True
     rotary_inertia: bool = True
-    gravity: float = 9.81
+    gravity: float = GRAVITY
 
 
 @dataclass
@@ -236,6 +179,14 @@ class ClubModel:
         Ph = raw["P_tip"] - skew(raw["R_CH"] @ np.asarray(offset_H, dtype=float)) @ raw["J_tip"]
         return (qd @ self.Phi.T) @ Ph.T
 
+    def point_map(self, offset_H) -> "PointMap":
+        """Modal maps of a head point (offset from the tip, in H) for compiled evaluation (``PointMap``)."""
+        raw, Phi = self.raw, self.Phi
+        c = raw["R_CH"] @ np.asarray(offset_H, dtype=float)
+        V = (raw["P_tip"] - skew(c) @ raw["J_tip"]) @ Phi
+        arrays = (c, raw["P_tip"] @ Phi, raw["J_tip"] @ Phi, Phi.T @ raw["H_fore"] @ Phi, raw["U_axial"], V)
+        return PointMap(*(np.ascontiguousarray(a, dtype=float) for a in arrays), L=float(raw["L"]))
+
     def strain_energy(self, q):
         return 0.5 * np.sum(self.omega2 * q**2, axis=-1)
 
@@ -251,6 +202,27 @@ class ClubModel:
         Keff = np.diag(self.omega2) + np.einsum("k,kij->ij", d[:N_DRIVE], self.K)
         G = np.einsum("k,kij->ij", d[N_DRIVE:], self.G) + np.diag(self.damping)
         return Keff, G, d[:N_DRIVE] @ self.F
+
+
+@dataclass(frozen=True)
+class PointMap:
+    """A head point as modal maps (m = modes): its C-frame position is, to second order,
+    ``(L + 1/2 q^T H q + d . U, 0, 0) + P q + exp(phi~) c`` with ``phi = J q``, and its velocity
+    relative to C is ``V q'`` (as ``ClubModel.point_in_C`` / ``point_velocity_in_C``).
+
+    c (3,) offset in C; P, J, V (3, m); H (m, m); U (12,) axial stretch per drive coefficient; L (m).
+    """
+
+    c: np.ndarray
+    P: np.ndarray
+    J: np.ndarray
+    H: np.ndarray
+    U: np.ndarray
+    V: np.ndarray
+    L: float
+
+    def arrays(self) -> tuple:
+        return (self.c, self.P, self.J, self.H, self.U, self.V, self.L)
 
 
 def _rotate_small(phi, c):

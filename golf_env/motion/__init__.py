@@ -1,11 +1,13 @@
-"""Grip motion sources: the ``GripMotion`` interface, sampled CSV motion and the default swing."""
+"""Grip motion sources (kinematics only): the ``GripMotion`` and ``BatchMotion`` interfaces, sampled CSV
+motion, the default swing, swing-robot rigs and drive laws. Nothing here runs the club model."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 from golf_env.errors import ConfigError
-from golf_env.motion.base import FrameKinematics, GripMotion, HeldGripMotion, MotionBatch, TranslatedGripMotion
+from golf_env.motion.base import (BatchMember, BatchMotion, FrameKinematics, GripMotion, HeldGripMotion, MotionBatch,
+                                  MotionList, TranslatedGripMotion)
 from golf_env.motion.default_swing import DefaultSwing
 from golf_env.motion.sampled import SampledGripMotion, write_grip_csv
 
@@ -16,22 +18,20 @@ BUILTIN_MOTIONS = {
 
 
 def get_motion(name_or_path, club=None) -> GripMotion:
-    """A motion by built-in name, robot profile (name or YAML path, calibrated for ``club``) or grip CSV."""
-    from golf_env.motion.profile import list_profiles, load_profile
-
+    """A built-in motion by name (``BUILTIN_MOTIONS``) or a grip CSV by path; robot profiles, which are
+    calibrated on the club model, are resolved by ``golf_env.robots.get_motion``."""
     key = str(name_or_path)
     if key == "default":
         return DefaultSwing(club)
     if key == "default-full":
         return DefaultSwing(club, full_swing=True)
     p = Path(key)
-    if key in list_profiles() or p.suffix.lower() in (".yaml", ".yml"):
-        return load_profile(key).motion(club)
     if p.suffix.lower() == ".csv" or p.exists():
         return SampledGripMotion.from_csv(p)
-    raise ConfigError(f"unknown motion '{key}': not a built-in ({', '.join(BUILTIN_MOTIONS)}), not a robot profile "
-                      f"({', '.join(list_profiles())}) and not a CSV file", "motion")
+    raise ConfigError(f"unknown motion '{key}': not a built-in ({', '.join(BUILTIN_MOTIONS)}) and not a CSV file "
+                      "(robot profiles: golf_env.robots.get_motion)", "motion")
 
 
-__all__ = ["FrameKinematics", "GripMotion", "HeldGripMotion", "MotionBatch", "TranslatedGripMotion", "DefaultSwing", "SampledGripMotion", "write_grip_csv", "get_motion",
+__all__ = ["FrameKinematics", "GripMotion", "BatchMotion", "BatchMember", "HeldGripMotion", "MotionBatch", "MotionList",
+           "TranslatedGripMotion", "DefaultSwing", "SampledGripMotion", "write_grip_csv", "get_motion",
            "BUILTIN_MOTIONS"]

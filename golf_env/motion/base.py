@@ -7,75 +7,26 @@ derivatives).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
-
 import numpy as np
 
-GRAVITY = 9.81
+from golf_env.dynamics.drive import FrameKinematics
 
-
-@dataclass
-class FrameKinematics:
-    """Kinematics of the club frame C in W at times ``t`` (arrays with leading dimension len(t)).
-
-    Attributes
-    ----------
-    t : (n,) s
-    position : (n, 3) m, butt point in W
-    R : (n, 3, 3) rotation R_WC (columns: x_C, y_C, z_C in W)
-    velocity : (n, 3) m/s, acceleration : (n, 3) m/s^2 (of the butt point, in W)
-    omega : (n, 3) rad/s, alpha : (n, 3) rad/s^2 (angular velocity / acceleration of C, in W)
-    """
-
-    t: np.ndarray
-    position: np.ndarray
-    R: np.ndarray
-    velocity: np.ndarray
-    acceleration: np.ndarray
-    omega: np.ndarray
-    alpha: np.ndarray
-
-    def __len__(self) -> int:
-        return len(self.t)
-
-    def map(self, fn) -> "FrameKinematics":
-        """A new FrameKinematics with ``fn`` applied to every array field."""
-        return FrameKinematics(*(fn(getattr(self, f.name)) for f in fields(self)))
-
-    def select(self, index) -> "FrameKinematics":
-        """The kinematics at ``index`` (an int, slice or index array) of the leading axis."""
-        return self.map(lambda a: a[index])
-
-    @staticmethod
-    def concatenate(parts) -> "FrameKinematics":
-        return FrameKinematics(*(np.concatenate([getattr(k, f.name) for k in parts]) for f in fields(FrameKinematics)))
-
-    def drive(self, gravity: float = GRAVITY) -> np.ndarray:
-        """Drive coefficients (n, 15) of the club model, everything expressed in C."""
-        from golf_env.dynamics.model import frame_drive
-
-        lead = self.R.shape[:-2]
-        flat = lambda a: a.reshape((-1,) + a.shape[len(lead):])  # noqa: E731
-        d = frame_drive(flat(self.R), flat(self.acceleration), flat(self.alpha), flat(self.omega), gravity)
-        return d.reshape(lead + (15,))
-
-    def point(self, p_C: np.ndarray):
-        """Position and velocity in W of points with C-frame coordinates ``p_C`` (n, 3)."""
-        r = self.position + np.einsum("nij,nj->ni", self.R, p_C)
-        v = self.velocity + np.cross(self.omega, np.einsum("nij,nj->ni", self.R, p_C))
-        return r, v
+__all__ = ["FrameKinematics", "GripMotion", "BatchMotion", "BatchMember", "HeldGripMotion", "MotionBatch", "MotionList",
+           "TranslatedGripMotion"]
 
 
 class GripMotion:
     """Base class of prescribed club-frame motions.
 
-    Subclasses set ``t_start``/``t_end`` (s) and implement ``kinematics(t)``. Optional hints used
-    by the impact finder: ``t_impact_hint`` (s), the nominal impact time, or None.
+    Subclasses set ``t_start``/``t_end`` (s) and implement ``kinematics(t)``. ``t_impact_hint`` (s)
+    is the nominal impact time, or None; ``handedness`` ("right", "left") is the hand of the golfer
+    or robot the motion belongs to, or None when unknown (a motion of either hand).
     """
 
     t_start: float = 0.0
     t_end: float = 0.0
     t_impact_hint: float | None = None
+    handedness: str | None = None
     name: str = "motion"
 
     def kinematics(self, t) -> FrameKinematics:  # pragma: no cover - interface
@@ -89,6 +40,97 @@ class GripMotion:
         """Kinematics on a uniform grid of step ``dt`` covering [t_start, t_end]."""
         n = int(np.ceil(self.duration / dt - 1e-9))
         return self.kinematics(self.t_start + dt * np.arange(n + 1))
+
+
+class BatchMotion:
+    """Base class of B motions evaluated together (batch-first, for campaigns and vector envs).
+
+    Subclasses set ``handedness`` and ``name`` and implement ``__len__``, ``t_start``/``t_end``
+    ((B,) arrays, s), ``kinematics(t)`` for member times ``t`` of shape (B, n) (arrays (B, n, ...))
+    and ``subset(index)`` (the members ``index`` as a BatchMotion of their own).
+    """
+
+    handedness: str | None = None
+    name: str = "batch"
+
+    def __len__(self) -> int:  # pragma: no cover - interface
+        raise NotImplementedError
+
+    @property
+    def t_start(self) -> np.ndarray:  # pragma: no cover - interface
+        raise NotImplementedError
+
+    @property
+    def t_end(self) -> np.ndarray:  # pragma: no cover - interface
+        raise NotImplementedError
+
+    def kinematics(self, t) -> FrameKinematics:  # pragma: no cover - interface
+        raise NotImplementedError
+
+    def subset(self, index) -> "BatchMotion":  # pragma: no cover - interface
+        raise NotImplementedError
+
+    def member_hint(self, b: int) -> float | None:
+        """Nominal impact time of member b (s), or None."""
+        return None
+
+    def member(self, b: int) -> GripMotion:
+        """Member b as an ordinary GripMotion."""
+        return BatchMember(self, b)
+
+
+class BatchMember(GripMotion):
+    """Member ``b`` of a BatchMotion as an ordinary GripMotion (its kinematics are those of the
+    one-member batch ``batch.subset([b])``)."""
+
+    def __init__(self, batch: BatchMotion, b: int):
+        self._one = batch.subset(np.array([b]))
+        self.t_start, self.t_end = float(batch.t_start[b]), float(batch.t_end[b])
+        self.t_impact_hint = batch.member_hint(b)
+        self.name = f"{batch.name}[{b}]"
+        self.handedness = batch.handedness
+
+    def kinematics(self, t) -> FrameKinematics:
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        return self._one.kinematics(t[None]).select(0)
+
+
+class MotionList(BatchMotion):
+    """A list of GripMotions seen as a BatchMotion (each member evaluated by its own ``kinematics``)."""
+
+    def __init__(self, motions):
+        self.motions = list(motions)
+        if not self.motions:
+            raise ValueError("a batch needs at least one motion")
+        hands = {m.handedness for m in self.motions} - {None}
+        if len(hands) > 1:
+            raise ValueError(f"a batch must be of one hand, got {sorted(hands)}")
+        self.handedness = hands.pop() if hands else None
+        self.name = f"{self.motions[0].name} +{len(self.motions) - 1}" if len(self.motions) > 1 else self.motions[0].name
+
+    def __len__(self) -> int:
+        return len(self.motions)
+
+    @property
+    def t_start(self) -> np.ndarray:
+        return np.array([m.t_start for m in self.motions])
+
+    @property
+    def t_end(self) -> np.ndarray:
+        return np.array([m.t_end for m in self.motions])
+
+    def kinematics(self, t) -> FrameKinematics:
+        t = np.asarray(t, dtype=float)
+        return FrameKinematics.stack([m.kinematics(tb) for m, tb in zip(self.motions, t)])
+
+    def subset(self, index) -> "MotionList":
+        return MotionList([self.motions[int(i)] for i in np.atleast_1d(index)])
+
+    def member_hint(self, b: int) -> float | None:
+        return self.motions[b].t_impact_hint
+
+    def member(self, b: int) -> GripMotion:
+        return self.motions[b]
 
 
 class HeldGripMotion(GripMotion):
@@ -130,17 +172,16 @@ class TranslatedGripMotion(GripMotion):
         self.t_start, self.t_end = motion.t_start + self.shift, motion.t_end + self.shift
         hint = motion.t_impact_hint
         self.t_impact_hint = None if hint is None else hint + self.shift
+        self.handedness = motion.handedness
         self.name = f"{motion.name}+offset"
 
     def kinematics(self, t) -> FrameKinematics:
         k = self.base.kinematics(np.atleast_1d(np.asarray(t, dtype=float)) - self.shift)
-        k.t = k.t + self.shift
-        k.position = k.position + self.offset
-        return k
+        return k.rigidly_moved(offset=self.offset, time_shift=self.shift)
 
 
-class MotionBatch:
-    """Many variants of one base motion, evaluated together (batch-first, for campaigns and vector envs).
+class MotionBatch(BatchMotion):
+    """Many variants of one base motion, evaluated together in one call of the base's ``kinematics``.
 
     Member b is ``base`` time-scaled by ``speed_scale[b]`` (rates scale by s, accelerations by s^2:
     a consistent faster or slower swing), delayed by ``time_shift[b]`` (s) and translated by
@@ -166,6 +207,7 @@ class MotionBatch:
             raise ValueError("speed_scale (B,), time_shift (B,) and offset (B, 3) must share the batch size")
         if np.any(self.speed_scale <= 0):
             raise ValueError("speed_scale must be positive")
+        self.handedness = base.handedness
         self.name = f"{base.name} x{B}"
 
     def __len__(self) -> int:
@@ -183,39 +225,18 @@ class MotionBatch:
         """Kinematics for member times ``t`` of shape (B, n): arrays (B, n, ...)."""
         t = np.asarray(t, dtype=float)
         B, n = t.shape
-        s = self.speed_scale[:, None]
-        tb = ((t - self.time_shift[:, None]) * s).ravel()
-        k = self.base.kinematics(tb)
-        s1 = np.repeat(self.speed_scale, n)[:, None]
+        tb = ((t - self.time_shift[:, None]) * self.speed_scale[:, None]).ravel()
+        k = self.base.kinematics(tb).time_scaled(np.repeat(self.speed_scale, n))
+        k = k.map(lambda a: a.reshape((B, n) + a.shape[1:]))
+        k.t = t
+        k.position = k.position + self.offset[:, None, :]
+        return k
 
-        def shape(a, scale=None):
-            a = a if scale is None else a * scale
-            return a.reshape((B, n) + a.shape[1:])
+    def subset(self, index) -> "MotionBatch":
+        i = np.atleast_1d(index)
+        return MotionBatch(self.base, speed_scale=self.speed_scale[i], time_shift=self.time_shift[i],
+                           offset=self.offset[i])
 
-        pos = shape(k.position) + self.offset[:, None, :]
-        return FrameKinematics(t=t, position=pos, R=shape(k.R), velocity=shape(k.velocity, s1),
-                               acceleration=shape(k.acceleration, s1**2), omega=shape(k.omega, s1),
-                               alpha=shape(k.alpha, s1**2))
-
-    def member(self, b: int) -> GripMotion:
-        """Member b as an ordinary GripMotion."""
+    def member_hint(self, b: int) -> float | None:
         hint = self.base.t_impact_hint
-        one = MotionBatch(self.base, speed_scale=self.speed_scale[b: b + 1], time_shift=self.time_shift[b: b + 1],
-                          offset=self.offset[b: b + 1])
-        return BatchMember(self, b, one, None if hint is None else float(self.time_shift[b] + hint / self.speed_scale[b]))
-
-
-class BatchMember(GripMotion):
-    """Member ``b`` of a batch motion (``t_start``/``t_end`` arrays, ``base``) as an ordinary
-    GripMotion: its kinematics are those of ``one_member``, a batch of just that member."""
-
-    def __init__(self, batch, b: int, one_member, t_impact_hint: float | None = None):
-        self._one = one_member
-        self.t_start, self.t_end = float(batch.t_start[b]), float(batch.t_end[b])
-        self.t_impact_hint = t_impact_hint
-        self.name = f"{batch.base.name}[{b}]"
-        self.handedness = getattr(batch, "handedness", getattr(batch.base, "handedness", "right"))
-
-    def kinematics(self, t) -> FrameKinematics:
-        t = np.atleast_1d(np.asarray(t, dtype=float))
-        return self._one.kinematics(t[None]).select(0)
+        return None if hint is None else float(self.time_shift[b] + hint / self.speed_scale[b])

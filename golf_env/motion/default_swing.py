@@ -12,9 +12,10 @@ deflections in the published ranges.
 
 from __future__ import annotations
 
-from golf_env.motion.robot import BALL_RADIUS, PendulumDrive, SwingRobot
+from golf_env.club.catalog import get_club
+from golf_env.motion.robot import PendulumDrive, SwingRobot
 
-__all__ = ["DefaultSwing", "BALL_RADIUS"]
+__all__ = ["DefaultSwing"]
 
 
 class DefaultSwing(SwingRobot):
@@ -33,9 +34,6 @@ class DefaultSwing(SwingRobot):
     """
 
     def __init__(self, club=None, full_swing: bool = False, follow_through: float = 0.03, **drive):
-        if club is None:
-            from golf_env.club.catalog import get_club
-
-            club = get_club()
+        club = get_club() if club is None else club
         super().__init__(club, PendulumDrive(**drive), full_swing=full_swing, follow_through=follow_through,
                          name="default-swing" + ("-full" if full_swing else ""))

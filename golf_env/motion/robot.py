@@ -34,18 +34,15 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from golf_env.club.head import MIRROR, address_rotation, mirror_matrix
+from golf_env.club.head import address_rotation
+from golf_env.constants import BALL_RADIUS, GRAVITY
 from golf_env.dynamics.basis import gauss
-from golf_env.dynamics.model import cross3
-from golf_env.motion.base import FrameKinematics, GripMotion
+from golf_env.geometry import MIRROR, cross3, mirror_matrix, rotation_about, rx, rz
+from golf_env.motion.base import BatchMotion, FrameKinematics, GripMotion
 from golf_env.motion.splines import QuinticHermite, cubic_hermite_root
 
-BALL_RADIUS = 0.021335
-
-
-def _rz(a):
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+#: s: the wrist-release delay of the second robot that linearises the release-timing jitter
+TIMING_STEP = 2e-3
 
 
 @dataclass(frozen=True)
@@ -60,7 +57,7 @@ class SwingPlane:
     @classmethod
     def through_shaft(cls, lie: float, path: float = 0.0) -> "SwingPlane":
         """Plane through the shaft at square impact (lie, rad), turned about Z by -path (rad)."""
-        Rz = _rz(-path)
+        Rz = rz(-path)
         R_imp = Rz @ address_rotation(lie)
         e1 = R_imp[:, 2]  # z_C at square impact: the swing direction
         e2 = -R_imp[:, 0]  # up the shaft
@@ -114,9 +111,9 @@ class PendulumDrive:
         return replace(self, release_time=self.release_time + delay)
 
     def params(self, club, plane: SwingPlane, arm_length: float) -> np.ndarray:
-        """Flat parameter vector of the pendulum kernel."""
+        """Flat parameter vector of the pendulum kernels (links, gravity in the plane, torque law)."""
         m2, l2, I2 = rigid_club_about_butt(club, plane)
-        gp = -9.81 * plane.e2[2]  # gravity along -e2
+        gp = -GRAVITY * plane.e2[2]  # gravity along -e2
         return np.array([arm_length, m2, l2, I2, self.arm_mass, 0.5 * arm_length, self.arm_inertia, gp,
                          self.hub_torque, self.ramp_time, self.ramp_width, self.brake_time, self.brake_width,
                          self.brake_ratio, self.release_time, self.release_width, self.wrist_torque_max,
@@ -124,12 +121,14 @@ class PendulumDrive:
 
     def paths(self, club, plane: SwingPlane, arm_length: float, theta_imp: float, follow_through: float,
               step: float = 1e-4):
-        """Integrate the pendulum from rest at the top (fixed-step RK4, 0.1 ms: ~1e-10 rad); return
+        """Integrate the pendulum from rest at the top (fixed-step RK4, 0.1 ms: ~1e-10 rad) until
+        ``follow_through`` + 20 ms after the club reaches the ball (at most 1 s); return
         (JointPaths, impact time)."""
         prm = self.params(club, plane, arm_length)
         n = int(round(1.0 / step))
-        Y, A = _pendulum_rk4(prm, np.array([self.arm_top, self.arm_top + self.beta0, 0.0, 0.0]), step, n)
-        t = step * np.arange(n + 1)
+        Y, A = pendulum_rk4(prm, np.array([self.arm_top, self.arm_top + self.beta0, 0.0, 0.0]), step, n,
+                            theta_imp, follow_through + 0.02)
+        t = step * np.arange(Y.shape[0])
         g = Y[:, 1] - theta_imp
         idx = np.nonzero((g[:-1] < 0) & (g[1:] >= 0))[0]
         if not idx.size:
@@ -144,17 +143,23 @@ class PendulumDrive:
         return paths, T
 
 
-def _pendulum_accel_py(p, t, y, out):
-    """Angular accelerations of the arm + club pendulum; returns the wrist torque (N m)."""
-    r, m2, l2, I2, m1, l1, I1, gp = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]
+def _torque_law(p, t, y):
+    """(hub torque, wrist torque) of the passive-wrist law at time t (s) and state y (N m)."""
     hub, t_ramp, w_ramp, t_brake, w_brake, brake_ratio = p[8], p[9], p[10], p[11], p[12], p[13]
     t_rel, w_rel, lim, k_hold, c_hold, beta0, tau_rel = p[14], p[15], p[16], p[17], p[18], p[19], p[20]
-    th1, th2, w1, w2 = y[0], y[1], y[2], y[3]
     ramp = 0.5 * (1.0 + np.tanh((t - t_ramp) / w_ramp))
     brake = 0.5 * (1.0 + np.tanh((t - t_brake) / w_brake))
     tau_h = hub * (ramp - (1.0 + brake_ratio) * brake)
     hold = 0.5 * (1.0 - np.tanh((t - t_rel) / w_rel))
-    tau_w = -hold * lim * np.tanh((k_hold * (th2 - th1 - beta0) + c_hold * (w2 - w1)) / lim) + (1.0 - hold) * tau_rel
+    tau_w = (-hold * lim * np.tanh((k_hold * (y[1] - y[0] - beta0) + c_hold * (y[3] - y[2])) / lim)
+             + (1.0 - hold) * tau_rel)
+    return tau_h, tau_w
+
+
+def _pendulum_dynamics(p, y, tau_h, tau_w, out):
+    """Angular accelerations (out[0], out[1]) of the arm + club pendulum under hub and wrist torques."""
+    r, m2, l2, I2, m1, l1, I1, gp = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]
+    th1, th2, w1, w2 = y[0], y[1], y[2], y[3]
     c12, s12 = np.cos(th1 - th2), np.sin(th1 - th2)
     m11, m12, m22 = I1 + m2 * r * r, m2 * r * l2 * c12, I2
     b1 = tau_h - tau_w - m2 * r * l2 * s12 * w2 * w2 - (m1 * l1 + m2 * r) * gp * np.sin(th1)
@@ -162,41 +167,83 @@ def _pendulum_accel_py(p, t, y, out):
     det = m11 * m22 - m12 * m12
     out[0] = (m22 * b1 - m12 * b2) / det
     out[1] = (m11 * b2 - m12 * b1) / det
+
+
+def _pendulum_accel(p, t, y, out, tau):
+    """Accelerations at time t: with ``tau`` None-like (tau[0] is NaN) from the torque law, else the
+    given (hub, wrist) torques ``tau``; returns the wrist torque (N m)."""
+    if np.isnan(tau[0]):
+        tau_h, tau_w = _torque_law(p, t, y)
+    else:
+        tau_h, tau_w = tau[0], tau[1]
+    _pendulum_dynamics(p, y, tau_h, tau_w, out)
     return tau_w
 
 
-def _pendulum_rk4_py(p, y0, h, n):
-    """Fixed-step RK4 of the pendulum: states (n+1, 4) [th1, th2, w1, w2] and accelerations (n+1, 2)."""
+def _rk4_pendulum_step(p, t, y, h, tau, k1, k2, k3, k4, yt):
+    """One RK4 step of the pendulum state y (4,) in place; k1 holds the accelerations at (t, y)."""
+    yt[0], yt[1] = y[0] + 0.5 * h * y[2], y[1] + 0.5 * h * y[3]
+    yt[2], yt[3] = y[2] + 0.5 * h * k1[0], y[3] + 0.5 * h * k1[1]
+    _pendulum_accel(p, t + 0.5 * h, yt, k2, tau)
+    v2a, v2b = yt[2], yt[3]
+    yt[0], yt[1] = y[0] + 0.5 * h * v2a, y[1] + 0.5 * h * v2b
+    yt[2], yt[3] = y[2] + 0.5 * h * k2[0], y[3] + 0.5 * h * k2[1]
+    _pendulum_accel(p, t + 0.5 * h, yt, k3, tau)
+    v3a, v3b = yt[2], yt[3]
+    yt[0], yt[1] = y[0] + h * v3a, y[1] + h * v3b
+    yt[2], yt[3] = y[2] + h * k3[0], y[3] + h * k3[1]
+    _pendulum_accel(p, t + h, yt, k4, tau)
+    v4a, v4b = yt[2], yt[3]
+    y0a = y[0] + h / 6.0 * (y[2] + 2 * v2a + 2 * v3a + v4a)
+    y0b = y[1] + h / 6.0 * (y[3] + 2 * v2b + 2 * v3b + v4b)
+    y[2] += h / 6.0 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+    y[3] += h / 6.0 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+    y[0], y[1] = y0a, y0b
+
+
+def _pendulum_rk4_py(p, y0, h, n, stop_angle=np.inf, tail=0.0):
+    """Fixed-step RK4 of the torque-law pendulum from t = 0: states (k+1, 4) [th1, th2, w1, w2] and
+    accelerations (k+1, 2). It stops at k = n, or ``tail`` seconds after the club angle th2 first
+    rises through ``stop_angle``."""
     Y = np.empty((n + 1, 4))
     A = np.empty((n + 1, 2))
     y = y0.copy()
     k1, k2, k3, k4 = np.empty(2), np.empty(2), np.empty(2), np.empty(2)
     yt = np.empty(4)
+    tau = np.full(2, np.nan)
+    last = n
     for i in range(n + 1):
         t = i * h
         Y[i] = y
-        _pendulum_accel(p, t, y, k1)
+        _pendulum_accel(p, t, y, k1, tau)
         A[i] = k1
-        if i == n:
-            break
-        yt[0], yt[1] = y[0] + 0.5 * h * y[2], y[1] + 0.5 * h * y[3]
-        yt[2], yt[3] = y[2] + 0.5 * h * k1[0], y[3] + 0.5 * h * k1[1]
-        _pendulum_accel(p, t + 0.5 * h, yt, k2)
-        v2a, v2b = yt[2], yt[3]
-        yt[0], yt[1] = y[0] + 0.5 * h * v2a, y[1] + 0.5 * h * v2b
-        yt[2], yt[3] = y[2] + 0.5 * h * k2[0], y[3] + 0.5 * h * k2[1]
-        _pendulum_accel(p, t + 0.5 * h, yt, k3)
-        v3a, v3b = yt[2], yt[3]
-        yt[0], yt[1] = y[0] + h * v3a, y[1] + h * v3b
-        yt[2], yt[3] = y[2] + h * k3[0], y[3] + h * k3[1]
-        _pendulum_accel(p, t + h, yt, k4)
-        v4a, v4b = yt[2], yt[3]
-        y0a = y[0] + h / 6.0 * (y[2] + 2 * v2a + 2 * v3a + v4a)
-        y0b = y[1] + h / 6.0 * (y[3] + 2 * v2b + 2 * v3b + v4b)
-        y[2] += h / 6.0 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-        y[3] += h / 6.0 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
-        y[0], y[1] = y0a, y0b
+        if last == n and i > 0 and Y[i - 1, 1] < stop_angle <= y[1]:
+            last = min(n, int(np.ceil((t + tail) / h)) + 1)
+        if i >= last:
+            return Y[: i + 1], A[: i + 1]
+        _rk4_pendulum_step(p, t, y, h, tau, k1, k2, k3, k4, yt)
     return Y, A
+
+
+def _pendulum_advance_py(p, Y0, tau, h, nsub, every, out_y, out_a):
+    """Advance pendulum states Y0 (B, 4) in place with torques ``tau`` (B, 2) held constant, nsub RK4
+    substeps of h; record states and accelerations every ``every`` substeps (and at the start) into
+    out_y (B, nsub / every + 1, 4), out_a (B, ..., 2)."""
+    B = Y0.shape[0]
+    k1, k2, k3, k4 = np.empty(2), np.empty(2), np.empty(2), np.empty(2)
+    yt = np.empty(4)
+    for b in range(B):
+        y = Y0[b]
+        _pendulum_accel(p, 0.0, y, k1, tau[b])
+        out_y[b, 0] = y
+        out_a[b, 0] = k1
+        for i in range(nsub):
+            _rk4_pendulum_step(p, i * h, y, h, tau[b], k1, k2, k3, k4, yt)
+            _pendulum_accel(p, (i + 1) * h, y, k1, tau[b])
+            if (i + 1) % every == 0:
+                j = (i + 1) // every
+                out_y[b, j] = y
+                out_a[b, j] = k1
 
 
 @dataclass(frozen=True)
@@ -288,18 +335,117 @@ def _planar_two_link_py(hub, e1, e2, nrm, R0, arm, ta, wa, aa, tc, wc, ac):
     return pos, vel, acc, R, om, al
 
 
-try:
-    import numba as _nb
+class RobotRig:
+    """A swing robot's geometry and forward kinematics from joint states (no drive, nothing integrated).
 
-    _pendulum_accel = _nb.njit(cache=True)(_pendulum_accel_py)
-    _pendulum_rk4 = _nb.njit(cache=True)(_pendulum_rk4_py)
-    _planar_two_link = _nb.njit(cache=True)(_planar_two_link_py)
-except ImportError:  # pragma: no cover
-    _pendulum_accel, _pendulum_rk4, _planar_two_link = _pendulum_accel_py, _pendulum_rk4_py, _planar_two_link_py
+    The plane, joint angles and mounting are those of the module docstring. The hub is placed so
+    that, in the *impact pose* (arm angle ``impact_arm``, club angle ``impact_club``, roll
+    ``impact_roll``; rad), the rigid face centre sits on the ball's back, then moved by
+    ``placement`` (m). Defaults: the club at the attack angle's arc position ``theta_imp``, the arm
+    in line with it, the roll ``face_roll_deg``. An environment integrates the joints itself and
+    calls ``kinematics``.
+
+    Parameters
+    ----------
+    club : ClubSpec
+    arm_length : float (m), path_deg, attack_deg, face_roll_deg : float (deg)
+    handedness : {"right", "left"}
+    placement : (3,) m
+    impact_arm, impact_club, impact_roll : float, optional (rad)
+    """
+
+    def __init__(self, club, arm_length: float = 0.62, path_deg: float = 0.0, attack_deg: float = 0.0,
+                 face_roll_deg: float = 0.0, handedness: str = "right", placement=(0.0, 0.0, 0.0),
+                 impact_arm: float | None = None, impact_club: float | None = None, impact_roll: float | None = None):
+        if handedness not in ("right", "left"):
+            raise ValueError(f"handedness must be 'right' or 'left', got {handedness!r}")
+        self.club, self.handedness = club, handedness
+        club = club.for_hand("right")  # built for the right-handed image, mirrored in kinematics()
+        self.arm_length = r = float(arm_length)
+        self.plane = pl = SwingPlane.through_shaft(club.head.lie, np.radians(path_deg))
+        self.theta_imp = np.radians(attack_deg) / np.sin(club.head.lie)
+        self.roll0 = np.radians(face_roll_deg)
+        tc_T = self.theta_imp if impact_club is None else float(impact_club)
+        ta_T = tc_T if impact_arm is None else float(impact_arm)
+        rho_T = self.roll0 if impact_roll is None else float(impact_roll)
+        R_T = rotation_about(pl.normal, tc_T) @ pl.R_imp @ rx(rho_T)
+        fc_C = np.array([club.shaft.length, 0.0, 0.0]) + club.head.R_CH @ club.head.face_center
+        butt_T = np.array([-BALL_RADIUS, 0.0, 0.0]) - R_T @ fc_C
+        self.placement = np.asarray(placement, dtype=float)
+        self.hub = butt_T - r * (np.sin(ta_T) * pl.e1 - np.cos(ta_T) * pl.e2) + self.placement
+        self.impact_pose = (ta_T, tc_T, rho_T)
+
+    def kinematics(self, t, arm, club, roll) -> FrameKinematics:
+        """Forward kinematics for joint (angle, rate, acceleration) arrays ``arm``, ``club``, ``roll``,
+        each (3, n) (rad, rad/s, rad/s^2) at times t (n,)."""
+        (ta, wa, aa), (tc, wc, ac), (rho, wr, ar) = arm, club, roll
+        pl = self.plane
+        pos, vel, acc, R, om, al = _planar_two_link(self.hub, pl.e1, pl.e2, pl.normal, pl.R_imp, self.arm_length,
+                                                    ta, wa, aa, tc, wc, ac)
+        if np.any(rho != 0) or np.any(wr != 0):
+            R = R @ rx(rho)
+            x = R[:, :, 0]  # shaft axis in W
+            om = om + wr[:, None] * x
+            al = al + ar[:, None] * x + (wr * wc)[:, None] * cross3(pl.normal, x)
+        if self.handedness == "left":
+            pos, vel, acc = pos * MIRROR, vel * MIRROR, acc * MIRROR
+            R = mirror_matrix(R)
+            om, al = -om * MIRROR, -al * MIRROR
+        return FrameKinematics(t=t, position=pos, R=R, velocity=vel, acceleration=acc, omega=om, alpha=al)
+
+
+class PendulumJoints:
+    """The passive-wrist robot's joints, the rigid arm + club double pendulum in the swing plane,
+    stepped with torque inputs (a batch of n robots): for an environment that drives the hub and the
+    wrist itself and feeds the joint states to ``RobotRig.kinematics``.
+
+    State ``state`` (n, 4): arm angle, club angle (rad, in the plane from hanging down, positive
+    toward the target) and their rates (rad/s). ``step`` holds the hub and wrist torques (N m) over
+    the interval and integrates with RK4 substeps of at most ``substep`` seconds (0.1 ms: the
+    pendulum's own accuracy ~1e-10 rad, as ``PendulumDrive``).
+
+    Parameters
+    ----------
+    club : ClubSpec
+        Its rigid inertia about the butt is the second link.
+    plane : SwingPlane
+    arm_length : float (m); arm_mass (kg), arm_inertia (kg m^2 about the hub)
+    n : int
+    """
+
+    def __init__(self, club, plane: SwingPlane, arm_length: float = 0.62, arm_mass: float = 7.0,
+                 arm_inertia: float = 0.926, n: int = 1, substep: float = 1e-4):
+        drive = PendulumDrive(arm_mass=arm_mass, arm_inertia=arm_inertia)
+        self.params = drive.params(club.for_hand("right"), plane, float(arm_length))
+        self.n, self.substep = int(n), float(substep)
+        self.state = np.zeros((self.n, 4))
+
+    def reset(self, state, mask=None) -> None:
+        """Set the joint states (n, 4) or (4,) of the members in ``mask`` (default all)."""
+        sel = slice(None) if mask is None else np.asarray(mask, dtype=bool)
+        self.state[sel] = np.broadcast_to(np.asarray(state, dtype=float), self.state.shape)[sel]
+
+    def step(self, hub_torque, wrist_torque, duration: float, samples: int):
+        """Advance ``duration`` seconds under constant torques (n,) each; return (angle, rate, acceleration)
+        of (arm, club), three (n, samples + 1, 2) arrays at ``samples + 1`` equally spaced times from
+        the interval's start to its end (the ClubPhysics stage times when samples = 2 k)."""
+        tau = np.ascontiguousarray(np.stack(np.broadcast_arrays(np.asarray(hub_torque, dtype=float).reshape(-1),
+                                                                np.asarray(wrist_torque, dtype=float).reshape(-1)),
+                                            axis=1) * np.ones((self.n, 1)))
+        if not np.all(np.isfinite(tau)):
+            raise ValueError("joint torques must be finite")
+        per = max(1, int(np.ceil(duration / samples / self.substep - 1e-9)))
+        h = duration / samples / per
+        ys = np.empty((self.n, samples + 1, 4))
+        acc = np.empty((self.n, samples + 1, 2))
+        _pendulum_advance(self.params, self.state, tau, h, samples * per, per, ys, acc)
+        return ys[..., :2], ys[..., 2:], acc
 
 
 class SwingRobot(GripMotion):
     """A robot's swing of one club: the GripMotion of the club frame (see the module docstring).
+
+    The drive's joint paths through the ball, on a ``RobotRig`` set up for the drive's impact pose.
 
     Parameters
     ----------
@@ -333,28 +479,22 @@ class SwingRobot(GripMotion):
         self.name = name
         self.club, self.drive = club, drive
         self.handedness = handedness
-        # everything below is built for the right-handed image and mirrored at the end for "left"
-        club = club.for_hand("right")
-        self.arm_length = r = float(arm_length)
-        self.plane = pl = SwingPlane.through_shaft(club.head.lie, np.radians(path_deg))
-        self.theta_imp = np.radians(attack_deg) / np.sin(club.head.lie)
+        plane = SwingPlane.through_shaft(club.for_hand("right").head.lie, np.radians(path_deg))
+        theta_imp = np.radians(attack_deg) / np.sin(club.head.lie)
+        self.paths, T = drive.paths(club.for_hand("right"), plane, float(arm_length), theta_imp, follow_through)
         self.roll0 = np.radians(face_roll_deg)
-        self.paths, T = drive.paths(club, pl, r, self.theta_imp, follow_through)
         (ta_T, _, _), (tc_T, _, _), roll_T = self.paths.evaluate(np.array([T]))
-        ta_T, tc_T = float(ta_T[0]), float(tc_T[0])
         rho_T = self.roll0 + (float(roll_T[0][0]) if roll_T is not None else 0.0)
-        # hub: the rigid face centre on the ball's back at impact, plus the placement correction
-        R_T = _rotation_about(pl.normal, tc_T) @ pl.R_imp @ _rx(rho_T)
-        fc_C = np.array([club.shaft.length, 0.0, 0.0]) + club.head.R_CH @ club.head.face_center
-        butt_T = np.array([-BALL_RADIUS, 0.0, 0.0]) - R_T @ fc_C
-        self.hub = butt_T - r * (np.sin(ta_T) * pl.e1 - np.cos(ta_T) * pl.e2) + np.asarray(placement, dtype=float)
-        self.placement = np.asarray(placement, dtype=float)
+        self.rig = RobotRig(club, arm_length, path_deg, attack_deg, face_roll_deg, handedness, placement,
+                            impact_arm=float(ta_T[0]), impact_club=float(tc_T[0]), impact_roll=rho_T)
+        self.arm_length, self.plane, self.theta_imp = self.rig.arm_length, self.rig.plane, self.rig.theta_imp
+        self.hub, self.placement = self.rig.hub, self.rig.placement
         self.t_end = T + follow_through
         self.t_impact_hint = T
         self.downswing_time = T
-        self.shaft_lean_deg = float(np.degrees(ta_T - tc_T))
+        self.shaft_lean_deg = float(np.degrees(ta_T[0] - tc_T[0]))
         if full_swing:
-            self._back = self._backswing(ta_T, backswing_time, address_time)
+            self._back = self._backswing(float(ta_T[0]), backswing_time, address_time)
             self.t_start = -backswing_time - address_time
         else:
             self._back = None
@@ -388,56 +528,81 @@ class SwingRobot(GripMotion):
 
     def kinematics(self, t) -> FrameKinematics:
         t = np.atleast_1d(np.asarray(t, dtype=float))
-        return self.kinematics_from_joints(t, *self.joint_angles(t))
+        return self.rig.kinematics(t, *self.joint_angles(t))
 
     def kinematics_from_joints(self, t, arm, club, roll) -> FrameKinematics:
         """Forward kinematics for given joint (angle, rate, acceleration) arrays, each (3, n)."""
-        (ta, wa, aa), (tc, wc, ac), (rho, wr, ar) = arm, club, roll
-        pl = self.plane
-        pos, vel, acc, R, om, al = _planar_two_link(self.hub, pl.e1, pl.e2, pl.normal, pl.R_imp, self.arm_length,
-                                                    ta, wa, aa, tc, wc, ac)
-        if np.any(rho != 0) or np.any(wr != 0):
-            R = R @ _rx_many(rho)
-            x = R[:, :, 0]  # shaft axis in W
-            om = om + wr[:, None] * x
-            al = al + ar[:, None] * x + (wr * wc)[:, None] * cross3(pl.normal, x)
-        if self.handedness == "left":
-            pos, vel, acc = pos * MIRROR, vel * MIRROR, acc * MIRROR
-            R = mirror_matrix(R)
-            om, al = -om * MIRROR, -al * MIRROR
-        return FrameKinematics(t=t, position=pos, R=R, velocity=vel, acceleration=acc, omega=om, alpha=al)
-
-
-def _rotation_about(n, a):
-    K = np.array([[0, -n[2], n[1]], [n[2], 0, -n[0]], [-n[1], n[0], 0]])
-    return np.eye(3) + np.sin(a) * K + (1 - np.cos(a)) * (K @ K)
-
-
-def _rx(a):
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-
-
-def _rx_many(a):
-    c, s = np.cos(a), np.sin(a)
-    out = np.zeros((a.size, 3, 3))
-    out[:, 0, 0] = 1.0
-    out[:, 1, 1], out[:, 1, 2], out[:, 2, 1], out[:, 2, 2] = c, -s, s, c
-    return out
+        return self.rig.kinematics(t, arm, club, roll)
 
 
 def _keyframes(keys) -> QuinticHermite:
     return QuinticHermite([k[0] for k in keys], [k[1] for k in keys], [k[2] for k in keys], [k[3] for k in keys])
 
 
-def load_profile(name_or_path):
-    """A robot profile by shipped name or YAML path (see ``golf_env.motion.profile``)."""
-    from golf_env.motion.profile import load_profile as _load
+class RobotBatch(BatchMotion):
+    """n repeats of a robot swing with jitter, evaluated together.
 
-    return _load(name_or_path)
+    Member b runs ``speed[b]`` times faster (time scaling), releases the wrist ``timing[b]`` later
+    (first order in the delay, from a second robot ``perturbed`` released ``timing_step`` later), is
+    set up ``offset[b]`` (m) away and aimed ``aim[b]`` (rad) about the vertical through the ball.
+    """
+
+    def __init__(self, base: SwingRobot, perturbed: SwingRobot | None, speed, timing, offset, aim,
+                 timing_step: float = TIMING_STEP):
+        self.base, self.perturbed = base, perturbed
+        self.speed = np.asarray(speed, dtype=float)
+        self.timing = np.asarray(timing, dtype=float)
+        self.offset = np.asarray(offset, dtype=float)
+        self.aim = np.asarray(aim, dtype=float)
+        self.timing_step = float(timing_step)
+        self.name = f"{base.name} x{len(self)}"
+        self.handedness = base.handedness
+
+    def __len__(self) -> int:
+        return self.speed.size
+
+    @property
+    def t_start(self):
+        return self.base.t_start / self.speed
+
+    @property
+    def t_end(self):
+        return self.base.t_end / self.speed
+
+    def kinematics(self, t) -> FrameKinematics:
+        t = np.asarray(t, dtype=float)
+        B, n = t.shape
+        s = np.repeat(self.speed, n)
+        tau = (t * self.speed[:, None]).ravel()
+        joints = [np.array(j) for j in self.base.joint_angles(tau)]
+        if self.perturbed is not None:
+            w = np.repeat(self.timing / self.timing_step, n)
+            pert = [np.array(j) for j in self.perturbed.joint_angles(tau)]
+            joints = [j0 + w * (j1 - j0) for j0, j1 in zip(joints, pert)]
+        for j in joints:  # d/dt = s d/dtau
+            j[1] *= s
+            j[2] *= s * s
+        k = self.base.kinematics_from_joints(tau, *joints)
+        k = k.rigidly_moved(rz(np.repeat(self.aim, n)), np.repeat(self.offset, n, axis=0))
+        k = k.map(lambda a: a.reshape((B, n) + a.shape[1:]))
+        k.t = t
+        return k
+
+    def subset(self, index) -> "RobotBatch":
+        i = np.atleast_1d(index)
+        return RobotBatch(self.base, self.perturbed, self.speed[i], self.timing[i], self.offset[i], self.aim[i],
+                          self.timing_step)
 
 
-def list_profiles():
-    from golf_env.motion.profile import list_profiles as _list
+try:
+    import numba as _nb
 
-    return _list()
+    _torque_law = _nb.njit(cache=True)(_torque_law)
+    _pendulum_dynamics = _nb.njit(cache=True)(_pendulum_dynamics)
+    _pendulum_accel = _nb.njit(cache=True)(_pendulum_accel)
+    _rk4_pendulum_step = _nb.njit(cache=True)(_rk4_pendulum_step)
+    pendulum_rk4 = _nb.njit(cache=True)(_pendulum_rk4_py)
+    _pendulum_advance = _nb.njit(cache=True)(_pendulum_advance_py)
+    _planar_two_link = _nb.njit(cache=True)(_planar_two_link_py)
+except ImportError:  # pragma: no cover
+    pendulum_rk4, _pendulum_advance, _planar_two_link = _pendulum_rk4_py, _pendulum_advance_py, _planar_two_link_py

@@ -72,6 +72,11 @@ class SampledGripMotion(GripMotion):
         else:
             self._om = None
 
+    @property
+    def times(self) -> np.ndarray:
+        """The sample times (s)."""
+        return self._t
+
     def kinematics(self, t) -> FrameKinematics:
         t = np.atleast_1d(np.asarray(t, dtype=float))
         if np.any(t < self.t_start - 1e-12) or np.any(t > self.t_end + 1e-12):

@@ -26,6 +26,15 @@ def cubic_hermite_basis(u):
     return 2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u, -2 * u**3 + 3 * u**2, u**3 - u**2
 
 
+def hermite_state(q0, qd0, qdd0, q1, qd1, qdd1, h, u):
+    """Club state between two nodes a step h apart, at fraction u: q from the cubic Hermite of (q, qd),
+    qd from that of (qd, qdd) (arrays broadcast; u scalar or with a trailing axis)."""
+    h00, h10, h01, h11 = cubic_hermite_basis(u)
+    q = h00 * q0 + h10 * h * qd0 + h01 * q1 + h11 * h * qd1
+    qd = h00 * qd0 + h10 * h * qdd0 + h01 * qd1 + h11 * h * qdd1
+    return q, qd
+
+
 def cubic_hermite_root(y0, d0, y1, d1, iterations: int = 60) -> float:
     """u in [0, 1] where the cubic Hermite with values y0 < 0 <= y1 and scaled rates d0 = h y0',
     d1 = h y1' crosses zero (bisection, 2^-60)."""

@@ -18,7 +18,7 @@ import numpy as np
 from scipy.signal import butter, sosfiltfilt
 
 from golf_env.errors import ConfigError
-from golf_env.motion.mocap.markers import MarkerSet
+from golf_env.mocap.markers import MarkerSet
 
 
 def _pair_distances(x):

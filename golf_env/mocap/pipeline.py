@@ -13,12 +13,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from golf_env.constants import BALL_RADIUS, IMPACT_WINDOW
 from golf_env.errors import ConfigError
-from golf_env.impact import BALL_RADIUS, WINDOW, face_metrics
-from golf_env.motion.mocap import cleaning
-from golf_env.motion.mocap.club_frame import CAL_MARKERS, calibrate_club_markers, club_frames, face_track
-from golf_env.motion.mocap.markers import MarkerSet
+from golf_env.impact import face_metrics, find_impact
+from golf_env.mocap import cleaning
+from golf_env.mocap.club_frame import CAL_MARKERS, calibrate_club_markers, club_frames, face_track
+from golf_env.mocap.markers import MarkerSet
 from golf_env.motion.sampled import SampledGripMotion
+from golf_env.simulate import simulate
 
 
 @dataclass
@@ -40,7 +42,7 @@ class RecoveredSwing:
         bias the speed of a head accelerating at ~2000 m/s^2) and the face normal there."""
         x = self.face_center
         g = x[:, 0] + ball_radius
-        near = np.all(np.abs(x[:, 1:]) < WINDOW, axis=1)
+        near = np.all(np.abs(x[:, 1:]) < IMPACT_WINDOW, axis=1)
         idx = np.nonzero((g[:-1] < 0) & (g[1:] >= 0) & near[:-1])[0]
         if not idx.size:
             raise ConfigError("the measured face centre never reaches the ball", "mocap", "head markers")
@@ -141,9 +143,6 @@ def recover_swing(capture: MarkerSet, club, grip_markers, head_markers, calibrat
 def compare(rec: RecoveredSwing, club, dt: float = 1e-3) -> dict:
     """Measured vs simulated head at impact (like the paper's Table 2) and the RMS difference of the
     face-centre trajectories over the 50 ms before impact."""
-    from golf_env.impact import find_impact
-    from golf_env.simulate import simulate
-
     meas = rec.measured_impact()
     res = simulate(club, rec.grip, dt=dt)
     sim = find_impact(res)

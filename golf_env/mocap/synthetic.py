@@ -16,8 +16,14 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.signal import butter, sosfiltfilt
 
-from golf_env.motion.base import GripMotion
-from golf_env.motion.mocap.markers import MarkerSet
+from golf_env.club.catalog import get_club
+from golf_env.club.head import address_rotation
+from golf_env.dynamics.outputs import shaft_centreline
+from golf_env.impact import find_impact
+from golf_env.mocap.markers import MarkerSet
+from golf_env.motion.base import GripMotion, HeldGripMotion, TranslatedGripMotion
+from golf_env.motion.robot import PendulumDrive, SwingRobot
+from golf_env.simulate import simulate
 
 GRIP = ["GRIP1", "GRIP2", "GRIP3"]
 HEAD = ["HEAD1", "HEAD2", "HEAD3"]
@@ -43,7 +49,7 @@ class Waggle(GripMotion):
         self.base, self.t0, self.T, self.a, self.c = base, t0, duration, amplitude, cycles
         self.t_start, self.t_end, self.t_impact_hint = base.t_start, base.t_end, base.t_impact_hint
         self.name = f"waggle+{base.name}"
-        self.handedness = getattr(base, "handedness", "right")
+        self.handedness = base.handedness
 
     def kinematics(self, t):
         k = self.base.kinematics(t)
@@ -77,8 +83,6 @@ class SyntheticCapture:
     def known_over(self, grip: GripMotion) -> GripMotion:
         """The known motion over the span of ``grip``, a motion recovered from this capture (which
         runs on capture time: capture time 0 is the known motion's ``t_start``), on its own clock."""
-        from golf_env.motion.base import TranslatedGripMotion
-
         w = TranslatedGripMotion(self.motion)
         w.t_start, w.t_end = float(grip.t_start + self.motion.t_start), float(grip.t_end + self.motion.t_start)
         return w
@@ -86,7 +90,7 @@ class SyntheticCapture:
     def pose_errors(self, grip) -> tuple[float, float]:
         """(butt position RMS (m), orientation RMS (deg)) of a recovered ``SampledGripMotion`` against
         the known motion, over the recovered motion's samples."""
-        t = grip._t
+        t = grip.times
         known, got = self.motion.kinematics(t + self.motion.t_start), grip.kinematics(t)
         e = np.linalg.norm(got.position - known.position, axis=1)
         dR = np.einsum("nji,njk->nik", known.R, got.R)
@@ -112,22 +116,16 @@ def synthetic_capture(club=None, rate: float = 500.0, noise_mm: float = 0.5, see
     ``strike`` (e.g. 0.3) makes the head markers lose that fraction of their speed at impact, as a
     struck ball takes it (positions stay continuous; the grip and the simulated club do not see it).
     """
-    from golf_env.club.catalog import get_club
-    from golf_env.motion.robot import PendulumDrive, SwingRobot
-    from golf_env.simulate import simulate
-
     club = club or get_club()
     robot = SwingRobot(club, PendulumDrive(), full_swing=True, address_time=address_time, follow_through=0.15,
                        name="synthetic")
     motion = Waggle(robot, t0=robot.t_start + 0.1)  # a slow waggle (~1.4 Hz), then a 0.6 s pause
-    result = simulate(club, motion, dt=1e-3)
+    result = simulate(club, motion, dt=1e-3, full_history=True)
     t = robot.t_start + np.arange(int(np.floor((robot.t_end - robot.t_start) * rate)) + 1) / rate
     kin = motion.kinematics(t)
     grip = kin.position[:, None, :] + np.einsum("nij,kj->nki", kin.R, triad_in_C())
     head = np.stack([_head_marker(result, t, p) for p in HEAD_MARKERS_H], axis=1)
     if strike:
-        from golf_env.impact import find_impact
-
         t_imp = find_impact(result)["time_s"]
         i = int(np.searchsorted(t, t_imp))
         head[i:] = head[i - 1] + (1.0 - strike) * (head[i:] - head[i - 1])
@@ -182,33 +180,17 @@ def face_marker_offsets(club) -> np.ndarray:
 
 def shaft_point_W(result, s: float) -> np.ndarray:
     """W trajectory (N+1, 3) of the shaft axis point at arclength s (m) of the simulated flexible club."""
-    from golf_env.dynamics.basis import ShapeBasis
-
-    m = result.model
-    sh = m.club.shaft
-    p = np.zeros((result.t.size, 3))
-    p[:, 0] = s
-    if s > sh.clamp:
-        nb = m.options.n_bend
-        psi = ShapeBasis(nb, 2, sh.clamp, sh.length)(np.array([s]))[0]
-        qr = result.q @ m.Phi.T
-        p[:, 1] = qr[:, :nb] @ psi
-        p[:, 2] = qr[:, nb: 2 * nb] @ psi
-    return result.kin.position + np.einsum("nij,nj->ni", result.kin.R, p)
+    return shaft_centreline(result.model, result.kin, result.q, [s])[:, 0]
 
 
 def synthetic_calibration_trial(club=None, rate: float = 500.0, duration: float = 0.5, noise_mm: float = 0.5,
                                 seed: int = 1, lab=None, noise_bound_mm: float = 1.0) -> MarkerSet:
     """A static calibration trial: the club held at square address (sagging under gravity) with the
     grip triad, head markers, BUTT, TIP and the three FACE markers."""
-    from golf_env.club.catalog import get_club
-    from golf_env.club.head import address_rotation
-    from golf_env.motion.base import HeldGripMotion
-    from golf_env.simulate import simulate
-
     club = club or get_club()
     R = address_rotation(club.head.lie)
-    res = simulate(club, HeldGripMotion(R, position=(-0.3, 0.9, 0.95), duration=duration), dt=1e-3)
+    res = simulate(club, HeldGripMotion(R, position=(-0.3, 0.9, 0.95), duration=duration), dt=1e-3,
+                   full_history=True)
     t = np.arange(int(duration * rate)) / rate  # the club is held still: the last (settled) state
     grip = res.kin.position[-1:, None, :] + np.einsum("nij,kj->nki", res.kin.R[-1:], triad_in_C())
     cols = [np.repeat(grip, t.size, axis=0)]

@@ -6,6 +6,6 @@ patching, velocity-dependent zero-phase filtering, waggle trimming). ``synthetic
 realistic captures from a known grip motion, for tests and examples.
 """
 
-from golf_env.motion.mocap.markers import MarkerSet, read_c3d, read_marker_csv, read_markers, write_c3d, write_marker_csv
+from golf_env.mocap.markers import MarkerSet, read_c3d, read_marker_csv, read_markers, write_c3d, write_marker_csv
 
 __all__ = ["MarkerSet", "read_c3d", "read_marker_csv", "read_markers", "write_c3d", "write_marker_csv"]

@@ -18,8 +18,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from golf_env.dynamics.basis import ShapeBasis
+from golf_env.dynamics.drive import drive_coefficients
+from golf_env.dynamics.model import ClubModel
 from golf_env.errors import ConfigError
-from golf_env.motion.mocap.markers import MarkerSet
+from golf_env.geometry import skew
+from golf_env.mocap.markers import MarkerSet
 
 CAL_MARKERS = ["BUTT", "TIP", "FACE_C", "FACE_HEEL", "FACE_TOP"]
 
@@ -102,9 +106,6 @@ def calibrate_club_markers(trial: MarkerSet, club, grip_markers, head_markers, s
     n_g = R_hg @ n
     R_gC = _frame_from_axis_and_normal(tip - butt, n_g, club, trial.source)
     if sag_correction:
-        from golf_env.dynamics.basis import ShapeBasis
-        from golf_env.dynamics.model import ClubModel, drive_coefficients, skew
-
         model = ClubModel.build(club)
         R_WC = _mean_rotation(Rg) @ R_gC
         d = drive_coefficients(R_WC.T @ np.array([0.0, 0.0, model.options.gravity]), np.zeros(3), np.zeros(3))

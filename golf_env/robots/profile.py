@@ -15,10 +15,9 @@ Schema (documented with examples in ``robot_profiles/README.md``)::
 
 Files are read with ``yaml.safe_load`` and validated: errors name the file and the field.
 
-Calibration (``calibrate``) does what a lab operator does when a club is mounted: it scales the
-drive (a dynamically similar pendulum, or the servo program's time scale) by a root solve so the
-*flexible* club's face-centre speed at impact equals the target, and moves the robot so the ball
-is struck on the face centre at the profile's attack angle. Results are cached per (profile, club).
+Calibration (``golf_env.robots.calibration``) sets the drive for a club so the *flexible* club's
+face-centre speed at impact equals the target, struck on the face centre at the profile's attack
+angle; ``sample`` gives the robot's jittered repeats as one batch motion.
 """
 
 from __future__ import annotations
@@ -32,12 +31,14 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from golf_env.club.catalog import get_club
 from golf_env.club.properties import check_mapping, number_field
+from golf_env.constants import MPH
+from golf_env.dynamics.model import ModelOptions
+from golf_env.dynamics.physics import DEFAULT_DT
 from golf_env.errors import ConfigError
-from golf_env.motion.base import FrameKinematics
-from golf_env.motion.robot import PendulumDrive, ProgrammedDrive, SwingRobot
-
-MPH = 0.44704
+from golf_env.motion.robot import TIMING_STEP, PendulumDrive, ProgrammedDrive, RobotBatch, SwingRobot
+from golf_env.robots.calibration import Calibration, calibrate, speed_sensitivities
 STYLES = ("passive-wrist", "programmed")
 _PASSIVE_FIELDS = {  # YAML name -> (PendulumDrive field, factor to SI)
     "hub_torque_Nm": ("hub_torque", 1.0), "arm_mass_kg": ("arm_mass", 1.0),
@@ -120,35 +121,35 @@ class RobotProfile:
                           face_roll_deg=self.face_roll_deg, handedness=self.handedness, placement=placement,
                           full_swing=full_swing, name=self.name)
 
-    def calibrate(self, club=None, use_cache: bool = True, full_swing: bool = False) -> "Calibration":
-        from golf_env.club.catalog import get_club
+    def calibrate(self, club=None, use_cache: bool = True, full_swing: bool = False,
+                  options: ModelOptions | None = None, dt: float = DEFAULT_DT) -> Calibration:
+        """This profile's calibration for ``club`` (the default driver if omitted) on the club model with
+        ``options`` and step ``dt`` (``golf_env.robots.calibration``)."""
+        return calibrate(self, club if club is not None else get_club(), use_cache=use_cache, full_swing=full_swing,
+                         options=options, dt=dt)
 
-        return calibrate(self, club if club is not None else get_club(), use_cache=use_cache, full_swing=full_swing)
-
-    def motion(self, club=None, full_swing: bool = False) -> SwingRobot:
+    def motion(self, club=None, full_swing: bool = False, options: ModelOptions | None = None,
+               dt: float = DEFAULT_DT) -> SwingRobot:
         """The calibrated swing of ``club`` (the default driver if omitted), from the top, or with
         ``full_swing`` from address through the backswing (calibrated as such)."""
-        from golf_env.club.catalog import get_club
-
         club = self.mounted(club if club is not None else get_club())
-        cal = calibrate(self, club, full_swing=full_swing)
+        cal = self.calibrate(club, full_swing=full_swing, options=options, dt=dt)
         return self.robot(club, cal.scale, cal.placement, cal.attack_input_deg, full_swing=full_swing)
 
-    def sample(self, n: int, seed: int | None = None, club=None) -> "RobotBatch":
+    def sample(self, n: int, seed: int | None = None, club=None, options: ModelOptions | None = None,
+               dt: float = DEFAULT_DT) -> RobotBatch:
         """n repeat swings with the profile's jitter (a batch motion for ``simulate_batch``)."""
-        from golf_env.club.catalog import get_club
-
         club = self.mounted(club if club is not None else get_club())
         rng = np.random.default_rng(seed)
         rep = self.repeatability
-        cal = calibrate(self, club)
+        cal = self.calibrate(club, options=options, dt=dt)
         base = self.robot(club, cal.scale, cal.placement, cal.attack_input_deg)
         perturbed = (self.robot(club, cal.scale, cal.placement, cal.attack_input_deg, timing=TIMING_STEP)
                      if rep.timing_sd_ms > 0 else None)
         # speed_sd_pct is the spread of the club speed at impact. The flexible club's kick makes the
         # impact speed grow a little faster than the drive speed (elasticity e = dln v / dln s), and the
         # release-timing jitter adds its own share: the drive-speed jitter is what is left, over e
-        e, dv = _speed_sensitivities(self, club, cal, base, perturbed)
+        e, dv = speed_sensitivities(self, club, cal, base, perturbed, options, dt)
         sd_v = 0.01 * rep.speed_sd_pct
         sd_t = dv * 1e-3 * rep.timing_sd_ms
         sd_speed = float(np.sqrt(max(sd_v**2 - sd_t**2, 0.0))) / e
@@ -156,30 +157,7 @@ class RobotProfile:
         timing = 1e-3 * rep.timing_sd_ms * rng.standard_normal(n)
         offset = 1e-3 * np.asarray(rep.setup_sd_mm, dtype=float) * rng.standard_normal((n, 3))
         aim = np.radians(rep.aim_sd_deg) * rng.standard_normal(n)
-        return RobotBatch(base, perturbed, speed, timing, offset, aim)
-
-
-TIMING_STEP = 2e-3  # s: the wrist-release delay used to linearise the timing jitter
-_SENSITIVITY: dict = {}
-
-
-def _speed_sensitivities(profile, club, cal, base, perturbed):
-    """(elasticity dln v/dln s of the impact speed to the drive speed, relative speed change per
-    second of release delay), measured by simulation and cached per (profile, club)."""
-    from golf_env.impact import find_impact
-    from golf_env.simulate import simulate
-
-    key = (profile.key(), _club_key(club))
-    if key not in _SENSITIVITY:
-        v0 = cal.club_speed_mps
-        faster = RobotBatch(base, None, [1.01], [0.0], [[0.0, 0.0, 0.0]], [0.0]).member(0)
-        e = np.log(find_impact(simulate(club, faster))["club_speed_mps"] / v0) / np.log(1.01)
-        dv = 0.0
-        if perturbed is not None:
-            dv = (find_impact(simulate(club, perturbed))["club_speed_mps"] - v0) / TIMING_STEP / v0
-        _SENSITIVITY[key] = (float(e), float(dv))
-    e, dv = _SENSITIVITY[key]
-    return e, (dv if perturbed is not None else 0.0)
+        return RobotBatch(base, perturbed, speed, timing, offset, aim, TIMING_STEP)
 
 
 # ---- loading -----------------------------------------------------------------------------------
@@ -300,165 +278,3 @@ def profile_from_dict(d: dict, source: str = "<dict>") -> RobotProfile:
         source=str(d.get("source", "")), raw=copy.deepcopy(d))
 
 
-# ---- calibration -------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class Calibration:
-    """A profile's drive set for one club: scale, robot placement and the attack input used."""
-
-    profile: str
-    club: str
-    scale: float
-    placement: tuple
-    attack_input_deg: float
-    club_speed_mps: float
-    target_speed_mps: float
-    attack_deg: float
-    strike_offset_m: float
-    downswing_time_s: float
-    iterations: int
-
-    def to_dict(self) -> dict:
-        return {f.name: getattr(self, f.name) for f in fields(self)}
-
-
-_CACHE: dict = {}
-
-
-def _club_key(club) -> str:
-    return hashlib.sha1(json.dumps(club.to_dict(), sort_keys=True, default=str).encode()).hexdigest()[:16]
-
-
-def calibrate(profile: RobotProfile, club, use_cache: bool = True, full_swing: bool = False) -> Calibration:
-    """Set the drive so the flexible club meets the ball at the target speed, on the face centre,
-    at the profile's attack angle (cached per profile, club and swing length)."""
-    from scipy.optimize import brentq
-
-    from golf_env.dynamics.model import ClubModel
-    from golf_env.impact import find_impact
-    from golf_env.simulate import simulate
-
-    club = profile.mounted(club)
-    key = (profile.key(), _club_key(club), bool(full_swing))
-    if use_cache and key in _CACHE:
-        return _CACHE[key]
-    model = ClubModel.build(club)
-    placement = np.zeros(3)
-    attack_in = profile.attack_deg
-    state = {}
-
-    def measure(k):
-        robot = profile.robot(club, k, placement, attack_in, full_swing=full_swing)
-        rep = find_impact(simulate(model=model, motion=robot))
-        if not rep.impact:
-            raise RuntimeError(f"{profile.name}: no impact during calibration ({rep.reason})")
-        state["rep"], state["robot"] = rep, robot
-        return rep
-
-    k = 1.0
-    it = 0
-    for it in range(1, 6):
-        def f(x):
-            return measure(x)["club_speed_mps"] - profile.target_speed
-
-        lo, hi = k * 0.85, k * 1.15
-        flo, fhi = f(lo), f(hi)
-        while flo > 0:
-            hi, fhi, lo = lo, flo, lo * 0.85
-            flo = f(lo)
-        while fhi < 0:
-            lo, flo, hi = hi, fhi, hi * 1.15
-            fhi = f(hi)
-        k = brentq(f, lo, hi, xtol=1e-6, rtol=1e-7)
-        rep = measure(k)
-        s = _impact_frame(rep)
-        toe, up = s
-        d_toe, d_high = rep["impact_toe_offset_m"], rep["impact_high_offset_m"]
-        d_att = profile.attack_deg - rep["attack_angle_deg"]
-        done = abs(d_toe) < 5e-4 and abs(d_high) < 5e-4 and abs(d_att) < 0.05
-        if done:
-            break
-        # move the robot so the face centre comes onto the contact point; shift the arc for the attack
-        placement = placement + (d_toe * toe + d_high * up)
-        attack_in += d_att
-    rep = state["rep"]
-    cal = Calibration(profile=profile.name, club=club.name, scale=float(k), placement=tuple(placement.tolist()),
-                      attack_input_deg=float(attack_in), club_speed_mps=rep["club_speed_mps"],
-                      target_speed_mps=profile.target_speed, attack_deg=rep["attack_angle_deg"],
-                      strike_offset_m=float(np.hypot(rep["impact_toe_offset_m"], rep["impact_high_offset_m"])),
-                      downswing_time_s=state["robot"].downswing_time, iterations=it)
-    _CACHE[key] = cal
-    return cal
-
-
-def _impact_frame(rep):
-    """Toe and up directions of the face at impact, in W (as the impact metrics define them),
-    rebuilt from the reported dynamic loft and face angle."""
-    lo, fa = np.radians(rep["dynamic_loft_deg"]), np.radians(rep["face_angle_deg"])
-    n = np.array([np.cos(lo) * np.cos(fa), -np.cos(lo) * np.sin(fa), np.sin(lo)])
-    up = np.array([0.0, 0.0, 1.0]) - n[2] * n
-    up /= np.linalg.norm(up)
-    return np.cross(n, up), up
-
-
-# ---- repeat swings -----------------------------------------------------------------------------
-class RobotBatch:
-    """n repeats of a calibrated robot swing with jitter, evaluated together (``simulate_batch``).
-
-    Member b runs ``speed[b]`` times faster (time scaling), releases the wrist ``timing[b]`` later
-    (first order in the delay, from a second robot released ``TIMING_STEP`` later), is set up
-    ``offset[b]`` (m) away and aimed ``aim[b]`` (rad) about the vertical through the ball.
-    """
-
-    def __init__(self, base: SwingRobot, perturbed: SwingRobot | None, speed, timing, offset, aim):
-        self.base, self.perturbed = base, perturbed
-        self.speed = np.asarray(speed, dtype=float)
-        self.timing = np.asarray(timing, dtype=float)
-        self.offset = np.asarray(offset, dtype=float)
-        self.aim = np.asarray(aim, dtype=float)
-        self.name = f"{base.name} x{len(self)}"
-        self.handedness = base.handedness
-
-    def __len__(self) -> int:
-        return self.speed.size
-
-    @property
-    def t_start(self):
-        return self.base.t_start / self.speed
-
-    @property
-    def t_end(self):
-        return self.base.t_end / self.speed
-
-    def kinematics(self, t) -> FrameKinematics:
-        t = np.asarray(t, dtype=float)
-        B, n = t.shape
-        s = np.repeat(self.speed, n)
-        tau = (t * self.speed[:, None]).ravel()
-        joints = [np.array(j) for j in self.base.joint_angles(tau)]
-        if self.perturbed is not None:
-            w = np.repeat(self.timing / TIMING_STEP, n)
-            pert = [np.array(j) for j in self.perturbed.joint_angles(tau)]
-            joints = [j0 + w * (j1 - j0) for j0, j1 in zip(joints, pert)]
-        for j in joints:  # d/dt = s d/dtau
-            j[1] *= s
-            j[2] *= s * s
-        k = self.base.kinematics_from_joints(tau, *joints)
-        c, sn = np.cos(np.repeat(self.aim, n)), np.sin(np.repeat(self.aim, n))
-        Rz = np.zeros((B * n, 3, 3))
-        Rz[:, 0, 0], Rz[:, 0, 1], Rz[:, 1, 0], Rz[:, 1, 1], Rz[:, 2, 2] = c, -sn, sn, c, 1.0
-        rot = lambda v: np.einsum("nij,nj->ni", Rz, v)  # noqa: E731
-        pos = rot(k.position) + np.repeat(self.offset, n, axis=0)
-
-        def shape(a):
-            return a.reshape((B, n) + a.shape[1:])
-
-        return FrameKinematics(t=t, position=shape(pos), R=shape(Rz @ k.R), velocity=shape(rot(k.velocity)),
-                               acceleration=shape(rot(k.acceleration)), omega=shape(rot(k.omega)),
-                               alpha=shape(rot(k.alpha)))
-
-    def member(self, b: int):
-        """Member b as an ordinary GripMotion."""
-        from golf_env.motion.base import BatchMember
-
-        return BatchMember(self, b, RobotBatch(self.base, self.perturbed, self.speed[b: b + 1], self.timing[b: b + 1],
-                                               self.offset[b: b + 1], self.aim[b: b + 1]))

@@ -1,0 +1,314 @@
+"""ClubPhysics: a stateful batch of flexible clubs for step-wise control (dm_control's ``Physics``).
+
+The physics knows the club and its state; it knows nothing of rewards. Its input is the club
+frame's kinematics at the RK4 stage times of each control interval (``FrameKinematics`` of shape
+(n, 2k+1)), from any source: a robot rig's forward kinematics, a recorded motion, a policy.
+Its outputs are named accessors on the members' current nodes, each a few microseconds, and a
+per-member status instead of an exception:
+
+    physics = ClubPhysics(model, n=8, dt=1e-3)
+    physics.reset(kinematics_at_start)                 # quasi-static equilibrium, detector armed
+    physics.step(kinematics_at_stage_times)            # k steps; a diverging member is flagged
+    physics.face_center(), physics.club_speed(), physics.status, physics.impact_node
+
+``simulate`` is this object stepped once over a whole swing with its history kept.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from golf_env.constants import BALL_RADIUS, IMPACT_WINDOW
+from golf_env.dynamics import integrator as ig
+from golf_env.dynamics.drive import N_COEFF, N_DRIVE, FrameKinematics
+from golf_env.dynamics.model import ClubModel
+from golf_env.dynamics.outputs import club_energies, grip_wrench, head_rotation, shaft_centreline
+from golf_env.errors import SimulationError
+
+DEFAULT_DT = 1e-3  # s
+#: a crossing slower than this (m/s) never stops a swing early (a waggle or a slow pass at address)
+STRIKE_SPEED_MIN = 5.0
+
+RUNNING, DIVERGED, STOPPED = ig.RUNNING, ig.DIVERGED, ig.STOPPED
+_EMPTY3 = np.zeros((0, 0, 0))
+
+
+@dataclass
+class History:
+    """Node outputs of one ``ClubPhysics.step`` (leading axes: member, node of the interval).
+
+    Y (n, k+1, 2m) states [q, qd]; Ydd (n, k+1, m); drive (n, k+1, 15); face (n, k+1, 6) the
+    face centre's position and velocity in W; n_done (n,) nodes completed (fewer when a member
+    diverged or stopped).
+    """
+
+    Y: np.ndarray
+    Ydd: np.ndarray
+    drive: np.ndarray
+    face: np.ndarray
+    n_done: np.ndarray
+
+
+class ClubPhysics:
+    """n clubs of one model, advanced together with fixed-step RK4.
+
+    Parameters
+    ----------
+    model : ClubModel
+    n : int
+        Batch size.
+    dt : float
+        RK4 step (s).
+    ball_radius, window : float
+        The impact rule's numbers (m) for the streaming detector.
+    parallel : bool, optional
+        Spread chunks of members over numba threads (default: when n exceeds one chunk).
+
+    State and outputs (all arrays with leading axis n; W frame, SI): ``q``, ``qd``, ``qdd``
+    (modal), ``time`` (s), ``status`` (RUNNING / DIVERGED / STOPPED), ``impact_node`` (the node
+    before the face centre's crossing of x = -R_b, or -1), ``bracket`` (n, 4, 3m) the states
+    [q, qd, qdd] at the nodes impact_node - 1 .. impact_node + 2, and the accessors below.
+    """
+
+    def __init__(self, model: ClubModel, n: int = 1, dt: float = DEFAULT_DT, ball_radius: float = BALL_RADIUS,
+                 window: float = IMPACT_WINDOW, parallel: bool | None = None, lanes: int = ig.LANES):
+        if n < 1:
+            raise ValueError(f"ClubPhysics needs n >= 1 members, got {n}")
+        if not dt > 0:
+            raise ValueError(f"dt must be positive, got {dt}")
+        self.model, self.n, self.dt = model, int(n), float(dt)
+        self.ball_radius, self.window = float(ball_radius), float(window)
+        self.lanes = int(lanes)
+        self.parallel = (n > lanes) if parallel is None else bool(parallel)
+        m = model.n_modes
+        self._sys = ig.system_arrays(model)
+        head = model.club.head
+        self.face_map = model.point_map(head.face_center)
+        self.cg_map = model.point_map(head.cg)
+        self._pm = self.face_map.arrays()
+        self.y = np.zeros((n, 2 * m))
+        self.ydd = np.zeros((n, m))
+        self.node = np.zeros(n, dtype=np.int64)
+        self.t0 = np.zeros(n)
+        self.status = np.full(n, DIVERGED, dtype=np.int64)  # nothing runs before reset
+        self._di = np.zeros((n, ig.N_DI), dtype=np.int64)
+        self._df = np.zeros((n, ig.N_DF))
+        self._yprev = np.zeros((n, 6 * m))
+        self.bracket = np.zeros((n, 4, 3 * m))
+        self._dcur = np.zeros((n, N_COEFF))
+        self._kcur = np.zeros((n, 24))
+        self._n_done = np.zeros(n, dtype=np.int64)
+        self._gravity = float(model.options.gravity)
+        self.stop_after = -1
+        self.strike_speed = STRIKE_SPEED_MIN
+        #: node (from reset) at which each member's motion ends; it integrates no further
+        self.last_node = np.full(n, np.iinfo(np.int64).max, dtype=np.int64)
+
+    # ---- state -----------------------------------------------------------------------------------
+    @property
+    def n_modes(self) -> int:
+        return self.model.n_modes
+
+    @property
+    def q(self) -> np.ndarray:
+        return self.y[:, : self.n_modes]
+
+    @property
+    def qd(self) -> np.ndarray:
+        return self.y[:, self.n_modes:]
+
+    @property
+    def qdd(self) -> np.ndarray:
+        return self.ydd
+
+    @property
+    def time(self) -> np.ndarray:
+        """Time (s) of each member's current node."""
+        return self.t0 + self.dt * self.node
+
+    @property
+    def impact_node(self) -> np.ndarray:
+        """Node index (from the member's reset) just before the face centre crossed x = -R_b toward the
+        target within the window after the top of the backswing (streaming rule), or -1."""
+        return self._di[:, ig.DI_CROSS]
+
+    @property
+    def top_node(self) -> np.ndarray:
+        """The streaming detector's top-of-backswing node (from the member's reset)."""
+        return self._di[:, ig.DI_TOP]
+
+    def quasi_static(self, drive: np.ndarray) -> np.ndarray:
+        """States [q, 0] (len(drive), 2m) in quasi-static equilibrium under drive coefficients (.., 15)."""
+        d = np.atleast_2d(drive)
+        y = np.zeros((d.shape[0], 2 * self.n_modes))
+        y[:, : self.n_modes] = self.model.quasi_static(d)
+        return y
+
+    def reset(self, kinematics: FrameKinematics, mask=None, state=None) -> None:
+        """Start members at the club-frame kinematics ``kinematics`` (each member's first sample).
+
+        ``kinematics``: arrays (n, ...) or (n, S, ...) (only sample 0 is used), for all n members even
+        with a mask. ``mask`` (n,) bool: the members to reset (default all). ``state``: None or
+        "quasi-static" (equilibrium under gravity and the initial frame acceleration), "rest"
+        (undeformed at rest relative to C), or modal states (n, 2m) or (2m,).
+        """
+        kin = _stage_kinematics(kinematics, self.n)
+        sel = np.ones(self.n, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
+        if sel.shape != (self.n,):
+            raise ValueError(f"mask must have shape ({self.n},), got {sel.shape}")
+        first = kin.select((slice(None), slice(0, 1)))
+        if state is None or (isinstance(state, str) and state == "quasi-static"):
+            y0 = self.quasi_static(first.select((slice(None), 0)).drive(self._gravity))
+        elif isinstance(state, str) and state == "rest":
+            y0 = np.zeros((self.n, 2 * self.n_modes))
+        else:
+            y0 = np.broadcast_to(np.asarray(state, dtype=float), (self.n, 2 * self.n_modes))
+            if y0.shape[-1] != 2 * self.n_modes:
+                raise ValueError(f"state needs {2 * self.n_modes} modal values [q, qd], got {y0.shape[-1]}")
+        self.y[sel] = y0[sel]
+        self.node[sel] = 0
+        self.t0[sel] = np.asarray(first.t, dtype=float).reshape(self.n)[sel]
+        keep = self.status.copy()
+        self.status[sel] = RUNNING
+        self.status[~sel] = DIVERGED  # park the others for this call
+        self._run(first, first=True)
+        self.status[~sel] = keep[~sel]
+        self._check_finite(sel)
+
+    def step(self, kinematics: FrameKinematics, history: bool | str = False) -> History | None:
+        """Advance every RUNNING member by k steps: ``kinematics`` at the 2k+1 stage times of each
+        member's interval (sample 0 is the current node, already integrated). Members that diverge are
+        flagged DIVERGED (their state kept as it diverged); with ``stop_after`` >= 0 a member is STOPPED
+        that many steps after its strike. Returns the interval's node outputs when ``history`` is True
+        (states, accelerations, drive, face track) or "face" (the face track only)."""
+        kin = _stage_kinematics(kinematics, self.n)
+        if kin.t.shape[1] < 3 or kin.t.shape[1] % 2 == 0:
+            raise ValueError(f"a step needs 2k+1 >= 3 stage samples per member, got {kin.t.shape[1]}")
+        return self._run(kin, first=False, history=history)
+
+    def _run(self, kin: FrameKinematics, first: bool, history: bool | str = False) -> History | None:
+        n, m = self.n, self.n_modes
+        S = kin.t.shape[1]
+        k = (S - 1) // 2
+        if history:
+            full = history is True
+            hist = History(*(np.empty((n, k + 1, w)) if full else _EMPTY3 for w in (2 * m, m, N_COEFF)),
+                           np.empty((n, k + 1, 6)), self._n_done)
+            outs = (hist.Y, hist.Ydd, hist.drive, hist.face)
+            if not full:
+                hist.Y = hist.Ydd = hist.drive = None
+        else:
+            hist = None
+            outs = (_EMPTY3,) * 4
+        arrays = [np.ascontiguousarray(a, dtype=float) for a in
+                  (kin.position, kin.R, kin.velocity, kin.acceleration, kin.omega, kin.alpha)]
+        if not all(np.isfinite(a).all() for a in arrays):
+            bad = np.zeros(n, dtype=bool)
+            for a in arrays:
+                bad |= ~np.isfinite(a.reshape(n, -1)).all(axis=1)
+            self.status[bad & (self.status == RUNNING)] = DIVERGED
+            for a in arrays:
+                a[bad] = 0.0
+        fn = ig.integrate_parallel if self.parallel else ig.integrate_serial
+        fn(self.y, self.ydd, self.node, self.status, self._di, self._df, self._yprev, self.bracket,
+           *arrays, self._gravity, self.dt, first, *self._sys, *self._pm, self.ball_radius, self.window,
+           int(self.stop_after), float(self.strike_speed), self.last_node, *outs, self._n_done, self._dcur, self._kcur,
+           self.lanes)
+        if hist is not None:
+            hist.n_done = self._n_done.copy()
+        return hist
+
+    def _check_finite(self, sel) -> None:
+        bad = sel & ~np.isfinite(self.y).all(axis=1)
+        self.status[bad] = DIVERGED
+
+    def raise_if_diverged(self, source: str = "swing") -> None:
+        """SimulationError naming the first diverged member, its time and state norm (if any)."""
+        bad = np.nonzero(self.status == DIVERGED)[0]
+        if bad.size:
+            b = int(bad[0])
+            what = f"member {b} of {self.n}" if self.n > 1 else source
+            raise SimulationError(f"integration diverged ({what}; step {self.dt:g} s; reduce dt or n_modes)",
+                                  float(self.time[b] + self.dt * self._n_done[b]),
+                                  float(np.linalg.norm(self.y[b])))
+
+    # ---- accessors (current node of each member) ---------------------------------------------------
+    def kinematics(self) -> FrameKinematics:
+        """The club frame at each member's current node."""
+        k = self._kcur
+        return FrameKinematics(t=self.time, position=k[:, 0:3], R=k[:, 3:12].reshape(-1, 3, 3), velocity=k[:, 12:15],
+                               acceleration=k[:, 15:18], omega=k[:, 18:21], alpha=k[:, 21:24])
+
+    @property
+    def drive(self) -> np.ndarray:
+        """Drive coefficients (n, 15) at each member's current node."""
+        return self._dcur
+
+    def face_center(self) -> np.ndarray:
+        """Face-centre position (n, 3) in W (m)."""
+        return self._df[:, ig.DF_R: ig.DF_R + 3]
+
+    def face_velocity(self) -> np.ndarray:
+        """Face-centre velocity (n, 3) in W (m/s)."""
+        return self._df[:, ig.DF_V: ig.DF_V + 3]
+
+    def club_speed(self) -> np.ndarray:
+        """Face-centre speed (n,) (m/s), the launch-monitor club speed."""
+        v = self.face_velocity()
+        return np.sqrt(np.einsum("ni,ni->n", v, v))
+
+    def point(self, point_map) -> tuple[np.ndarray, np.ndarray]:
+        """Position and velocity (n, 3) in W of a head point given by its ``ClubModel.point_map``."""
+        out = np.empty((self.n, 6))
+        ig.points_W(self.y, self._dcur, self._kcur, *point_map.arrays(), out)
+        return out[:, :3], out[:, 3:]
+
+    def cg(self) -> tuple[np.ndarray, np.ndarray]:
+        """Head CG position and velocity (n, 3) in W."""
+        return self.point(self.cg_map)
+
+    def tip_deflection(self) -> np.ndarray:
+        """Tip translation (n, 2) relative to the undeformed club: (toe-down along y_C, lead along z_C), m."""
+        return self.model.tip_displacement(self.q)[0]
+
+    def tip_rotation(self) -> np.ndarray:
+        """Rotation vector phi (n, 3) of the tip section relative to the undeformed club, in C (rad)."""
+        return self.model.tip_displacement(self.q)[1]
+
+    def head_rotation(self) -> np.ndarray:
+        """R_WH (n, 3, 3) of the head."""
+        return head_rotation(self.model, self._kcur[:, 3:12].reshape(-1, 3, 3), self.tip_rotation())
+
+    def face_normal(self) -> np.ndarray:
+        """Unit face normal (n, 3) in W."""
+        return self.head_rotation() @ self.model.club.head.face_normal
+
+    def shaft_centreline(self, s) -> np.ndarray:
+        """W positions (n, len(s), 3) of the shaft axis at arclengths s (m from the butt)."""
+        return shaft_centreline(self.model, self.kinematics(), self.q, s)
+
+    def shaft_tension(self) -> np.ndarray:
+        """Axial force at the clamp (n,) (N), positive in tension (quasi-static)."""
+        return self._dcur[:, :N_DRIVE] @ self.model.raw["tension"][:, 0]
+
+    def grip_wrench(self) -> tuple[np.ndarray, np.ndarray]:
+        """Force and moment (about the butt) the hands apply, (n, 3) each, in W."""
+        return grip_wrench(self.model, self.kinematics(), self.q, self.qd, self.qdd)
+
+    def energies(self) -> dict:
+        """Kinetic, strain and gravitational potential energy (n,) (J)."""
+        return club_energies(self.model, self.kinematics(), self.q, self.qd)
+
+
+def _stage_kinematics(kin: FrameKinematics, n: int) -> FrameKinematics:
+    """Kinematics as (n, S, ...) arrays: accepts (n, S, ...) or one sample per member (n, ...)."""
+    t = np.asarray(kin.t, dtype=float)
+    if t.ndim == 1:
+        if t.shape[0] != n:
+            raise ValueError(f"kinematics for {n} members expected, got {t.shape[0]} samples")
+        return kin.map(lambda a: np.asarray(a)[:, None])
+    if t.ndim != 2 or t.shape[0] != n:
+        raise ValueError(f"kinematics must be shaped (n={n}, samples), got {t.shape}")
+    return kin

@@ -1,0 +1,180 @@
+"""Calibration of a robot profile for one club, as a lab operator does when a club is mounted.
+
+A root solve on the drive scale (a dynamically similar pendulum, torques x k^2 and times / k, or
+the servo program's time scale) makes the *flexible* club's face-centre speed at impact equal the
+target; then the robot is moved so the ball meets the face centre and the arc is shifted to the
+profile's attack angle (rounds until the strike is within 0.5 mm and the attack within 0.05 deg).
+Every simulation uses the caller's model options and step. Results are kept in a bounded cache per
+(profile, club, swing length, model options, step).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections import OrderedDict
+from dataclasses import asdict, dataclass, fields
+
+import numpy as np
+from scipy.optimize import brentq
+
+from golf_env.dynamics.model import ClubModel, ModelOptions
+from golf_env.dynamics.physics import DEFAULT_DT
+from golf_env.geometry import face_frame
+from golf_env.impact import find_impact
+from golf_env.motion.robot import TIMING_STEP, RobotBatch
+from golf_env.simulate import simulate
+
+
+class BoundedCache:
+    """A least-recently-used mapping of at most ``maxsize`` entries."""
+
+    def __init__(self, maxsize: int):
+        self.maxsize = int(maxsize)
+        self._d: OrderedDict = OrderedDict()
+
+    def get(self, key):
+        if key in self._d:
+            self._d.move_to_end(key)
+            return self._d[key]
+        return None
+
+    def put(self, key, value):
+        self._d[key] = value
+        self._d.move_to_end(key)
+        while len(self._d) > self.maxsize:
+            self._d.popitem(last=False)
+        return value
+
+    def clear(self) -> None:
+        self._d.clear()
+
+    def __len__(self) -> int:
+        return len(self._d)
+
+
+#: calibrations, their speed sensitivities and the club models they were built on
+CALIBRATIONS = BoundedCache(256)
+SENSITIVITIES = BoundedCache(256)
+MODELS = BoundedCache(16)
+
+
+def _digest(obj) -> str:
+    return hashlib.sha1(json.dumps(obj, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def club_key(club) -> str:
+    return _digest(club.to_dict())
+
+
+def model_for(club, options: ModelOptions | None = None) -> ClubModel:
+    """The club's model under ``options`` (cached: building one takes a few milliseconds)."""
+    opt = options or ModelOptions()
+    key = (club_key(club), _digest(asdict(opt)))
+    return MODELS.get(key) or MODELS.put(key, ClubModel.build(club, opt))
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """A profile's drive set for one club: scale, robot placement and the attack input used."""
+
+    profile: str
+    club: str
+    scale: float
+    placement: tuple
+    attack_input_deg: float
+    club_speed_mps: float
+    target_speed_mps: float
+    attack_deg: float
+    strike_offset_m: float
+    downswing_time_s: float
+    iterations: int
+
+    def to_dict(self) -> dict:
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+def _impact_frame(rep):
+    """Toe and up directions of the face at impact, in W, from the reported dynamic loft and face angle."""
+    lo, fa = np.radians(rep["dynamic_loft_deg"]), np.radians(rep["face_angle_deg"])
+    return face_frame(np.array([np.cos(lo) * np.cos(fa), -np.cos(lo) * np.sin(fa), np.sin(lo)]))
+
+
+def calibrate(profile, club, use_cache: bool = True, full_swing: bool = False, options: ModelOptions | None = None,
+              dt: float = DEFAULT_DT) -> Calibration:
+    """Set the drive so the flexible club meets the ball at the target speed, on the face centre,
+    at the profile's attack angle (see the module docstring)."""
+    club = profile.mounted(club)
+    opt = options or ModelOptions()
+    key = (profile.key(), club_key(club), bool(full_swing), _digest(asdict(opt)), float(dt))
+    if use_cache and CALIBRATIONS.get(key) is not None:
+        return CALIBRATIONS.get(key)
+    model = model_for(club, opt)
+    placement = np.zeros(3)
+    attack_in = profile.attack_deg
+    state = {}
+    seen = {}
+
+    def measure(k):
+        if k not in seen:
+            robot = profile.robot(club, k, placement, attack_in, full_swing=full_swing)
+            rep = find_impact(simulate(model=model, motion=robot, dt=dt))
+            if not rep.impact:
+                raise RuntimeError(f"{profile.name}: no impact during calibration ({rep.reason})")
+            seen[k] = (rep, robot)
+        state["rep"], state["robot"] = seen[k]
+        return state["rep"]
+
+    k = 1.0
+    it = 0
+    for it in range(1, 6):
+        seen.clear()  # the placement and attack changed: every scale is measured anew
+
+        def f(x):
+            return measure(x)["club_speed_mps"] - profile.target_speed
+
+        lo, hi = k * 0.85, k * 1.15
+        flo, fhi = f(lo), f(hi)
+        while flo > 0:
+            hi, fhi, lo = lo, flo, lo * 0.85
+            flo = f(lo)
+        while fhi < 0:
+            lo, flo, hi = hi, fhi, hi * 1.15
+            fhi = f(hi)
+        k = brentq(f, lo, hi, xtol=1e-6, rtol=1e-7)
+        rep = measure(k)
+        toe, up = _impact_frame(rep)
+        d_toe, d_high = rep["impact_toe_offset_m"], rep["impact_high_offset_m"]
+        d_att = profile.attack_deg - rep["attack_angle_deg"]
+        if abs(d_toe) < 5e-4 and abs(d_high) < 5e-4 and abs(d_att) < 0.05:
+            break
+        # move the robot so the face centre comes onto the contact point; shift the arc for the attack
+        placement = placement + (d_toe * toe + d_high * up)
+        attack_in += d_att
+    rep = state["rep"]
+    cal = Calibration(profile=profile.name, club=club.name, scale=float(k), placement=tuple(placement.tolist()),
+                      attack_input_deg=float(attack_in), club_speed_mps=rep["club_speed_mps"],
+                      target_speed_mps=profile.target_speed, attack_deg=rep["attack_angle_deg"],
+                      strike_offset_m=float(np.hypot(rep["impact_toe_offset_m"], rep["impact_high_offset_m"])),
+                      downswing_time_s=state["robot"].downswing_time, iterations=it)
+    return CALIBRATIONS.put(key, cal)
+
+
+def speed_sensitivities(profile, club, cal: Calibration, base, perturbed, options: ModelOptions | None = None,
+                        dt: float = DEFAULT_DT):
+    """(elasticity dln v/dln s of the impact speed to the drive speed, relative speed change per
+    second of release delay), measured by simulation and cached per (profile, club, options, dt)."""
+    opt = options or ModelOptions()
+    key = (profile.key(), club_key(club), _digest(asdict(opt)), float(dt))
+    found = SENSITIVITIES.get(key)
+    if found is None:
+        model = model_for(club, opt)
+        v0 = cal.club_speed_mps
+        faster = RobotBatch(base, None, [1.01], [0.0], [[0.0, 0.0, 0.0]], [0.0]).member(0)
+        e = np.log(find_impact(simulate(model=model, motion=faster, dt=dt))["club_speed_mps"] / v0) / np.log(1.01)
+        dv = 0.0
+        if perturbed is not None:
+            dv = (find_impact(simulate(model=model, motion=perturbed, dt=dt))["club_speed_mps"] - v0) / TIMING_STEP / v0
+        found = SENSITIVITIES.put(key, (float(e), float(dv)))
+    e, dv = found
+    return e, (dv if perturbed is not None else 0.0)

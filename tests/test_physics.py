@@ -1,0 +1,137 @@
+"""ClubPhysics, the stateful batch of clubs: stepped interval by interval it is simulate; batch members
+are single swings; a diverging member is masked while the others go on; simulate's early stop after
+the strike leaves every report as the whole-motion one; the streaming detector agrees with the rule
+applied in hindsight."""
+
+import numpy as np
+import pytest
+
+from golf_env.dynamics import DIVERGED, RUNNING, STOPPED, ClubPhysics, n_steps, stage_times
+from golf_env.impact import METRICS, find_impact, find_impacts
+from golf_env.motion import DefaultSwing, MotionBatch, TranslatedGripMotion
+from golf_env.simulate import DEFAULT_DT, simulate, simulate_batch
+
+
+def stage_kinematics(motion, n=1):
+    N = n_steps(motion.duration, DEFAULT_DT, motion.name)
+    kin = motion.kinematics(stage_times(motion.t_start, N, DEFAULT_DT))
+    return N, kin.map(lambda a: np.repeat(a[None], n, axis=0))
+
+
+def assert_reports_equal(a, b, tol=1e-9):
+    assert a.impact and b.impact
+    for k in METRICS:
+        assert a[k] == pytest.approx(b[k], abs=tol), k
+
+
+def test_stepping_control_intervals_reproduces_simulate(default_model):
+    """10 ms control intervals (an environment's steps) give the whole-swing states bit for bit, and the
+    face-centre accessor is the face centre of the simulated swing at that node."""
+    motion = DefaultSwing(default_model.club)
+    N, kin = stage_kinematics(motion)
+    whole = simulate(model=default_model, motion=motion, full_history=True)
+    phys = ClubPhysics(default_model, 1, DEFAULT_DT)
+    phys.reset(kin)
+    k = 10
+    for start in range(0, N - k + 1, k):
+        phys.step(kin.select((slice(None), slice(2 * start, 2 * (start + k) + 1))))
+        node = start + k
+        assert np.array_equal(phys.q[0], whole.q[node]) and np.array_equal(phys.qd[0], whole.qd[node])
+        assert phys.time[0] == pytest.approx(whole.t[node], abs=1e-12)
+    assert np.allclose(phys.face_center()[0], whole.face_center[0][node], atol=1e-12)
+    assert np.allclose(phys.face_velocity()[0], whole.face_center[1][node], atol=1e-10)
+    assert phys.club_speed()[0] == pytest.approx(whole.club_speed[node], abs=1e-10)
+    cg, _ = phys.cg()
+    assert np.allclose(cg[0], whole.cg[0][node], atol=1e-12)
+    assert np.allclose(phys.tip_deflection()[0], whole.tip_deflection[node], atol=1e-15)
+    assert np.allclose(phys.face_normal()[0], whole.face_normal[node], atol=1e-12)
+    assert phys.shaft_tension()[0] == pytest.approx(whole.shaft_tension[node], rel=1e-12)
+    F, _ = phys.grip_wrench()
+    assert np.allclose(F[0], whole.grip_wrench[0][node], rtol=1e-9, atol=1e-9)
+    # the shaft centreline ends at the tip point: the head's tip, s = L
+    tip = phys.shaft_centreline([default_model.club.shaft.length])[0, 0]
+    R = phys.kinematics().R[0]
+    tip_expected = phys.kinematics().position[0] + R @ np.array([default_model.club.shaft.length,
+                                                                *phys.tip_deflection()[0]])
+    assert np.allclose(tip, tip_expected, atol=1e-12)
+
+
+def test_batch_members_equal_single_swings(default_model):
+    base = DefaultSwing(default_model.club)
+    mb = MotionBatch(base, speed_scale=[0.97, 1.0, 1.03] * 4, time_shift=[0.0, 0.001, -0.002] * 4,
+                     offset=[[0, 0, 0], [0.002, -0.001, 0.0], [0.0, 0.0, 0.003]] * 4)
+    for keep in ("impact", "report", "all"):
+        reps = find_impacts(simulate_batch(model=default_model, motions=mb, keep=keep))  # 12 lanes: BLAS assembly
+        for b in range(3):
+            assert_reports_equal(reps[b], find_impact(simulate(model=default_model, motion=mb.member(b))))
+    # a 3 % faster swing is ~3 % faster at impact (time scaling is a consistent kinematic change)
+    assert reps[2]["club_speed_mps"] / reps[1]["club_speed_mps"] == pytest.approx(1.03, rel=0.01)
+
+
+def test_early_stop_leaves_the_report_of_the_whole_motion(default_model):
+    """simulate stops a few steps after the strike; the report equals the whole-motion one, the
+    stopped swing is shorter, and a swing that misses runs to the end and still gets its miss report."""
+    for motion in (DefaultSwing(default_model.club), DefaultSwing(default_model.club, full_swing=True)):
+        short = simulate(model=default_model, motion=motion)
+        whole = simulate(model=default_model, motion=motion, full_history=True)
+        assert not short.complete and whole.complete and len(short.t) < len(whole.t)
+        assert_reports_equal(find_impact(short), find_impact(whole))
+    miss = TranslatedGripMotion(DefaultSwing(default_model.club), offset=(0.0, 0.0, 0.3))
+    r = simulate(model=default_model, motion=miss)
+    rep = find_impact(r)
+    assert r.complete and not rep.impact
+    assert rep.to_dict() == find_impact(simulate(model=default_model, motion=miss, full_history=True)).to_dict()
+
+
+def test_streaming_detector_finds_the_crossing_of_the_rule_in_hindsight(default_model):
+    base = DefaultSwing(default_model.club, full_swing=True)
+    rng = np.random.default_rng(4)
+    mb = MotionBatch(base, speed_scale=1 + 0.02 * rng.standard_normal(16), offset=0.01 * rng.standard_normal((16, 3)))
+    res = simulate_batch(model=default_model, motions=mb, keep="report")
+    from golf_env.impact import detect  # the rule on the whole face track
+
+    top, cross = np.zeros(16, dtype=np.int64), np.zeros(16, dtype=np.int64)
+    detect(res.face, res.n_done, 0.021335, 0.1, top, cross)
+    assert np.all(cross >= 0) and np.array_equal(cross, res.crossing)
+    assert np.all(res.status == STOPPED)
+    # the strike is the downswing's (t > 0), not a crossing at address
+    assert np.all(res.t[np.arange(16), cross] > 0)
+
+
+def test_diverging_member_is_masked_while_the_others_go_on(default_model):
+    """A member driven by a wildly accelerating grip diverges: it is flagged, its neighbours in the same
+    chunk are integrated exactly as alone."""
+    motion = DefaultSwing(default_model.club)
+    N, kin = stage_kinematics(motion, 3)
+    kin.acceleration[1, 100:] *= 1e6  # member 1: 10^6 times the butt's acceleration from 50 ms on
+    phys = ClubPhysics(default_model, 3, DEFAULT_DT)
+    phys.reset(kin)
+    phys.step(kin)
+    assert list(phys.status) == [RUNNING, DIVERGED, RUNNING]
+    alone = simulate(model=default_model, motion=motion, full_history=True)
+    for b in (0, 2):
+        assert np.array_equal(phys.q[b], alone.q[-1])
+    assert np.all(np.isfinite(phys.face_center()))
+    # a masked member stays as it diverged; a reset brings it back
+    q1 = phys.q[1].copy()
+    phys.step(kin.select((slice(None), slice(0, 3))))
+    assert np.array_equal(phys.q[1], q1) and np.array_equal(phys.q[0], alone.q[-1]) is False
+    phys.reset(kin, mask=np.array([False, True, False]))
+    assert phys.status[1] == RUNNING and phys.time[1] == pytest.approx(motion.t_start)
+    with pytest.raises(Exception, match="diverged"):
+        simulate_batch(model=default_model, motions=MotionBatch(motion, n=2), on_divergence="raise",
+                       dt=0.02)
+    masked = simulate_batch(model=default_model, motions=MotionBatch(motion, n=2), on_divergence="mask", dt=0.02)
+    assert np.all(masked.diverged)
+    assert all(not r.impact and "diverged" in r.reason for r in find_impacts(masked))
+
+
+def test_physics_never_emits_nan_for_bad_input(default_model):
+    motion = DefaultSwing(default_model.club)
+    _, kin = stage_kinematics(motion, 2)
+    kin.omega[0, 50] = np.nan
+    phys = ClubPhysics(default_model, 2, DEFAULT_DT)
+    phys.reset(kin)
+    phys.step(kin)
+    assert list(phys.status) == [DIVERGED, RUNNING]
+    assert np.all(np.isfinite(phys.y))
