@@ -1,21 +1,25 @@
-"""Wall time of one default swing (default club, default downswing) after warm-up, on one core.
+"""Wall time of one swing with its impact report after warm-up, on one core (DESIGN section 8).
 
-    python benchmarks/bench_single_swing.py [--repeats 200]
+    python benchmarks/bench_single_swing.py [--repeats 300]
 
-Prints the median and 10th/90th percentiles of: the whole ``simulate`` call (motion sampling at
-every RK4 stage + integration), the RK4 kernel alone, and ``simulate`` + impact detection.
+Prints the median and 10th/90th percentiles of: the default club on the default downswing
+(``simulate`` + ``find_impact``, and each part), the same swing read from a 281-row grip CSV
+(poses only, 1 ms rows, quintic and rotation splines), and one ``ClubPhysics`` step (B = 1) of one RK4
+step and of a 10 ms control interval, each with a face-centre read.
 """
 
 import argparse
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
 from golf_env.club.catalog import get_club
-from golf_env.dynamics import ClubModel, ClubStepper
+from golf_env.dynamics import ClubModel, ClubPhysics, n_steps, stage_times
 from golf_env.impact import find_impact
-from golf_env.motion import DefaultSwing
-from golf_env.simulate import DEFAULT_DT, _drive_grid, simulate
+from golf_env.motion import DefaultSwing, SampledGripMotion, write_grip_csv
+from golf_env.simulate import DEFAULT_DT, simulate
 
 
 def timeit(fn, repeats):
@@ -30,23 +34,47 @@ def timeit(fn, repeats):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--repeats", type=int, default=200)
+    ap.add_argument("--repeats", type=int, default=300)
     args = ap.parse_args()
+    import numba
+
+    numba.set_num_threads(1)
     model = ClubModel.build(get_club())
     motion = DefaultSwing(model.club)
-    N, _, drive = _drive_grid(motion, DEFAULT_DT, model.options.gravity)
-    stepper = ClubStepper(model, DEFAULT_DT)
-    y0 = stepper.initial_state(drive[0])
-    rows = [
-        ("simulate() (motion sampling + RK4)", lambda: simulate(model=model, motion=motion)),
-        ("RK4 kernel only", lambda: stepper.advance(y0, drive[None], parallel=False)),
-        ("simulate() + find_impact()", lambda: find_impact(simulate(model=model, motion=motion))),
+    result = simulate(model=model, motion=motion)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "grip.csv"
+        write_grip_csv(path, motion.sample(0.001), derivatives=False)
+        rows = sum(1 for _ in open(path)) - 1
+        csv_motion = SampledGripMotion.from_csv(path)
+    N = n_steps(motion.duration, DEFAULT_DT, motion.name)
+    kin = motion.kinematics(stage_times(motion.t_start, N, DEFAULT_DT)).map(lambda a: a[None])
+    phys = ClubPhysics(model, 1, DEFAULT_DT)
+    phys.reset(kin)
+
+    def physics_step(k):
+        def run():
+            if phys.node[0] + k > N:
+                phys.reset(kin)
+            s = 2 * int(phys.node[0])
+            phys.step(kin.select((slice(None), slice(s, s + 2 * k + 1))))
+            return phys.face_center()
+        return run
+
+    rows_out = [
+        ("simulate() + find_impact()", lambda: find_impact(simulate(model=model, motion=motion)), "ms"),
+        ("  simulate() (motion sampling + RK4)", lambda: simulate(model=model, motion=motion), "ms"),
+        ("  find_impact() on its result", lambda: find_impact(result), "ms"),
+        (f"grip CSV ({rows} rows) + find_impact()", lambda: find_impact(simulate(model=model, motion=csv_motion)), "ms"),
+        ("ClubPhysics.step, 1 RK4 step + face read", physics_step(1), "us"),
+        ("ClubPhysics.step, 10 steps (10 ms) + face", physics_step(10), "us"),
     ]
     print(f"default club {model.club.name}, {model.n_modes} modes, dt = {DEFAULT_DT * 1e3:g} ms, {N} steps "
-          f"({motion.duration * 1e3:.0f} ms of swing), {args.repeats} repeats after warm-up")
-    for name, fn in rows:
-        med, lo, hi = timeit(fn, args.repeats)
-        print(f"  {name:<38} median {med:6.3f} ms   (p10 {lo:6.3f}, p90 {hi:6.3f})")
+          f"({motion.duration * 1e3:.0f} ms of swing; simulate stops {len(result.t) - 1} steps in, after the strike), "
+          f"{args.repeats} repeats after warm-up, one thread")
+    for name, fn, unit in rows_out:
+        med, lo, hi = timeit(fn, args.repeats) * (1e3 if unit == "us" else 1.0)
+        print(f"  {name:<42} median {med:7.3f} {unit}   (p10 {lo:7.3f}, p90 {hi:7.3f})")
 
 
 if __name__ == "__main__":

@@ -55,54 +55,83 @@ DF_VMAX, DF_R, DF_V, DF_S2, DF_VC = 0, 1, 4, 7, 8
 N_DF = 9
 
 
-def _stage(b0, L, B, s, R, acc, al, om, g, Kf, KfT, Ff, FfT, Gf, GfT, damp, d12, w3, Aw, Gw, fw, dn, blas):
-    """Drive of every lane at stage sample ``s`` and the assembled system: Aw (mm, L) = sum_k d_k K_k,
-    Gw = diag(damp) + sum_k omega_k G_k, fw (m, L) = sum_k d_k F_k. ``dn`` (15, L) receives the drive."""
-    m = fw.shape[0]
+def _stage(b0, L, B, s, pos, R, vel, acc, al, om, g, Kf, KfT, Ff, FfT, Gf, GfT, damp, d12, w3, Aw, Gw, fw, dn, blas,
+           views, bad):
+    """Drive of every lane at stage sample ``s`` and the assembled system: Aw = sum_k d_k K_k,
+    Gw = diag(damp) + sum_k omega_k G_k, fw = sum_k d_k F_k (flat lane blocks: entry p of lane l at
+    p L + l; ``views`` are their 2-D (rows, L) views for BLAS). ``dn`` (15 L) receives the drive;
+    bad[l] is set for a lane whose club-frame sample is not finite."""
+    m = damp.shape[0]
     mm = m * m
     for l in range(L):
-        b = min(b0 + l, B - 1)  # padded lanes repeat the last member
-        drive_sample(R[b, s], acc[b, s], al[b, s], om[b, s], g, dn[:, l])
+        b = min(b0 + l, B - 1)
+        drive_sample(R[b, s], acc[b, s], al[b, s], om[b, s], g, dn[l::L])
+        ok = np.isfinite(pos[b, s, 0] + pos[b, s, 1] + pos[b, s, 2] + vel[b, s, 0] + vel[b, s, 1] + vel[b, s, 2])
+        for k in range(N_COEFF):
+            ok = ok and np.isfinite(dn[k * L + l])
+        if not ok:
+            bad[l] = True
         for k in range(12):
-            d12[k, l] = dn[k, l]
+            d12[k * L + l] = dn[k * L + l]
         for k in range(3):
-            w3[k, l] = dn[12 + k, l]
+            w3[k * L + l] = dn[(12 + k) * L + l]
     if blas:
-        np.dot(KfT, d12, Aw)
-        np.dot(GfT, w3, Gw)
-        np.dot(FfT, d12, fw)
-    else:
-        for l in range(L):
+        A2, G2, f2, d2, w2d = views
+        np.dot(KfT, d2, A2)
+        np.dot(GfT, w2d, G2)
+        np.dot(FfT, d2, f2)
+    elif L == 1:  # one member: unit-stride loops over the matrix entries
+        Aw[:] = 0.0
+        Gw[:] = 0.0
+        fw[:] = 0.0
+        for k in range(12):
+            dk = d12[k]
             for p in range(mm):
-                Aw[p, l] = 0.0
-                Gw[p, l] = 0.0
+                Aw[p] += dk * Kf[k, p]
             for i in range(m):
-                fw[i, l] = 0.0
+                fw[i] += dk * Ff[k, i]
+        for k in range(3):
+            wk = w3[k]
+            for p in range(mm):
+                Gw[p] += wk * Gf[k, p]
+    else:
+        Aw[:] = 0.0
+        Gw[:] = 0.0
+        fw[:] = 0.0
+        for l in range(L):
             for k in range(12):
-                dk = d12[k, l]
+                dk = d12[k * L + l]
                 for p in range(mm):
-                    Aw[p, l] += dk * Kf[k, p]
+                    Aw[p * L + l] += dk * Kf[k, p]
                 for i in range(m):
-                    fw[i, l] += dk * Ff[k, i]
+                    fw[i * L + l] += dk * Ff[k, i]
             for k in range(3):
-                wk = w3[k, l]
+                wk = w3[k * L + l]
                 for p in range(mm):
-                    Gw[p, l] += wk * Gf[k, p]
+                    Gw[p * L + l] += wk * Gf[k, p]
     for i in range(m):
         for l in range(L):
-            Gw[i * m + i, l] += damp[i]
+            Gw[(i * m + i) * L + l] += damp[i]
 
 
-def _accel(q, v, w2, Aw, Gw, fw, out):
-    """out = fw - Omega^2 q - Aw q - Gw v for every lane: q, v, out (m, L)."""
-    m, L = q.shape
+def _accel(L, q, v, w2, Aw, Gw, fw, out):
+    """out = fw - Omega^2 q - Aw q - Gw v for every lane of the flat blocks (entry i of lane l at
+    i L + l); one member (L = 1) accumulates each row in a register."""
+    m = w2.shape[0]
+    if L == 1:
+        for i in range(m):
+            a = fw[i] - w2[i] * q[i]
+            for j in range(m):
+                a -= Aw[i * m + j] * q[j] + Gw[i * m + j] * v[j]
+            out[i] = a
+        return
     for i in range(m):
         for l in range(L):
-            out[i, l] = fw[i, l] - w2[i] * q[i, l]
+            out[i * L + l] = fw[i * L + l] - w2[i] * q[i * L + l]
         for j in range(m):
-            ij = i * m + j
+            ij = (i * m + j) * L
             for l in range(L):
-                out[i, l] -= Aw[ij, l] * q[j, l] + Gw[ij, l] * v[j, l]
+                out[i * L + l] -= Aw[ij + l] * q[j * L + l] + Gw[ij + l] * v[j * L + l]
 
 
 def point_W(q, qd, dn, pos, R, vel, om, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, out):
@@ -164,13 +193,13 @@ def point_W(q, qd, dn, pos, R, vel, om, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L
     out[5] = vel[2] + (o0 * x1 - o1 * x0) + out[5]
 
 
-def _put_state(q, v, a, l, out):
-    """Lane l of the (m, L) blocks q, v, a into out[0:3m] = [q, qd, qdd]."""
-    m = q.shape[0]
+def _put_state(q, v, a, l, L, out):
+    """Lane l of the flat lane blocks q, v, a into out[0:3m] = [q, qd, qdd]."""
+    m = q.shape[0] // L
     for i in range(m):
-        out[i] = q[i, l]
-        out[m + i] = v[i, l]
-        out[2 * m + i] = a[i, l]
+        out[i] = q[i * L + l]
+        out[m + i] = v[i * L + l]
+        out[2 * m + i] = a[i * L + l]
 
 
 def _put_frame(pos, R, vel, acc, om, al, out):
@@ -256,7 +285,7 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
                w2, damp, Kf, KfT, Ff, FfT, Gf, GfT,
                pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L,
                ball_radius, window, stop_after, strike_speed, last,
-               Y, Ydd, Dn, FTr, n_done, dcur, kcur, lanes):
+               Y, Ydd, Dn, FTr, n_done, dcur, kcur, dnorm, lanes):
     """Advance every RUNNING member by ``(S - 1) / 2`` steps, S = pos.shape[1] stage samples.
 
     State (in/out, per member b): y (B, 2m) [q, qd], ydd (B, m) modal accelerations, k0 (B,) node
@@ -266,7 +295,9 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
     is the current node, already done. Outputs over the interval's nodes (sizes 0 to skip): Y
     (B, k+1, 2m), Ydd (B, k+1, m), Dn (B, k+1, 15) drive, FTr (B, k+1, 6) face centre r, v in W;
     n_done (B,) nodes of this interval completed; dcur (B, 15) and kcur (B, 24) the drive and the
-    club frame [pos, R, vel, acc, omega, alpha] at each member's current node. ``stop_after`` >= 0: a member stops that many
+    club frame [pos, R, vel, acc, omega, alpha] at each member's current node; a member that diverges
+    (or meets a non-finite club-frame sample) is flagged DIVERGED, keeps the interval's starting
+    state in y and its diverged state's norm in dnorm (B,). ``stop_after`` >= 0: a member stops that many
     steps after its crossing (when the crossing speed >= ``strike_speed``); a member is complete (stays
     RUNNING, integrates no further) at its node ``last[b]``.
     """
@@ -284,32 +315,35 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
         b0 = c * lanes
         L = min(lanes, B - b0)
         blas = L >= BLAS_MIN
-        q = np.empty((m, L))
-        v = np.empty((m, L))
-        qt = np.empty((m, L))
-        vt = np.empty((m, L))
-        v2 = np.empty((m, L))
-        v3 = np.empty((m, L))
-        a1 = np.empty((m, L))
-        a2 = np.empty((m, L))
-        a3 = np.empty((m, L))
-        a4 = np.empty((m, L))
-        d12 = np.empty((12, L))
-        w3 = np.empty((3, L))
-        dn = np.empty((N_COEFF, L))
-        Aw = np.empty((mm, L))
-        Gw = np.empty((mm, L))
-        fw = np.empty((m, L))
+        q = np.empty(m * L)
+        v = np.empty(m * L)
+        qt = np.empty(m * L)
+        vt = np.empty(m * L)
+        v2 = np.empty(m * L)
+        v3 = np.empty(m * L)
+        a1 = np.empty(m * L)
+        a2 = np.empty(m * L)
+        a3 = np.empty(m * L)
+        a4 = np.empty(m * L)
+        d12 = np.empty(12 * L)
+        w3 = np.empty(3 * L)
+        dn = np.empty(N_COEFF * L)
+        Aw = np.empty(mm * L)
+        Gw = np.empty(mm * L)
+        fw = np.empty(m * L)
+        views = (Aw.reshape((mm, L)), Gw.reshape((mm, L)), fw.reshape((m, L)), d12.reshape((12, L)),
+                 w3.reshape((3, L)))
         face = np.empty(9)
+        bad = np.zeros(L, dtype=np.bool_)
         live = np.zeros(L, dtype=np.bool_)
         for l in range(L):
             b = b0 + l
             live[l] = status[b] == RUNNING
             n_done[b] = 0
             for i in range(m):
-                q[i, l] = y[b, i]
-                v[i, l] = y[b, m + i]
-                a1[i, l] = ydd[b, i]
+                q[i * L + l] = y[b, i]
+                v[i * L + l] = y[b, m + i]
+                a1[i * L + l] = ydd[b, i]
         nlive = 0
         for l in range(L):
             if live[l]:
@@ -327,11 +361,11 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
                         n_done[b] = 1
                         if keepY:
                             for i in range(m):
-                                Y[b, 0, i] = q[i, l]
-                                Y[b, 0, m + i] = v[i, l]
+                                Y[b, 0, i] = q[i * L + l]
+                                Y[b, 0, m + i] = v[i * L + l]
                         if keepYdd:
                             for i in range(m):
-                                Ydd[b, 0, i] = a1[i, l]
+                                Ydd[b, 0, i] = a1[i * L + l]
                         if keepD:
                             for k in range(N_COEFF):
                                 Dn[b, 0, k] = dcur[b, k]
@@ -340,66 +374,63 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
                                 FTr[b, 0, a] = df[b, DF_R + a]
                                 FTr[b, 0, 3 + a] = df[b, DF_V + a]
                     continue
-                _stage(b0, L, B, 0, R, acc, al, om, g, Kf, KfT, Ff, FfT, Gf, GfT, damp, d12, w3, Aw, Gw, fw, dn,
-                       blas)
-                _accel(q, v, w2, Aw, Gw, fw, a1)
+                _stage(b0, L, B, 0, pos, R, vel, acc, al, om, g, Kf, KfT, Ff, FfT, Gf, GfT, damp, d12, w3, Aw, Gw,
+                       fw, dn, blas, views, bad)
+                _accel(L, q, v, w2, Aw, Gw, fw, a1)
             else:
-                _stage(b0, L, B, 2 * n - 1, R, acc, al, om, g, Kf, KfT, Ff, FfT, Gf, GfT, damp, d12, w3, Aw, Gw,
-                       fw, dn, blas)
-                for i in range(m):
-                    for l in range(L):
-                        v2[i, l] = v[i, l] + hh * a1[i, l]
-                        qt[i, l] = q[i, l] + hh * v[i, l]
-                _accel(qt, v2, w2, Aw, Gw, fw, a2)
-                for i in range(m):
-                    for l in range(L):
-                        v3[i, l] = v[i, l] + hh * a2[i, l]
-                        qt[i, l] = q[i, l] + hh * v2[i, l]
-                _accel(qt, v3, w2, Aw, Gw, fw, a3)
-                _stage(b0, L, B, 2 * n, R, acc, al, om, g, Kf, KfT, Ff, FfT, Gf, GfT, damp, d12, w3, Aw, Gw, fw,
-                       dn, blas)
-                for i in range(m):
-                    for l in range(L):
-                        vt[i, l] = v[i, l] + h * a3[i, l]
-                        qt[i, l] = q[i, l] + h * v3[i, l]
-                _accel(qt, vt, w2, Aw, Gw, fw, a4)
-                for i in range(m):
-                    for l in range(L):
-                        q[i, l] += h / 6.0 * (v[i, l] + 2.0 * v2[i, l] + 2.0 * v3[i, l] + vt[i, l])
-                        v[i, l] += h / 6.0 * (a1[i, l] + 2.0 * a2[i, l] + 2.0 * a3[i, l] + a4[i, l])
-                _accel(q, v, w2, Aw, Gw, fw, a1)
+                _stage(b0, L, B, 2 * n - 1, pos, R, vel, acc, al, om, g, Kf, KfT, Ff, FfT, Gf, GfT, damp, d12, w3,
+                       Aw, Gw, fw, dn, blas, views, bad)
+                for p in range(m * L):
+                    v2[p] = v[p] + hh * a1[p]
+                    qt[p] = q[p] + hh * v[p]
+                _accel(L, qt, v2, w2, Aw, Gw, fw, a2)
+                for p in range(m * L):
+                    v3[p] = v[p] + hh * a2[p]
+                    qt[p] = q[p] + hh * v2[p]
+                _accel(L, qt, v3, w2, Aw, Gw, fw, a3)
+                _stage(b0, L, B, 2 * n, pos, R, vel, acc, al, om, g, Kf, KfT, Ff, FfT, Gf, GfT, damp, d12, w3, Aw,
+                       Gw, fw, dn, blas, views, bad)
+                for p in range(m * L):
+                    vt[p] = v[p] + h * a3[p]
+                    qt[p] = q[p] + h * v3[p]
+                _accel(L, qt, vt, w2, Aw, Gw, fw, a4)
+                for p in range(m * L):
+                    q[p] += h / 6.0 * (v[p] + 2.0 * v2[p] + 2.0 * v3[p] + vt[p])
+                    v[p] += h / 6.0 * (a1[p] + 2.0 * a2[p] + 2.0 * a3[p] + a4[p])
+                _accel(L, q, v, w2, Aw, Gw, fw, a1)
             # per-member bookkeeping at node n of the interval (global node k0 + n)
             for l in range(L):
                 if not live[l]:
                     continue
                 b = b0 + l
-                bad = False
+                diverged = bad[l]
                 for i in range(m):
-                    if not (abs(q[i, l]) < DIVERGENCE_LIMIT and abs(v[i, l]) < 1.0e3 * DIVERGENCE_LIMIT):
-                        bad = True
-                if bad:
+                    if not (abs(q[i * L + l]) < DIVERGENCE_LIMIT and abs(v[i * L + l]) < 1.0e3 * DIVERGENCE_LIMIT):
+                        diverged = True
+                if diverged:  # y keeps the interval's starting state; dnorm the norm of the diverged one
                     status[b] = DIVERGED
                     live[l] = False
                     nlive -= 1
-                    for i in range(m):  # keep the state that diverged (for the error's state norm)
-                        y[b, i] = q[i, l]
-                        y[b, m + i] = v[i, l]
+                    nrm = 0.0
+                    for i in range(m):
+                        nrm += q[i * L + l] ** 2 + v[i * L + l] ** 2
+                    dnorm[b] = np.sqrt(nrm)
                     continue
                 if keepY:
                     for i in range(m):
-                        Y[b, n, i] = q[i, l]
-                        Y[b, n, m + i] = v[i, l]
+                        Y[b, n, i] = q[i * L + l]
+                        Y[b, n, m + i] = v[i * L + l]
                 if keepYdd:
                     for i in range(m):
-                        Ydd[b, n, i] = a1[i, l]
+                        Ydd[b, n, i] = a1[i * L + l]
                 if keepD:
                     for k in range(N_COEFF):
-                        Dn[b, n, k] = dn[k, l]
+                        Dn[b, n, k] = dn[k * L + l]
                 s = 2 * n
-                point_W(q[:, l], v[:, l], dn[:, l], pos[b, s], R[b, s], vel[b, s], om[b, s], pm_c, pm_P, pm_J,
+                point_W(q[l::L], v[l::L], dn[l::L], pos[b, s], R[b, s], vel[b, s], om[b, s], pm_c, pm_P, pm_J,
                         pm_H, pm_U, pm_V, pm_L, face)
                 for k in range(N_COEFF):
-                    dcur[b, k] = dn[k, l]
+                    dcur[b, k] = dn[k * L + l]
                 _put_frame(pos[b, s], R[b, s], vel[b, s], acc[b, s], om[b, s], al[b, s], kcur[b])
                 if keepF:
                     for a in range(6):
@@ -409,12 +440,12 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
                     for i in range(3 * m):  # nodes n - 1, n (the crossing's start), n + 1
                         Yc[b, 0, i] = yprev[b, 3 * m + i]
                         Yc[b, 1, i] = yprev[b, i]
-                    _put_state(q, v, a1, l, Yc[b, 2])
+                    _put_state(q, v, a1, l, L, Yc[b, 2])
                 elif di[b, DI_CROSS] >= 0 and k == di[b, DI_CROSS] + 2:
-                    _put_state(q, v, a1, l, Yc[b, 3])
+                    _put_state(q, v, a1, l, L, Yc[b, 3])
                 for i in range(3 * m):
                     yprev[b, 3 * m + i] = yprev[b, i]
-                _put_state(q, v, a1, l, yprev[b])
+                _put_state(q, v, a1, l, L, yprev[b])
                 n_done[b] = n + 1
                 if k >= last[b]:  # the member's motion ends here
                     live[l] = False
@@ -433,9 +464,9 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
             if n_done[b] == 0 or status[b] == DIVERGED:  # not running, or kept its diverged state
                 continue
             for i in range(m):
-                y[b, i] = q[i, l]
-                y[b, m + i] = v[i, l]
-                ydd[b, i] = a1[i, l]
+                y[b, i] = q[i * L + l]
+                y[b, m + i] = v[i * L + l]
+                ydd[b, i] = a1[i * L + l]
             k0[b] += n_done[b] - 1
 
 

@@ -117,6 +117,13 @@ class ClubModel:
     G: np.ndarray
     Phi: np.ndarray
     raw: dict = field(repr=False)  # raw-coordinate matrices and output maps
+    _derived: dict = field(default_factory=dict, repr=False, compare=False)
+
+    def derived(self, key, make):
+        """A quantity derived from this (immutable) model, computed once by ``make()`` and kept."""
+        if key not in self._derived:
+            self._derived[key] = make()
+        return self._derived[key]
 
     @property
     def n_modes(self) -> int:
@@ -149,6 +156,11 @@ class ClubModel:
                    F=np.ascontiguousarray(F), G=np.ascontiguousarray(G), Phi=Phi, raw=raw)
 
     # ---- output maps (modal coordinates -> C-frame kinematics) ---------------------------------
+    def tip_maps(self):
+        """Modal maps (P2 (2, m), J3 (3, m)) of the tip translation (toe-down, lead) and rotation vector."""
+        return self.derived("tip_maps", lambda: (np.ascontiguousarray(self.raw["P_tip"][1:] @ self.Phi),
+                                                 np.ascontiguousarray(self.raw["J_tip"] @ self.Phi)))
+
     def tip_displacement(self, q):
         """Tip translation (v, w) and rotation vector phi (3) in C, for modal q (..., m)."""
         r = q @ self.Phi.T
@@ -181,6 +193,10 @@ class ClubModel:
 
     def point_map(self, offset_H) -> "PointMap":
         """Modal maps of a head point (offset from the tip, in H) for compiled evaluation (``PointMap``)."""
+        key = ("point_map", tuple(np.asarray(offset_H, dtype=float).tolist()))
+        return self.derived(key, lambda: self._point_map(offset_H))
+
+    def _point_map(self, offset_H) -> "PointMap":
         raw, Phi = self.raw, self.Phi
         c = raw["R_CH"] @ np.asarray(offset_H, dtype=float)
         V = (raw["P_tip"] - skew(c) @ raw["J_tip"]) @ Phi

@@ -83,7 +83,7 @@ class ClubPhysics:
         self.lanes = int(lanes)
         self.parallel = (n > lanes) if parallel is None else bool(parallel)
         m = model.n_modes
-        self._sys = ig.system_arrays(model)
+        self._sys = model.derived("system_arrays", lambda: ig.system_arrays(model))
         head = model.club.head
         self.face_map = model.point_map(head.face_center)
         self.cg_map = model.point_map(head.cg)
@@ -100,6 +100,7 @@ class ClubPhysics:
         self._dcur = np.zeros((n, N_COEFF))
         self._kcur = np.zeros((n, 24))
         self._n_done = np.zeros(n, dtype=np.int64)
+        self._dnorm = np.zeros(n)
         self._gravity = float(model.options.gravity)
         self.stop_after = -1
         self.strike_speed = STRIKE_SPEED_MIN
@@ -180,7 +181,7 @@ class ClubPhysics:
     def step(self, kinematics: FrameKinematics, history: bool | str = False) -> History | None:
         """Advance every RUNNING member by k steps: ``kinematics`` at the 2k+1 stage times of each
         member's interval (sample 0 is the current node, already integrated). Members that diverge are
-        flagged DIVERGED (their state kept as it diverged); with ``stop_after`` >= 0 a member is STOPPED
+        flagged DIVERGED (their state kept as at the interval's start, finite); with ``stop_after`` >= 0 a member is STOPPED
         that many steps after its strike. Returns the interval's node outputs when ``history`` is True
         (states, accelerations, drive, face track) or "face" (the face track only)."""
         kin = _stage_kinematics(kinematics, self.n)
@@ -204,18 +205,11 @@ class ClubPhysics:
             outs = (_EMPTY3,) * 4
         arrays = [np.ascontiguousarray(a, dtype=float) for a in
                   (kin.position, kin.R, kin.velocity, kin.acceleration, kin.omega, kin.alpha)]
-        if not all(np.isfinite(a).all() for a in arrays):
-            bad = np.zeros(n, dtype=bool)
-            for a in arrays:
-                bad |= ~np.isfinite(a.reshape(n, -1)).all(axis=1)
-            self.status[bad & (self.status == RUNNING)] = DIVERGED
-            for a in arrays:
-                a[bad] = 0.0
         fn = ig.integrate_parallel if self.parallel else ig.integrate_serial
         fn(self.y, self.ydd, self.node, self.status, self._di, self._df, self._yprev, self.bracket,
            *arrays, self._gravity, self.dt, first, *self._sys, *self._pm, self.ball_radius, self.window,
            int(self.stop_after), float(self.strike_speed), self.last_node, *outs, self._n_done, self._dcur, self._kcur,
-           self.lanes)
+           self._dnorm, self.lanes)
         if hist is not None:
             hist.n_done = self._n_done.copy()
         return hist
@@ -231,8 +225,7 @@ class ClubPhysics:
             b = int(bad[0])
             what = f"member {b} of {self.n}" if self.n > 1 else source
             raise SimulationError(f"integration diverged ({what}; step {self.dt:g} s; reduce dt or n_modes)",
-                                  float(self.time[b] + self.dt * self._n_done[b]),
-                                  float(np.linalg.norm(self.y[b])))
+                                  float(self.time[b] + self.dt * self._n_done[b]), float(self._dnorm[b]))
 
     # ---- accessors (current node of each member) ---------------------------------------------------
     def kinematics(self) -> FrameKinematics:
