@@ -42,6 +42,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from golf_env.constants import BALL_RADIUS, IMPACT_WINDOW, MPH
+from golf_env.dynamics.drive import drive_of_frame
 from golf_env.dynamics.integrator import SLOW_FRACTION, point_W
 from golf_env.dynamics.model import ClubModel
 from golf_env.simulate import BatchResult, SwingResult, simulate_batch
@@ -172,34 +173,20 @@ def _hermite_at_py(Yc, h, u, m, out):
 
 
 def _frame_at(kin, dt, out):
-    """The club-frame sample kin (24,) [pos, R, vel, acc, omega, alpha] moved by dt (s) to first
-    order (the Newton corrections are ~1e-10 s): out (24,)."""
+    """The packed club-frame sample kin (24,) moved by dt (s) to first order (the Newton corrections
+    are ~1e-10 s): out (1, 24)."""
     for i in range(24):
-        out[i] = kin[i]
+        out[0, i] = kin[i]
     w0, w1, w2 = kin[18], kin[19], kin[20]
     for a in range(3):
-        out[a] = kin[a] + dt * kin[12 + a] + 0.5 * dt * dt * kin[15 + a]
-        out[12 + a] = kin[12 + a] + dt * kin[15 + a]
-        out[18 + a] = kin[18 + a] + dt * kin[21 + a]
+        out[0, a] = kin[a] + dt * kin[12 + a] + 0.5 * dt * dt * kin[15 + a]
+        out[0, 12 + a] = kin[12 + a] + dt * kin[15 + a]
+        out[0, 18 + a] = kin[18 + a] + dt * kin[21 + a]
     for j in range(3):  # dR/dt = omega~ R, column by column
         c0, c1, c2 = kin[3 + j], kin[6 + j], kin[9 + j]
-        out[3 + j] = c0 + dt * (w1 * c2 - w2 * c1)
-        out[6 + j] = c1 + dt * (w2 * c0 - w0 * c2)
-        out[9 + j] = c2 + dt * (w0 * c1 - w1 * c0)
-
-
-def _drive_of(k, g, out):
-    """Drive coefficients (15,) of a packed club-frame sample k (24,)."""
-    for i in range(3):
-        out[i] = k[3 + i] * k[15] + k[6 + i] * k[16] + k[9 + i] * (k[17] + g)
-        out[3 + i] = k[3 + i] * k[21] + k[6 + i] * k[22] + k[9 + i] * k[23]
-        out[12 + i] = k[3 + i] * k[18] + k[6 + i] * k[19] + k[9 + i] * k[20]
-    out[6] = out[12] * out[12]
-    out[7] = out[13] * out[13]
-    out[8] = out[14] * out[14]
-    out[9] = out[12] * out[13]
-    out[10] = out[12] * out[14]
-    out[11] = out[13] * out[14]
+        out[0, 3 + j] = c0 + dt * (w1 * c2 - w2 * c1)
+        out[0, 6 + j] = c1 + dt * (w2 * c0 - w0 * c2)
+        out[0, 9 + j] = c2 + dt * (w0 * c1 - w1 * c0)
 
 
 def _interval(ts, t0, step, n, imax):
@@ -222,7 +209,7 @@ def _polish_py(live, Yc, tb, t0, step, n, imax, t_root, kin0, g, ball_radius, fm
     m = J3.shape[1]
     y = np.empty(2 * m)
     d = np.empty(15)
-    kk = np.empty(24)
+    kk = np.empty((1, 24))
     face = np.empty(9)
     cg = np.empty(9)
     for b in range(B):
@@ -234,14 +221,12 @@ def _polish_py(live, Yc, tb, t0, step, n, imax, t_root, kin0, g, ball_radius, fm
             hb = tb[b, j + 1] - tb[b, j]
             _hermite_at_py(Yc[b, j: j + 2], hb, (ts - tb[b, j]) / hb, m, y)
             _frame_at(kin0[b], ts - t_root[b], kk)
-            _drive_of(kk, g, d)
-            point_W(y[:m], y[m:], d, kk[0:3], kk[3:12].reshape((3, 3)), kk[12:15], kk[18:21], fm[0], fm[1], fm[2],
-                    fm[3], fm[4], fm[5], fm[6], face)
+            drive_of_frame(kk, 0, g, d, 0, 1)
+            point_W(y, y[m:], 0, 1, d, kk, 0, fm[0], fm[1], fm[2], fm[3], fm[4], fm[5], fm[6], face)
             if it < iterations:
                 ts = ts - (face[0] + ball_radius) / face[3]
-        R = kk[3:12].reshape((3, 3))
-        point_W(y[:m], y[m:], d, kk[0:3], R, kk[12:15], kk[18:21], cm[0], cm[1], cm[2], cm[3], cm[4], cm[5], cm[6],
-                cg)
+        R = kk[0, 3:12].copy().reshape((3, 3))
+        point_W(y, y[m:], 0, 1, d, kk, 0, cm[0], cm[1], cm[2], cm[3], cm[4], cm[5], cm[6], cg)
         phi = np.zeros(3)
         tip = np.zeros(2)
         for j in range(m):
@@ -268,8 +253,8 @@ def _polish_py(live, Yc, tb, t0, step, n, imax, t_root, kin0, g, ball_radius, fm
             state[b, 3 + a] = face[3 + a]
             state[b, 6 + a] = cg[3 + a]
         state[b, 9] = ts
-        _metrics_py(ts, face[0:3], face[3:6], cg[3:6], nrm, tangent, phi, tip, kk[12:15], kk[18:21], ball_radius,
-                    left, t_top[b], out[b])
+        _metrics_py(ts, face[0:3], face[3:6], cg[3:6], nrm, tangent, phi, tip, kk[0, 12:15], kk[0, 18:21],
+                    ball_radius, left, t_top[b], out[b])
 
 
 def _rotvec(phi):
@@ -341,7 +326,6 @@ try:
     detect = _nb.njit(cache=True)(_detect_py)
     _hermite_at_py = _nb.njit(cache=True)(_hermite_at_py)
     _frame_at = _nb.njit(cache=True)(_frame_at)
-    _drive_of = _nb.njit(cache=True)(_drive_of)
     _rotvec = _nb.njit(cache=True)(_rotvec)
     _face_metrics_py = _nb.njit(cache=True)(_face_metrics_py)
     _metrics_py = _nb.njit(cache=True)(_metrics_py)

@@ -23,15 +23,16 @@ from golf_env.dynamics.drive import N_DRIVE, FrameKinematics, n_steps, stage_tim
 from golf_env.dynamics.model import ClubModel, ModelOptions
 from golf_env.dynamics.outputs import club_energies, grip_wrench, head_point, head_rotation, head_state
 from golf_env.dynamics.physics import DEFAULT_DT, DIVERGED, STOPPED, ClubPhysics
-from golf_env.errors import ConfigError
+from golf_env.errors import ConfigError, SimulationError
 from golf_env.motion import get_motion
 from golf_env.motion.base import BatchMotion, GripMotion, MotionList
 from golf_env.motion.splines import hermite_state
 
 #: steps simulated after the strike before ``simulate`` stops (the impact finder needs one)
 STOP_AFTER = 2
-#: members per chunk of ``simulate_batch`` (motion evaluated and integrated chunk by chunk)
-CHUNK = 256
+#: members per chunk of ``simulate_batch`` (motion evaluated and integrated chunk by chunk: 64 keeps a
+#: chunk's packed frames (7 MB) and lane blocks near the caches; measured best of 32-512)
+CHUNK = 64
 
 
 @dataclass
@@ -310,16 +311,18 @@ def as_batch(motions, club: ClubSpec) -> BatchMotion:
 
 def simulate_batch(club="driver-S", motions=(), *, dt: float = DEFAULT_DT, options: ModelOptions | None = None,
                    model: ClubModel | None = None, parallel: bool = True, initial_state=None, keep: str = "impact",
-                   on_divergence: str = "raise", chunk: int = CHUNK) -> BatchResult:
+                   on_divergence: str = "raise", chunk: int = CHUNK, threads: int | None = None) -> BatchResult:
     """Simulate many swings of one club together.
 
     ``motions`` is a ``BatchMotion`` (``MotionBatch``, a robot's repeats: evaluated in one vectorised
     call per chunk) or a list of GripMotions; each member is integrated over its own duration (arrays
-    are sized by the longest; ``n_done`` says how many nodes each member has). ``keep``: "impact" (default) stops each member a few steps after its strike
-    and keeps its states; "all" integrates the whole motions; "report" stops after the strike and
-    keeps only what the impact reports need (fastest, least memory). ``on_divergence``: "raise"
-    (SimulationError) or "mask" (the member is flagged in ``status`` and the others go on). Members
-    are processed in chunks of ``chunk`` (cache-sized); ``parallel`` spreads each chunk over threads.
+    are sized by the longest; ``n_done`` says how many nodes each member has). ``keep``: "impact"
+    (default) stops each member a few steps after its strike and keeps its states; "all" integrates
+    the whole motions; "report" stops after the strike and keeps only what the impact reports need
+    (fastest, least memory). ``on_divergence``: "raise" (SimulationError) or "mask" (the member is
+    flagged in ``status`` and the others go on). Members go in chunks of ``chunk`` (cache-sized: the
+    motion is evaluated and integrated chunk by chunk) over ``threads`` workers (default: numba's
+    thread count; ``parallel=False`` means one).
     """
     if keep not in KEEP:
         raise ValueError(f"keep must be one of {KEEP}, got {keep!r}")
@@ -336,28 +339,40 @@ def simulate_batch(club="driver-S", motions=(), *, dt: float = DEFAULT_DT, optio
     N = int(N_b.max())
     m = mdl.n_modes
     history = keep != "report"
-    Y = np.empty((B, N + 1, 2 * m)) if history else None
-    Ydd = np.empty((B, N + 1, m)) if history else None
-    drive = np.empty((B, N + 1, 15)) if history else None
-    face = np.empty((B, N + 1, 6))
-    n_done = np.zeros(B, dtype=np.int64)
-    status = np.zeros(B, dtype=np.int64)
-    crossing = np.full(B, -1, dtype=np.int64)
-    bracket = np.zeros((B, 4, 3 * m))
-    for a in range(0, B, chunk):
-        idx = np.arange(a, min(B, a + chunk))
+    out = BatchResult(t=stage_times(t0[:, None], N, dt)[:, ::2], Y=np.empty((B, N + 1, 2 * m)) if history else None,
+                      Ydd=np.empty((B, N + 1, m)) if history else None,
+                      drive=np.empty((B, N + 1, 15)) if history else None, face=np.empty((B, N + 1, 6)),
+                      n_done=np.zeros(B, dtype=np.int64), status=np.zeros(B, dtype=np.int64),
+                      crossing=np.full(B, -1, dtype=np.int64), bracket=np.zeros((B, 4, 3 * m)), model=mdl,
+                      motions=motions, dt=dt, keep=keep)
+    if threads is None:
+        import numba
+
+        threads = numba.get_num_threads() if parallel else 1
+    parts = [np.arange(a, min(B, a + chunk)) for a in range(0, B, chunk)]
+
+    def run(idx, inner_parallel):
         part = motions if idx.size == B else motions.subset(idx)
-        kin = part.kinematics(np.minimum(stage_times(t0[idx, None], N, dt), t_end[idx, None]))
-        phys = _physics(mdl, idx.size, dt, keep == "all", parallel)
+        frames = part.frames(np.minimum(stage_times(t0[idx, None], N, dt), t_end[idx, None]))
+        phys = _physics(mdl, idx.size, dt, keep == "all", inner_parallel)
         phys.last_node[:] = N_b[idx]
-        phys.reset(kin, state=initial_state)
-        h = phys.step(kin, history=True if history else "face")
-        if on_divergence == "raise":
-            phys.raise_if_diverged(motions.name)
+        phys.reset(frames, t0=t0[idx], state=initial_state)
+        h = phys.step(frames, history=True if history else "face")
         if history:
-            Y[idx], Ydd[idx], drive[idx] = h.Y, h.Ydd, h.drive
-        face[idx], n_done[idx] = h.face, h.n_done
-        status[idx], crossing[idx], bracket[idx] = phys.status, phys.impact_node, phys.bracket
-    t = stage_times(t0[:, None], N, dt)[:, ::2]
-    return BatchResult(t=t, Y=Y, Ydd=Ydd, drive=drive, face=face, n_done=n_done, status=status, crossing=crossing,
-                       bracket=bracket, model=mdl, motions=motions, dt=dt, keep=keep)
+            out.Y[idx], out.Ydd[idx], out.drive[idx] = h.Y, h.Ydd, h.drive
+        out.face[idx], out.n_done[idx] = h.face, h.n_done
+        out.status[idx], out.crossing[idx], out.bracket[idx] = phys.status, phys.impact_node, phys.bracket
+
+    if threads > 1 and len(parts) > 1:
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(max_workers=threads) as pool:
+            list(pool.map(lambda idx: run(idx, False), parts))
+    else:
+        for idx in parts:
+            run(idx, threads > 1)
+    if on_divergence == "raise" and np.any(out.status == DIVERGED):
+        b = int(np.argmax(out.status == DIVERGED))
+        raise SimulationError(f"integration diverged (member {b} of {B}, {motions.name}; step {dt:g} s; reduce dt "
+                              "or n_modes)", float(out.t[b, 0] + dt * out.n_done[b]), float("nan"))
+    return out

@@ -122,33 +122,141 @@ def frame_drive(R, acceleration, alpha, omega, gravity: float) -> np.ndarray:
     return _frame_drive(R, a, al, w, float(gravity))
 
 
-def _drive_sample(R, a, al, w, g, out):
-    """Drive coefficients of one sample into ``out`` (15,): R (3, 3), a, al, w (3,) in W."""
-    for i in range(3):  # C components: R^T x
-        out[i] = R[0, i] * a[0] + R[1, i] * a[1] + R[2, i] * (a[2] + g)
-        out[3 + i] = R[0, i] * al[0] + R[1, i] * al[1] + R[2, i] * al[2]
-        out[12 + i] = R[0, i] * w[0] + R[1, i] * w[1] + R[2, i] * w[2]
-    for k in range(6):  # the omega products, in the order of PAIRS (as drive_coefficients)
-        out[6 + k] = out[12 + PAIRS_ARRAY[k, 0]] * out[12 + PAIRS_ARRAY[k, 1]]
+#: a packed club-frame sample (the kernels' unit): position 0:3, R_WC 3:12 (row-major), velocity
+#: 12:15, acceleration 15:18, omega 18:21, alpha 21:24 (W, SI)
+FRAME = 24
+
+
+def _pack_frames_py(pos, R, vel, acc, om, al, out):
+    """Club-frame arrays (B, S, ...) into the kernels' time-major packed layout out (S, B, 24)."""
+    B, S = pos.shape[0], pos.shape[1]
+    for b in range(B):
+        for s in range(S):
+            for a in range(3):
+                out[s, b, a] = pos[b, s, a]
+                out[s, b, 12 + a] = vel[b, s, a]
+                out[s, b, 15 + a] = acc[b, s, a]
+                out[s, b, 18 + a] = om[b, s, a]
+                out[s, b, 21 + a] = al[b, s, a]
+                for j in range(3):
+                    out[s, b, 3 + 3 * a + j] = R[b, s, a, j]
+
+
+def pack_frames(kin: "FrameKinematics") -> np.ndarray:
+    """Batch kinematics (B, S, ...) as the kernels' packed club frames (S, B, 24), time-major."""
+    B, S = kin.t.shape
+    out = np.empty((S, B, FRAME))
+    arrays = (np.asarray(kin.position, dtype=float), np.asarray(kin.R, dtype=float),
+              np.asarray(kin.velocity, dtype=float), np.asarray(kin.acceleration, dtype=float),
+              np.asarray(kin.omega, dtype=float), np.asarray(kin.alpha, dtype=float))
+    _pack_frames(*arrays, out)
+    return out
+
+
+def _turn_into(src, p, w, c, sn, out, k, b, f):
+    """out[k, b, f:f+3] = Rz (w src[p]), Rz the turn about Z with cosine c and sine sn."""
+    x, y, z = src[p, 0] * w, src[p, 1] * w, src[p, 2] * w
+    out[k, b, f] = c * x - sn * y
+    out[k, b, f + 1] = sn * x + c * y
+    out[k, b, f + 2] = z
+
+
+def _transform_pack_py(pos, R, vel, acc, om, al, n, scale, cz, sz, offset, out):
+    """Member-major kinematics (B n, ...) into the packed time-major frames out (n, B, 24), member b's
+    rates times scale[b] and accelerations times scale[b]^2 (the path run that much faster), turned
+    about Z by the angle with cosine cz[b] and sine sz[b], then moved by offset[b] (m)."""
+    B = scale.shape[0]
+    for b in range(B):
+        s = scale[b]
+        s2 = s * s
+        c, sn = cz[b], sz[b]
+        for k in range(n):
+            p = b * n + k
+            _turn_into(pos, p, 1.0, c, sn, out, k, b, 0)
+            _turn_into(vel, p, s, c, sn, out, k, b, 12)
+            _turn_into(acc, p, s2, c, sn, out, k, b, 15)
+            _turn_into(om, p, s, c, sn, out, k, b, 18)
+            _turn_into(al, p, s2, c, sn, out, k, b, 21)
+            for j in range(3):
+                out[k, b, 3 + j] = c * R[p, 0, j] - sn * R[p, 1, j]
+                out[k, b, 6 + j] = sn * R[p, 0, j] + c * R[p, 1, j]
+                out[k, b, 9 + j] = R[p, 2, j]
+            for a in range(3):
+                out[k, b, a] += offset[b, a]
+
+
+def transform_pack(kin: "FrameKinematics", n: int, scale=None, aim=None, offset=None) -> np.ndarray:
+    """Kinematics of B members of n samples each, flat (B n, ...) member-major, as packed frames (n, B, 24)
+    after the per-member time scaling ``scale`` (B,), rotation ``aim`` (B,) (rad, about Z) and
+    translation ``offset`` (B, 3) (m), in one compiled pass."""
+    B = kin.t.size // n
+    scale = np.ones(B) if scale is None else np.asarray(scale, dtype=float)
+    aim = np.zeros(B) if aim is None else np.asarray(aim, dtype=float)
+    offset = np.zeros((B, 3)) if offset is None else np.ascontiguousarray(offset, dtype=float)
+    out = np.empty((n, B, FRAME))
+    arrays = [np.ascontiguousarray(a, dtype=float) for a in
+              (kin.position, kin.R, kin.velocity, kin.acceleration, kin.omega, kin.alpha)]
+    _transform_pack(*arrays, int(n), scale, np.cos(aim), np.sin(aim), offset, out)
+    return out
+
+
+def unpack_frames(frames: np.ndarray, t) -> "FrameKinematics":
+    """Packed frames (S, B, 24) back as FrameKinematics (B, S, ...) at times t (B, S)."""
+    f = np.swapaxes(frames, 0, 1)
+    B, S = f.shape[:2]
+    return FrameKinematics(t=np.asarray(t, dtype=float), position=f[..., 0:3].copy(), R=f[..., 3:12].reshape(B, S, 3, 3),
+                           velocity=f[..., 12:15].copy(), acceleration=f[..., 15:18].copy(), omega=f[..., 18:21].copy(),
+                           alpha=f[..., 21:24].copy())
+
+
+def _drive_of_frame(kf, o, g, out, oo, st):
+    """Drive coefficients of the packed frame kf[o] into out[oo + k st], k = 0..14 (the one place the
+    formula is written: A = R^T (a - g), alpha_C, the omega products in the order of PAIRS, omega_C)."""
+    for i in range(3):  # C components: R^T x, with R[a, i] at 3 + 3 a + i
+        out[oo + i * st] = kf[o, 3 + i] * kf[o, 15] + kf[o, 6 + i] * kf[o, 16] + kf[o, 9 + i] * (kf[o, 17] + g)
+        out[oo + (3 + i) * st] = kf[o, 3 + i] * kf[o, 21] + kf[o, 6 + i] * kf[o, 22] + kf[o, 9 + i] * kf[o, 23]
+        out[oo + (12 + i) * st] = kf[o, 3 + i] * kf[o, 18] + kf[o, 6 + i] * kf[o, 19] + kf[o, 9 + i] * kf[o, 20]
+    for k in range(6):
+        out[oo + (6 + k) * st] = out[oo + (12 + PAIRS_ARRAY[k, 0]) * st] * out[oo + (12 + PAIRS_ARRAY[k, 1]) * st]
+
+
+def _drives_of_frames_py(kf, g):
+    """Drive coefficients (n, 15) of packed club frames kf (n, 24)."""
+    n = kf.shape[0]
+    out = np.empty(n * N_COEFF)
+    for p in range(n):
+        _drive_of_frame(kf, p, g, out, p * N_COEFF, 1)
+    return out.reshape((n, N_COEFF))
 
 
 def _frame_drive_py(R, a, al, w, g):
     n = R.shape[0]
-    out = np.empty((n, N_COEFF))
+    out = np.empty(n * N_COEFF)
+    kf = np.zeros((1, FRAME))
     for p in range(n):
-        _drive_sample(R[p], a[p], al[p], w[p], g, out[p])
-    return out
+        for i in range(3):
+            kf[0, 15 + i] = a[p, i]
+            kf[0, 18 + i] = w[p, i]
+            kf[0, 21 + i] = al[p, i]
+            for j in range(3):
+                kf[0, 3 + 3 * i + j] = R[p, i, j]
+        _drive_of_frame(kf, 0, g, out, p * N_COEFF, 1)
+    return out.reshape((n, N_COEFF))
 
 
 try:
     import numba as _nb
 
-    drive_sample = _nb.njit(cache=True, inline="always")(_drive_sample)
-    _drive_sample = drive_sample
-    _frame_drive = _nb.njit(cache=True)(_frame_drive_py)
+    _pack_frames = _nb.njit(cache=True, nogil=True)(_pack_frames_py)
+    drive_of_frame = _nb.njit(cache=True, inline="always")(_drive_of_frame)
+    _drive_of_frame = drive_of_frame
+    _frame_drive = _nb.njit(cache=True, nogil=True)(_frame_drive_py)
+    drives_of_frames = _nb.njit(cache=True)(_drives_of_frames_py)
+    _turn_into = _nb.njit(cache=True, inline="always")(_turn_into)
+    _transform_pack = _nb.njit(cache=True, nogil=True)(_transform_pack_py)
 except ImportError:  # pragma: no cover
-    drive_sample = _drive_sample
-    _frame_drive = _frame_drive_py
+    _pack_frames, drive_of_frame, _frame_drive = _pack_frames_py, _drive_of_frame, _frame_drive_py
+    drives_of_frames, _transform_pack = _drives_of_frames_py, _transform_pack_py
 
 
 def n_steps(duration: float, dt: float, source: str, what: str = "motion lasts") -> int:

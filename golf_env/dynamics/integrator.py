@@ -11,11 +11,13 @@ frame's kinematics at every RK4 stage time: an interval of ``k`` steps needs ``2
 step's midpoint and end), so a step costs two assemblies and four matrix-vector products.
 
 Layout for speed (one core, DESIGN section 8): members are integrated in *chunks of lanes*
-(structure of arrays: every modal quantity is an ``(m, L)`` block, lanes fastest), so the
-assembly of all lanes at one stage is a single matrix product ``(m m, 12) @ (12, L)`` (BLAS) and
-the matrix-vector products run over contiguous lanes (SIMD); chunks of ``LANES`` members are
+(structure of arrays: every modal quantity is a flat block with entry i of lane l at ``i L + l``),
+so the assembly of all lanes at one stage is a single matrix product ``(m m, 12) @ (12, L)`` (BLAS)
+and the matrix-vector products run over contiguous lanes (SIMD); chunks of ``LANES`` members are
 spread over threads (``numba.prange``). A chunk of fewer than ``BLAS_MIN`` lanes (a single swing,
-an environment with one club) assembles with plain loops instead of BLAS.
+an environment with one club) assembles with plain loops instead; one member (L = 1) accumulates
+in registers. Inside the loops nothing allocates: the club frame comes packed time-major,
+(S, B, 24) (``drive.FRAME``, ``drive.pack_frames``), and everything is addressed by index.
 
 At every node the kernel evaluates the face centre in W and updates a *streaming* impact
 detector per member (the rule of DESIGN section 5: ``golf_env.impact``), and may stop a member a
@@ -27,7 +29,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from golf_env.dynamics.drive import N_COEFF, N_DRIVE, drive_sample
+from golf_env.dynamics.drive import FRAME, N_COEFF, N_DRIVE, drive_of_frame
 
 try:  # numba is a core dependency; the fallback keeps the package importable without it
     import numba
@@ -55,28 +57,25 @@ DF_VMAX, DF_R, DF_V, DF_S2, DF_VC = 0, 1, 4, 7, 8
 N_DF = 9
 
 
-def _stage(b0, L, B, s, pos, R, vel, acc, al, om, g, Kf, KfT, Ff, FfT, Gf, GfT, damp, d12, w3, Aw, Gw, fw, dn, blas,
-           views, bad):
-    """Drive of every lane at stage sample ``s`` and the assembled system: Aw = sum_k d_k K_k,
-    Gw = diag(damp) + sum_k omega_k G_k, fw = sum_k d_k F_k (flat lane blocks: entry p of lane l at
-    p L + l; ``views`` are their 2-D (rows, L) views for BLAS). ``dn`` (15 L) receives the drive;
-    bad[l] is set for a lane whose club-frame sample is not finite."""
+def _stage(b0, L, kf, g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad):
+    """Every lane's drive (dn) at one stage sample (the packed club frames kf (B, 24) of all members),
+    and the assembled system Aw = sum_k d_k K_k, Gw = diag(damp) + sum_k omega_k G_k,
+    fw = sum_k d_k F_k (flat lane blocks; ``views`` are their 2-D (rows, L) views and the BLAS
+    operands). bad[l] is set for a lane whose sample is not finite."""
     m = damp.shape[0]
     mm = m * m
     for l in range(L):
-        b = min(b0 + l, B - 1)
-        drive_sample(R[b, s], acc[b, s], al[b, s], om[b, s], g, dn[l::L])
-        ok = np.isfinite(pos[b, s, 0] + pos[b, s, 1] + pos[b, s, 2] + vel[b, s, 0] + vel[b, s, 1] + vel[b, s, 2])
+        b = b0 + l
+        drive_of_frame(kf, b, g, dn, l, L)
+        x = 0.0
+        for i in range(FRAME):
+            x += kf[b, i]
         for k in range(N_COEFF):
-            ok = ok and np.isfinite(dn[k * L + l])
-        if not ok:
+            x += dn[k * L + l]
+        if not np.isfinite(x):
             bad[l] = True
-        for k in range(12):
-            d12[k * L + l] = dn[k * L + l]
-        for k in range(3):
-            w3[k * L + l] = dn[(12 + k) * L + l]
     if blas:
-        A2, G2, f2, d2, w2d = views
+        A2, G2, f2, d2, w2d, KfT, FfT, GfT = views
         np.dot(KfT, d2, A2)
         np.dot(GfT, w2d, G2)
         np.dot(FfT, d2, f2)
@@ -85,13 +84,13 @@ def _stage(b0, L, B, s, pos, R, vel, acc, al, om, g, Kf, KfT, Ff, FfT, Gf, GfT, 
         Gw[:] = 0.0
         fw[:] = 0.0
         for k in range(12):
-            dk = d12[k]
+            dk = dn[k]
             for p in range(mm):
                 Aw[p] += dk * Kf[k, p]
             for i in range(m):
                 fw[i] += dk * Ff[k, i]
         for k in range(3):
-            wk = w3[k]
+            wk = dn[12 + k]
             for p in range(mm):
                 Gw[p] += wk * Gf[k, p]
     else:
@@ -100,13 +99,13 @@ def _stage(b0, L, B, s, pos, R, vel, acc, al, om, g, Kf, KfT, Ff, FfT, Gf, GfT, 
         fw[:] = 0.0
         for l in range(L):
             for k in range(12):
-                dk = d12[k * L + l]
+                dk = dn[k * L + l]
                 for p in range(mm):
                     Aw[p * L + l] += dk * Kf[k, p]
                 for i in range(m):
                     fw[i * L + l] += dk * Ff[k, i]
             for k in range(3):
-                wk = w3[k * L + l]
+                wk = dn[(12 + k) * L + l]
                 for p in range(mm):
                     Gw[p * L + l] += wk * Gf[k, p]
     for i in range(m):
@@ -134,9 +133,10 @@ def _accel(L, q, v, w2, Aw, Gw, fw, out):
                 out[i * L + l] -= Aw[ij + l] * q[j * L + l] + Gw[ij + l] * v[j * L + l]
 
 
-def point_W(q, qd, dn, pos, R, vel, om, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, out):
+def point_W(q, v, o, st, dn, kf, kb, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, out):
     """Position (out[0:3]) and velocity (out[3:6]) in W of a head point for one member: modal q, qd
-    (m,), drive ``dn`` (15,), the club frame's pos, R, vel, om; out has 9 places (6:9 scratch).
+    at q[o + j st], v[o + j st]; drive dn[o + k st]; the club frame packed in kf[kb] (``drive.FRAME``);
+    out has 9 places (6:9 scratch).
 
     C-frame position (second order, ``ClubModel.point_in_C``): x = L + 1/2 q^T H q + d . U (axial
     stretch), plus P q and the small rotation exp(phi~) c with phi = J q; relative velocity V qd.
@@ -153,8 +153,8 @@ def point_W(q, qd, dn, pos, R, vel, om, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L
     r2 = 0.0
     fore = 0.0
     for j in range(m):
-        qj = q[j]
-        qdj = qd[j]
+        qj = q[o + j * st]
+        qdj = v[o + j * st]
         phi0 += pm_J[0, j] * qj
         phi1 += pm_J[1, j] * qj
         phi2 += pm_J[2, j] * qj
@@ -166,11 +166,11 @@ def point_W(q, qd, dn, pos, R, vel, om, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L
         r2 += pm_V[2, j] * qdj
         hq = 0.0
         for i in range(m):
-            hq += pm_H[j, i] * q[i]
+            hq += pm_H[j, i] * q[o + i * st]
         fore += qj * hq
     ax = 0.0
     for k in range(12):
-        ax += dn[k] * pm_U[k]
+        ax += dn[o + k * st] * pm_U[k]
     c0, c1, c2 = pm_c[0], pm_c[1], pm_c[2]
     pc0 = phi1 * c2 - phi2 * c1  # phi x c
     pc1 = phi2 * c0 - phi0 * c2
@@ -182,36 +182,16 @@ def point_W(q, qd, dn, pos, R, vel, om, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L
     p1 = u1 + (c1 + pc1 + 0.5 * ppc1)
     p2 = u2 + (c2 + pc2 + 0.5 * ppc2)
     for a in range(3):
-        rp = R[a, 0] * p0 + R[a, 1] * p1 + R[a, 2] * p2
-        out[a] = pos[a] + rp
-        out[3 + a] = R[a, 0] * r0 + R[a, 1] * r1 + R[a, 2] * r2  # R v_rel (omega x R p added below)
+        R0, R1, R2 = kf[kb, 3 + 3 * a], kf[kb, 4 + 3 * a], kf[kb, 5 + 3 * a]
+        rp = R0 * p0 + R1 * p1 + R2 * p2
+        out[a] = kf[kb, a] + rp
+        out[3 + a] = R0 * r0 + R1 * r1 + R2 * r2  # R v_rel (omega x R p added below)
         out[6 + a] = rp
-    o0, o1, o2 = om[0], om[1], om[2]
+    o0, o1, o2 = kf[kb, 18], kf[kb, 19], kf[kb, 20]
     x0, x1, x2 = out[6], out[7], out[8]
-    out[3] = vel[0] + (o1 * x2 - o2 * x1) + out[3]
-    out[4] = vel[1] + (o2 * x0 - o0 * x2) + out[4]
-    out[5] = vel[2] + (o0 * x1 - o1 * x0) + out[5]
-
-
-def _put_state(q, v, a, l, L, out):
-    """Lane l of the flat lane blocks q, v, a into out[0:3m] = [q, qd, qdd]."""
-    m = q.shape[0] // L
-    for i in range(m):
-        out[i] = q[i * L + l]
-        out[m + i] = v[i * L + l]
-        out[2 * m + i] = a[i * L + l]
-
-
-def _put_frame(pos, R, vel, acc, om, al, out):
-    """Pack one club-frame sample into out (24,): pos, R (row-major), vel, acc, omega, alpha."""
-    for a in range(3):
-        out[a] = pos[a]
-        out[12 + a] = vel[a]
-        out[15 + a] = acc[a]
-        out[18 + a] = om[a]
-        out[21 + a] = al[a]
-        for j in range(3):
-            out[3 + 3 * a + j] = R[a, j]
+    out[3] = kf[kb, 12] + (o1 * x2 - o2 * x1) + out[3]
+    out[4] = kf[kb, 13] + (o2 * x0 - o0 * x2) + out[4]
+    out[5] = kf[kb, 14] + (o0 * x1 - o1 * x0) + out[5]
 
 
 def points_W(y, dcur, kcur, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, out):
@@ -221,15 +201,13 @@ def points_W(y, dcur, kcur, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, out):
     m = pm_H.shape[0]
     face = np.empty(9)
     for b in range(B):
-        k = kcur[b]
-        point_W(y[b, :m], y[b, m:], dcur[b], k[0:3], k[3:12].reshape((3, 3)), k[12:15], k[18:21], pm_c, pm_P,
-                pm_J, pm_H, pm_U, pm_V, pm_L, face)
+        point_W(y[b], y[b, m:], 0, 1, dcur[b], kcur, b, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, face)
         for a in range(6):
             out[b, a] = face[a]
 
 
-def _detect_node(k, face, di, df, ball_radius, window):
-    """Update one member's streaming detector with its face centre (r, v) = face[0:6] at node k.
+def _detect_node(k, face, b, di, df, ball_radius, window):
+    """Update member b's streaming detector with its face centre (r, v) = face[0:6] at node k.
 
     Streaming form of the rule in ``golf_env.impact`` (top of the backswing = last reversal or slow
     speed minimum before the speed peak seen so far; impact = first crossing of x = -R_b toward the
@@ -237,74 +215,86 @@ def _detect_node(k, face, di, df, ball_radius, window):
     """
     s_k = np.sqrt(face[3] ** 2 + face[4] ** 2 + face[5] ** 2)
     if k == 0:
-        df[DF_VMAX] = s_k
-        di[DI_PEAK] = 0
-        di[DI_TOP] = 0
-        di[DI_PEND] = -1
-        di[DI_CROSS] = -1
-        df[DF_S2] = s_k
+        df[b, DF_VMAX] = s_k
+        di[b, DI_PEAK] = 0
+        di[b, DI_TOP] = 0
+        di[b, DI_PEND] = -1
+        di[b, DI_CROSS] = -1
+        df[b, DF_S2] = s_k
         for a in range(3):
-            df[DF_R + a] = face[a]
-            df[DF_V + a] = face[3 + a]
+            df[b, DF_R + a] = face[a]
+            df[b, DF_V + a] = face[3 + a]
         return 0
-    v_prev0, v_prev1, v_prev2 = df[DF_V], df[DF_V + 1], df[DF_V + 2]
+    v_prev0, v_prev1, v_prev2 = df[b, DF_V], df[b, DF_V + 1], df[b, DF_V + 2]
     s_prev = np.sqrt(v_prev0 ** 2 + v_prev1 ** 2 + v_prev2 ** 2)
-    vmax = df[DF_VMAX] if df[DF_VMAX] > s_k else s_k
+    vmax = df[b, DF_VMAX] if df[b, DF_VMAX] > s_k else s_k
     if k >= 2:  # candidate top at j = k - 1
         dot = v_prev0 * face[3] + v_prev1 * face[4] + v_prev2 * face[5]
-        slow = s_prev <= df[DF_S2] and s_prev <= s_k and s_prev < SLOW_FRACTION * vmax
+        slow = s_prev <= df[b, DF_S2] and s_prev <= s_k and s_prev < SLOW_FRACTION * vmax
         if dot <= 0.0 or slow:
-            di[DI_PEND] = k - 1
-    if s_k > df[DF_VMAX]:
-        df[DF_VMAX] = s_k
-        di[DI_PEAK] = k
-        if di[DI_PEND] > di[DI_TOP]:
-            di[DI_TOP] = di[DI_PEND]
-            if di[DI_CROSS] >= 0 and di[DI_CROSS] < di[DI_TOP]:
-                di[DI_CROSS] = -1  # the strike came before the (new) top: not an impact
+            di[b, DI_PEND] = k - 1
+    if s_k > df[b, DF_VMAX]:
+        df[b, DF_VMAX] = s_k
+        di[b, DI_PEAK] = k
+        if di[b, DI_PEND] > di[b, DI_TOP]:
+            di[b, DI_TOP] = di[b, DI_PEND]
+            if di[b, DI_CROSS] >= 0 and di[b, DI_CROSS] < di[b, DI_TOP]:
+                di[b, DI_CROSS] = -1  # the strike came before the (new) top: not an impact
     found = 0
     n = k - 1
-    if di[DI_CROSS] < 0 and n >= di[DI_TOP]:
-        g0 = df[DF_R] + ball_radius
+    if di[b, DI_CROSS] < 0 and n >= di[b, DI_TOP]:
+        g0 = df[b, DF_R] + ball_radius
         g1 = face[0] + ball_radius
-        near0 = abs(df[DF_R + 1]) < window and abs(df[DF_R + 2]) < window
+        near0 = abs(df[b, DF_R + 1]) < window and abs(df[b, DF_R + 2]) < window
         near1 = abs(face[1]) < window and abs(face[2]) < window
         if g0 < 0.0 and g1 >= 0.0 and (near0 or near1) and (v_prev0 > 0.0 or face[3] > 0.0):
-            di[DI_CROSS] = n
-            df[DF_VC] = s_k
+            di[b, DI_CROSS] = n
+            df[b, DF_VC] = s_k
             found = 1
-    df[DF_S2] = s_prev
+    df[b, DF_S2] = s_prev
     for a in range(3):
-        df[DF_R + a] = face[a]
-        df[DF_V + a] = face[3 + a]
+        df[b, DF_R + a] = face[a]
+        df[b, DF_V + a] = face[3 + a]
     return found
 
 
+def _put_state(q, v, a, l, L, out, b, j):
+    """Lane l of the flat lane blocks q, v, a into out[b, j, 0:3m] = [q, qd, qdd]."""
+    m = q.shape[0] // L
+    for i in range(m):
+        out[b, j, i] = q[i * L + l]
+        out[b, j, m + i] = v[i * L + l]
+        out[b, j, 2 * m + i] = a[i * L + l]
+
+
 def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
-               pos, R, vel, acc, om, al, g, h, first,
+               fr, g, h, first,
                w2, damp, Kf, KfT, Ff, FfT, Gf, GfT,
                pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L,
                ball_radius, window, stop_after, strike_speed, last,
                Y, Ydd, Dn, FTr, n_done, dcur, kcur, dnorm, lanes):
-    """Advance every RUNNING member by ``(S - 1) / 2`` steps, S = pos.shape[1] stage samples.
+    """Advance every RUNNING member by ``(S - 1) / 2`` steps: fr (S, B, 24) the packed club frames
+    (``drive.FRAME``) of every member at the S stage samples (time-major: one sample of all members
+    is contiguous).
 
     State (in/out, per member b): y (B, 2m) [q, qd], ydd (B, m) modal accelerations, k0 (B,) node
-    counter, status (B,), detector di (B, 4) / df (B, 9), yprev (B, 6m) the previous two nodes'
-    [q, qd, qdd], Yc (B, 4, 3m) the nodes n - 1 .. n + 2 around the recorded crossing (from n to n + 1). ``first`` (reset):
-    sample 0 is the initial node (its accelerations, face and detector are computed); otherwise it
-    is the current node, already done. Outputs over the interval's nodes (sizes 0 to skip): Y
-    (B, k+1, 2m), Ydd (B, k+1, m), Dn (B, k+1, 15) drive, FTr (B, k+1, 6) face centre r, v in W;
-    n_done (B,) nodes of this interval completed; dcur (B, 15) and kcur (B, 24) the drive and the
-    club frame [pos, R, vel, acc, omega, alpha] at each member's current node; a member that diverges
-    (or meets a non-finite club-frame sample) is flagged DIVERGED, keeps the interval's starting
-    state in y and its diverged state's norm in dnorm (B,). ``stop_after`` >= 0: a member stops that many
-    steps after its crossing (when the crossing speed >= ``strike_speed``); a member is complete (stays
-    RUNNING, integrates no further) at its node ``last[b]``.
+    counter, status (B,), detector di (B, 4) / df (B, 9), yprev (B, 2, 3m) the last two nodes'
+    [q, qd, qdd] (node k at k mod 2), Yc (B, 4, 3m) the nodes n - 1 .. n + 2 around the recorded
+    crossing (from node n to n + 1). ``first`` (reset): sample 0 is the initial node (its
+    accelerations, face and detector are computed); otherwise it is the current node, already done.
+    Outputs over the interval's nodes (sizes 0 to skip): Y (B, k+1, 2m), Ydd (B, k+1, m), Dn
+    (B, k+1, 15) drive, FTr (B, k+1, 6) face centre r, v in W; n_done (B,) nodes of this interval
+    completed; dcur (B, 15) and kcur (B, 24) the drive and the packed club frame at each member's
+    current node. A member that diverges (or meets a non-finite club-frame sample) is flagged
+    DIVERGED, keeps the interval's starting state in y and its diverged state's norm in dnorm.
+    ``stop_after`` >= 0: a member stops that many steps after its crossing (when the crossing speed
+    >= ``strike_speed``); a member is complete (stays RUNNING, integrates no further) at its node
+    ``last[b]``.
     """
     B = y.shape[0]
     m = w2.shape[0]
     mm = m * m
-    S = pos.shape[1]
+    S = fr.shape[0]
     N = (S - 1) // 2
     keepY = Y.shape[0] > 0
     keepYdd = Ydd.shape[0] > 0
@@ -325,29 +315,25 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
         a2 = np.empty(m * L)
         a3 = np.empty(m * L)
         a4 = np.empty(m * L)
-        d12 = np.empty(12 * L)
-        w3 = np.empty(3 * L)
         dn = np.empty(N_COEFF * L)
         Aw = np.empty(mm * L)
         Gw = np.empty(mm * L)
         fw = np.empty(m * L)
-        views = (Aw.reshape((mm, L)), Gw.reshape((mm, L)), fw.reshape((m, L)), d12.reshape((12, L)),
-                 w3.reshape((3, L)))
+        views = (Aw.reshape((mm, L)), Gw.reshape((mm, L)), fw.reshape((m, L)), dn[: 12 * L].reshape((12, L)),
+                 dn[12 * L: 15 * L].reshape((3, L)), KfT, FfT, GfT)
         face = np.empty(9)
         bad = np.zeros(L, dtype=np.bool_)
         live = np.zeros(L, dtype=np.bool_)
+        nlive = 0
         for l in range(L):
             b = b0 + l
             live[l] = status[b] == RUNNING
+            nlive += live[l]
             n_done[b] = 0
             for i in range(m):
                 q[i * L + l] = y[b, i]
                 v[i * L + l] = y[b, m + i]
                 a1[i * L + l] = ydd[b, i]
-        nlive = 0
-        for l in range(L):
-            if live[l]:
-                nlive += 1
         if nlive == 0:
             continue
         hh = 0.5 * h
@@ -374,12 +360,10 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
                                 FTr[b, 0, a] = df[b, DF_R + a]
                                 FTr[b, 0, 3 + a] = df[b, DF_V + a]
                     continue
-                _stage(b0, L, B, 0, pos, R, vel, acc, al, om, g, Kf, KfT, Ff, FfT, Gf, GfT, damp, d12, w3, Aw, Gw,
-                       fw, dn, blas, views, bad)
+                _stage(b0, L, fr[0], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
                 _accel(L, q, v, w2, Aw, Gw, fw, a1)
             else:
-                _stage(b0, L, B, 2 * n - 1, pos, R, vel, acc, al, om, g, Kf, KfT, Ff, FfT, Gf, GfT, damp, d12, w3,
-                       Aw, Gw, fw, dn, blas, views, bad)
+                _stage(b0, L, fr[2 * n - 1], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
                 for p in range(m * L):
                     v2[p] = v[p] + hh * a1[p]
                     qt[p] = q[p] + hh * v[p]
@@ -388,8 +372,7 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
                     v3[p] = v[p] + hh * a2[p]
                     qt[p] = q[p] + hh * v2[p]
                 _accel(L, qt, v3, w2, Aw, Gw, fw, a3)
-                _stage(b0, L, B, 2 * n, pos, R, vel, acc, al, om, g, Kf, KfT, Ff, FfT, Gf, GfT, damp, d12, w3, Aw,
-                       Gw, fw, dn, blas, views, bad)
+                _stage(b0, L, fr[2 * n], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
                 for p in range(m * L):
                     vt[p] = v[p] + h * a3[p]
                     qt[p] = q[p] + h * v3[p]
@@ -399,21 +382,22 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
                     v[p] += h / 6.0 * (a1[p] + 2.0 * a2[p] + 2.0 * a3[p] + a4[p])
                 _accel(L, q, v, w2, Aw, Gw, fw, a1)
             # per-member bookkeeping at node n of the interval (global node k0 + n)
+            kn = fr[2 * n]
             for l in range(L):
                 if not live[l]:
                     continue
                 b = b0 + l
                 diverged = bad[l]
+                nrm = 0.0
                 for i in range(m):
-                    if not (abs(q[i * L + l]) < DIVERGENCE_LIMIT and abs(v[i * L + l]) < 1.0e3 * DIVERGENCE_LIMIT):
+                    qi, vi = q[i * L + l], v[i * L + l]
+                    if not (abs(qi) < DIVERGENCE_LIMIT and abs(vi) < 1.0e3 * DIVERGENCE_LIMIT):
                         diverged = True
+                    nrm += qi * qi + vi * vi
                 if diverged:  # y keeps the interval's starting state; dnorm the norm of the diverged one
                     status[b] = DIVERGED
                     live[l] = False
                     nlive -= 1
-                    nrm = 0.0
-                    for i in range(m):
-                        nrm += q[i * L + l] ** 2 + v[i * L + l] ** 2
                     dnorm[b] = np.sqrt(nrm)
                     continue
                 if keepY:
@@ -423,29 +407,26 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
                 if keepYdd:
                     for i in range(m):
                         Ydd[b, n, i] = a1[i * L + l]
+                for k in range(N_COEFF):
+                    dcur[b, k] = dn[k * L + l]
+                for i in range(FRAME):
+                    kcur[b, i] = kn[b, i]
                 if keepD:
                     for k in range(N_COEFF):
                         Dn[b, n, k] = dn[k * L + l]
-                s = 2 * n
-                point_W(q[l::L], v[l::L], dn[l::L], pos[b, s], R[b, s], vel[b, s], om[b, s], pm_c, pm_P, pm_J,
-                        pm_H, pm_U, pm_V, pm_L, face)
-                for k in range(N_COEFF):
-                    dcur[b, k] = dn[k * L + l]
-                _put_frame(pos[b, s], R[b, s], vel[b, s], acc[b, s], om[b, s], al[b, s], kcur[b])
+                point_W(q, v, l, L, dn, kn, b, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, face)
                 if keepF:
                     for a in range(6):
                         FTr[b, n, a] = face[a]
                 k = k0[b] + n
-                if _detect_node(k, face, di[b], df[b], ball_radius, window):
+                if _detect_node(k, face, b, di, df, ball_radius, window):
                     for i in range(3 * m):  # nodes n - 1, n (the crossing's start), n + 1
-                        Yc[b, 0, i] = yprev[b, 3 * m + i]
-                        Yc[b, 1, i] = yprev[b, i]
-                    _put_state(q, v, a1, l, L, Yc[b, 2])
+                        Yc[b, 0, i] = yprev[b, k % 2, i]
+                        Yc[b, 1, i] = yprev[b, (k + 1) % 2, i]
+                    _put_state(q, v, a1, l, L, Yc, b, 2)
                 elif di[b, DI_CROSS] >= 0 and k == di[b, DI_CROSS] + 2:
-                    _put_state(q, v, a1, l, L, Yc[b, 3])
-                for i in range(3 * m):
-                    yprev[b, 3 * m + i] = yprev[b, i]
-                _put_state(q, v, a1, l, L, yprev[b])
+                    _put_state(q, v, a1, l, L, Yc, b, 3)
+                _put_state(q, v, a1, l, L, yprev, b, k % 2)
                 n_done[b] = n + 1
                 if k >= last[b]:  # the member's motion ends here
                     live[l] = False
@@ -461,7 +442,7 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
                 break
         for l in range(L):
             b = b0 + l
-            if n_done[b] == 0 or status[b] == DIVERGED:  # not running, or kept its diverged state
+            if n_done[b] == 0 or status[b] == DIVERGED:  # not running, or kept its starting state
                 continue
             for i in range(m):
                 y[b, i] = q[i * L + l]
@@ -471,14 +452,15 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
 
 
 if _HAVE_NUMBA:
-    _stage = numba.njit(cache=True)(_stage)
-    _accel = numba.njit(cache=True)(_accel)
-    point_W = numba.njit(cache=True)(point_W)
-    _put_frame = numba.njit(cache=True)(_put_frame)
-    _put_state = numba.njit(cache=True)(_put_state)
+    # the kernel's helpers are inlined (numba IR): a call with array arguments costs reference counting
+    _inline = numba.njit(cache=True, inline="always")
+    _stage = _inline(_stage)
+    _accel = _inline(_accel)
+    point_W = _inline(point_W)
+    _detect_node = _inline(_detect_node)
+    _put_state = _inline(_put_state)
     points_W = numba.njit(cache=True)(points_W)
-    _detect_node = numba.njit(cache=True)(_detect_node)
-    integrate_serial = numba.njit(cache=True)(_integrate)
+    integrate_serial = numba.njit(cache=True, nogil=True)(_integrate)
     integrate_parallel = numba.njit(cache=True, parallel=True)(_integrate)
 else:  # pragma: no cover
     class _np_shim:

@@ -22,7 +22,7 @@ import numpy as np
 
 from golf_env.constants import BALL_RADIUS, IMPACT_WINDOW
 from golf_env.dynamics import integrator as ig
-from golf_env.dynamics.drive import N_COEFF, N_DRIVE, FrameKinematics
+from golf_env.dynamics.drive import FRAME, N_COEFF, N_DRIVE, FrameKinematics, drives_of_frames, pack_frames
 from golf_env.dynamics.model import ClubModel
 from golf_env.dynamics.outputs import club_energies, grip_wrench, head_rotation, shaft_centreline
 from golf_env.errors import SimulationError
@@ -95,7 +95,7 @@ class ClubPhysics:
         self.status = np.full(n, DIVERGED, dtype=np.int64)  # nothing runs before reset
         self._di = np.zeros((n, ig.N_DI), dtype=np.int64)
         self._df = np.zeros((n, ig.N_DF))
-        self._yprev = np.zeros((n, 6 * m))
+        self._yprev = np.zeros((n, 2, 3 * m))
         self.bracket = np.zeros((n, 4, 3 * m))
         self._dcur = np.zeros((n, N_COEFF))
         self._kcur = np.zeros((n, 24))
@@ -147,21 +147,22 @@ class ClubPhysics:
         y[:, : self.n_modes] = self.model.quasi_static(d)
         return y
 
-    def reset(self, kinematics: FrameKinematics, mask=None, state=None) -> None:
-        """Start members at the club-frame kinematics ``kinematics`` (each member's first sample).
+    def reset(self, kinematics, mask=None, state=None, t0=None) -> None:
+        """Start members at the club frame's first sample.
 
-        ``kinematics``: arrays (n, ...) or (n, S, ...) (only sample 0 is used), for all n members even
-        with a mask. ``mask`` (n,) bool: the members to reset (default all). ``state``: None or
-        "quasi-static" (equilibrium under gravity and the initial frame acceleration), "rest"
+        ``kinematics``: a FrameKinematics with arrays (n, ...) or (n, S, ...), or packed frames (S, n, 24)
+        (``drive.pack_frames``, then ``t0`` (n,) gives the start times); only sample 0 is used, for all n
+        members even with a mask. ``mask`` (n,) bool: the members to reset (default all). ``state``: None
+        or "quasi-static" (equilibrium under gravity and the initial frame acceleration), "rest"
         (undeformed at rest relative to C), or modal states (n, 2m) or (2m,).
         """
-        kin = _stage_kinematics(kinematics, self.n)
+        frames, times = self._frames(kinematics, t0)
+        first = frames[:1]
         sel = np.ones(self.n, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
         if sel.shape != (self.n,):
             raise ValueError(f"mask must have shape ({self.n},), got {sel.shape}")
-        first = kin.select((slice(None), slice(0, 1)))
         if state is None or (isinstance(state, str) and state == "quasi-static"):
-            y0 = self.quasi_static(first.select((slice(None), 0)).drive(self._gravity))
+            y0 = self.quasi_static(drives_of_frames(np.ascontiguousarray(first[0]), self._gravity))
         elif isinstance(state, str) and state == "rest":
             y0 = np.zeros((self.n, 2 * self.n_modes))
         else:
@@ -170,7 +171,7 @@ class ClubPhysics:
                 raise ValueError(f"state needs {2 * self.n_modes} modal values [q, qd], got {y0.shape[-1]}")
         self.y[sel] = y0[sel]
         self.node[sel] = 0
-        self.t0[sel] = np.asarray(first.t, dtype=float).reshape(self.n)[sel]
+        self.t0[sel] = times[sel]
         keep = self.status.copy()
         self.status[sel] = RUNNING
         self.status[~sel] = DIVERGED  # park the others for this call
@@ -178,21 +179,32 @@ class ClubPhysics:
         self.status[~sel] = keep[~sel]
         self._check_finite(sel)
 
-    def step(self, kinematics: FrameKinematics, history: bool | str = False) -> History | None:
-        """Advance every RUNNING member by k steps: ``kinematics`` at the 2k+1 stage times of each
-        member's interval (sample 0 is the current node, already integrated). Members that diverge are
-        flagged DIVERGED (their state kept as at the interval's start, finite); with ``stop_after`` >= 0 a member is STOPPED
-        that many steps after its strike. Returns the interval's node outputs when ``history`` is True
-        (states, accelerations, drive, face track) or "face" (the face track only)."""
-        kin = _stage_kinematics(kinematics, self.n)
-        if kin.t.shape[1] < 3 or kin.t.shape[1] % 2 == 0:
-            raise ValueError(f"a step needs 2k+1 >= 3 stage samples per member, got {kin.t.shape[1]}")
-        return self._run(kin, first=False, history=history)
+    def step(self, kinematics, history: bool | str = False) -> History | None:
+        """Advance every RUNNING member by k steps: ``kinematics`` (a FrameKinematics (n, 2k+1, ...) or
+        packed frames (2k+1, n, 24)) at the 2k+1 stage times of each member's interval (sample 0 is the
+        current node, already integrated). Members that diverge are flagged DIVERGED (their state kept
+        as at the interval's start, finite); with ``stop_after`` >= 0 a member is STOPPED that many
+        steps after its strike. Returns the interval's node outputs when ``history`` is True (states,
+        accelerations, drive, face track) or "face" (the face track only)."""
+        frames, _ = self._frames(kinematics, self.t0)
+        if frames.shape[0] < 3 or frames.shape[0] % 2 == 0:
+            raise ValueError(f"a step needs 2k+1 >= 3 stage samples per member, got {frames.shape[0]}")
+        return self._run(frames, first=False, history=history)
 
-    def _run(self, kin: FrameKinematics, first: bool, history: bool | str = False) -> History | None:
+    def _frames(self, kinematics, t0):
+        """(packed frames (S, n, 24), start times (n,)) of a step's or reset's input."""
+        if isinstance(kinematics, np.ndarray):
+            if kinematics.ndim != 3 or kinematics.shape[1:] != (self.n, FRAME):
+                raise ValueError(f"packed frames must be shaped (samples, {self.n}, {FRAME}), got {kinematics.shape}")
+            if t0 is None:
+                raise ValueError("packed frames need the members' start times t0")
+            return kinematics, np.broadcast_to(np.asarray(t0, dtype=float), (self.n,))
+        kin = _stage_kinematics(kinematics, self.n)
+        return pack_frames(kin), np.asarray(kin.t, dtype=float)[:, 0]
+
+    def _run(self, frames: np.ndarray, first: bool, history: bool | str = False) -> History | None:
         n, m = self.n, self.n_modes
-        S = kin.t.shape[1]
-        k = (S - 1) // 2
+        k = (frames.shape[0] - 1) // 2
         if history:
             full = history is True
             hist = History(*(np.empty((n, k + 1, w)) if full else _EMPTY3 for w in (2 * m, m, N_COEFF)),
@@ -203,13 +215,11 @@ class ClubPhysics:
         else:
             hist = None
             outs = (_EMPTY3,) * 4
-        arrays = [np.ascontiguousarray(a, dtype=float) for a in
-                  (kin.position, kin.R, kin.velocity, kin.acceleration, kin.omega, kin.alpha)]
         fn = ig.integrate_parallel if self.parallel else ig.integrate_serial
         fn(self.y, self.ydd, self.node, self.status, self._di, self._df, self._yprev, self.bracket,
-           *arrays, self._gravity, self.dt, first, *self._sys, *self._pm, self.ball_radius, self.window,
-           int(self.stop_after), float(self.strike_speed), self.last_node, *outs, self._n_done, self._dcur, self._kcur,
-           self._dnorm, self.lanes)
+           np.ascontiguousarray(frames), self._gravity, self.dt, first, *self._sys, *self._pm, self.ball_radius,
+           self.window, int(self.stop_after), float(self.strike_speed), self.last_node, *outs, self._n_done,
+           self._dcur, self._kcur, self._dnorm, self.lanes)
         if hist is not None:
             hist.n_done = self._n_done.copy()
         return hist

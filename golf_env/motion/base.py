@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from golf_env.dynamics.drive import FrameKinematics
+from golf_env.dynamics.drive import FrameKinematics, pack_frames, transform_pack, unpack_frames
 
 __all__ = ["FrameKinematics", "GripMotion", "BatchMotion", "BatchMember", "HeldGripMotion", "MotionBatch", "MotionList",
            "TranslatedGripMotion"]
@@ -66,6 +66,11 @@ class BatchMotion:
 
     def kinematics(self, t) -> FrameKinematics:  # pragma: no cover - interface
         raise NotImplementedError
+
+    def frames(self, t) -> np.ndarray:
+        """The kinematics at member times t (B, n) as the integrator's packed frames (n, B, 24)
+        (``golf_env.dynamics.drive.FRAME``); subclasses may produce them directly."""
+        return pack_frames(self.kinematics(t))
 
     def subset(self, index) -> "BatchMotion":  # pragma: no cover - interface
         raise NotImplementedError
@@ -223,14 +228,15 @@ class MotionBatch(BatchMotion):
 
     def kinematics(self, t) -> FrameKinematics:
         """Kinematics for member times ``t`` of shape (B, n): arrays (B, n, ...)."""
+        return unpack_frames(self.frames(t), t)
+
+    def frames(self, t) -> np.ndarray:
+        """Packed frames (n, B, 24): the base evaluated once at every member's scaled times, then scaled
+        and moved in one compiled pass."""
         t = np.asarray(t, dtype=float)
         B, n = t.shape
         tb = ((t - self.time_shift[:, None]) * self.speed_scale[:, None]).ravel()
-        k = self.base.kinematics(tb).time_scaled(np.repeat(self.speed_scale, n))
-        k = k.map(lambda a: a.reshape((B, n) + a.shape[1:]))
-        k.t = t
-        k.position = k.position + self.offset[:, None, :]
-        return k
+        return transform_pack(self.base.kinematics(tb), n, scale=self.speed_scale, offset=self.offset)
 
     def subset(self, index) -> "MotionBatch":
         i = np.atleast_1d(index)

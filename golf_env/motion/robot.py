@@ -38,6 +38,7 @@ from golf_env.club.head import address_rotation
 from golf_env.constants import BALL_RADIUS, GRAVITY
 from golf_env.dynamics.basis import gauss
 from golf_env.geometry import MIRROR, cross3, mirror_matrix, rotation_about, rx, rz
+from golf_env.dynamics.drive import transform_pack, unpack_frames
 from golf_env.motion.base import BatchMotion, FrameKinematics, GripMotion
 from golf_env.motion.splines import QuinticHermite, cubic_hermite_root
 
@@ -570,6 +571,10 @@ class RobotBatch(BatchMotion):
         return self.base.t_end / self.speed
 
     def kinematics(self, t) -> FrameKinematics:
+        return unpack_frames(self.frames(t), t)
+
+    def frames(self, t) -> np.ndarray:
+        """Packed frames (n, B, 24): blended, time-scaled joints through the rig, then aimed and set up."""
         t = np.asarray(t, dtype=float)
         B, n = t.shape
         s = np.repeat(self.speed, n)
@@ -582,11 +587,7 @@ class RobotBatch(BatchMotion):
         for j in joints:  # d/dt = s d/dtau
             j[1] *= s
             j[2] *= s * s
-        k = self.base.kinematics_from_joints(tau, *joints)
-        k = k.rigidly_moved(rz(np.repeat(self.aim, n)), np.repeat(self.offset, n, axis=0))
-        k = k.map(lambda a: a.reshape((B, n) + a.shape[1:]))
-        k.t = t
-        return k
+        return transform_pack(self.base.kinematics_from_joints(tau, *joints), n, aim=self.aim, offset=self.offset)
 
     def subset(self, index) -> "RobotBatch":
         i = np.atleast_1d(index)
@@ -603,6 +604,6 @@ try:
     _rk4_pendulum_step = _nb.njit(cache=True)(_rk4_pendulum_step)
     pendulum_rk4 = _nb.njit(cache=True)(_pendulum_rk4_py)
     _pendulum_advance = _nb.njit(cache=True)(_pendulum_advance_py)
-    _planar_two_link = _nb.njit(cache=True)(_planar_two_link_py)
+    _planar_two_link = _nb.njit(cache=True, nogil=True)(_planar_two_link_py)
 except ImportError:  # pragma: no cover
     pendulum_rk4, _pendulum_advance, _planar_two_link = _pendulum_rk4_py, _pendulum_advance_py, _planar_two_link_py

@@ -97,6 +97,6 @@ def _eval3_py(knots, h, c, uniform, t):
 try:
     import numba
 
-    _eval3 = numba.njit(cache=True)(_eval3_py)
+    _eval3 = numba.njit(cache=True, nogil=True)(_eval3_py)
 except ImportError:  # pragma: no cover
     _eval3 = _eval3_py
