@@ -8,6 +8,12 @@ swing, a miss, a left-handed robot, every robot profile calibrated on every cata
 calibration and its report), seeded repeat batches of two profiles, a jittered MotionBatch, a
 poses-only grip CSV, and the shipped mocap capture's comparison. Numbers are compared with an
 absolute tolerance (default 1e-9); the script prints the worst keys and exits 1 if any exceeds it.
+
+Results that pass through a root solve or a finite difference are sensitive to round-off: the
+calibrated profiles (a Brent solve on the drive scale) and the seeded repeats (whose jitter is
+scaled by finite-difference speed sensitivities of a chaotic double pendulum). The old code itself
+moves them by ~5e-9 when its calibrated scale is nudged by 10 ulp, so they are compared with
+``--tol-sensitive`` (default 1e-7).
 """
 
 from __future__ import annotations
@@ -132,6 +138,8 @@ def main():
     g.add_argument("--write", help="write the snapshot to this JSON file")
     g.add_argument("--check", help="compare with this JSON snapshot")
     ap.add_argument("--tol", type=float, default=1e-9, help="absolute tolerance (default 1e-9)")
+    ap.add_argument("--tol-sensitive", type=float, default=1e-7,
+                    help="tolerance of the round-off-sensitive groups (profile., repeats.; default 1e-7)")
     ap.add_argument("--quick", action="store_true", help="profiles on two clubs only")
     args = ap.parse_args()
     t0 = time.perf_counter()
@@ -155,10 +163,14 @@ def main():
     diffs.sort(reverse=True)
     for d, k, a, b in diffs[:15]:
         print(f"  {d:10.3e}  {k}: {a} -> {b}")
-    bad = [x for x in diffs if x[0] > args.tol]
+    sensitive = ("profile.", "repeats.")
+    bad = [x for x in diffs if x[0] > (args.tol_sensitive if x[1].startswith(sensitive) else args.tol)]
+    direct = [x for x in diffs if not x[1].startswith(sensitive)]
+    print(f"largest difference outside the sensitive groups: {direct[0][0]:.3e} ({direct[0][1]})" if direct else "")
     if args.quick:
         missing = [k for k in missing if not k.startswith("profile.")]
-    print(f"{len(diffs)} compared, {len(bad)} beyond {args.tol:g}; missing {len(missing)}, new {len(extra)}")
+    print(f"{len(diffs)} compared, {len(bad)} beyond {args.tol:g} ({args.tol_sensitive:g} for {', '.join(sensitive)}); "
+          f"missing {len(missing)}, new {len(extra)}")
     for k in missing[:10]:
         print(f"  missing: {k}")
     return 1 if bad or missing else 0

@@ -11,10 +11,11 @@ converted to rotations at the file edge, never differentiated.
 from __future__ import annotations
 
 import csv
+import math
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicHermiteSpline, make_interp_spline
+from scipy.interpolate import CubicHermiteSpline, PPoly, make_interp_spline
 from scipy.spatial.transform import Rotation
 
 from golf_env.errors import ConfigError
@@ -57,18 +58,18 @@ class SampledGripMotion(GripMotion):
         self._t = t
         self._rot = QuaternionSpline(t, R)
         if velocity is not None:
-            self._pos = CubicHermiteSpline(t, position, np.asarray(velocity, dtype=float))
-            self._vel = (CubicHermiteSpline(t, velocity, np.asarray(acceleration, dtype=float))
-                         if acceleration is not None else self._pos.derivative())
+            pos = CubicHermiteSpline(t, position, np.asarray(velocity, dtype=float))
+            vel = (CubicHermiteSpline(t, velocity, np.asarray(acceleration, dtype=float))
+                   if acceleration is not None else None)
         else:
-            self._pos = make_interp_spline(t, position, k=5)
-            self._vel = self._pos.derivative()
-        self._acc = self._vel.derivative()
+            pos, vel = make_interp_spline(t, position, k=5), None
+        # position, velocity, acceleration: one polynomial and its derivatives, or position and a rate polynomial
+        self._pos = Piecewise(pos)
+        self._vel = None if vel is None else Piecewise(vel)
         if omega is not None:
             om = np.asarray(omega, dtype=float)
-            self._om = (CubicHermiteSpline(t, om, np.asarray(alpha, dtype=float)) if alpha is not None
-                        else make_interp_spline(t, om, k=3))
-            self._al = self._om.derivative()
+            self._om = Piecewise(CubicHermiteSpline(t, om, np.asarray(alpha, dtype=float)) if alpha is not None
+                                 else make_interp_spline(t, om, k=3))
         else:
             self._om = None
 
@@ -82,12 +83,19 @@ class SampledGripMotion(GripMotion):
         if np.any(t < self.t_start - 1e-12) or np.any(t > self.t_end + 1e-12):
             raise ValueError(f"{self.source}: t outside the motion's range [{self.t_start}, {self.t_end}] s")
         t = np.clip(t, self.t_start, self.t_end)
+        if self._vel is None:
+            p = self._pos(t, 2)
+            pos, vel, acc = p[0], p[1], p[2]
+        else:
+            pos = self._pos(t, 0)[0]
+            v = self._vel(t, 1)
+            vel, acc = v[0], v[1]
         if self._om is not None:  # given rates: the rotation spline gives only the attitude
-            Rm, om, al = self._rot.rotation(t), self._om(t), self._al(t)
+            w = self._om(t, 1)
+            Rm, om, al = self._rot.rotation(t), w[0], w[1]
         else:
             Rm, om, al = self._rot(t)
-        return FrameKinematics(t=t, position=self._pos(t), R=Rm, velocity=self._vel(t), acceleration=self._acc(t),
-                               omega=om, alpha=al)
+        return FrameKinematics(t=t, position=pos, R=Rm, velocity=vel, acceleration=acc, omega=om, alpha=al)
 
     # ---- files --------------------------------------------------------------------------------
     @classmethod
@@ -147,6 +155,89 @@ class SampledGripMotion(GripMotion):
                    t_impact_hint=motion.t_impact_hint)
 
 
+class Piecewise:
+    """A scipy spline (BSpline or PPoly) as piecewise polynomials evaluated with their derivatives in
+    one compiled pass: ``self(t, nder)`` -> array (nder + 1, n, dims) of the value and derivatives."""
+
+    def __init__(self, spline):
+        if isinstance(spline, PPoly):
+            x, c = np.asarray(spline.x, dtype=float), np.asarray(spline.c, dtype=float)
+        else:  # a BSpline: its Taylor coefficients at the left end of every knot interval
+            k = spline.k
+            x = np.unique(spline.t[k: len(spline.t) - k])
+            c = np.stack([spline(x[:-1], nu=r) / math.factorial(r) for r in range(k, -1, -1)])
+        keep = np.diff(x) > 0
+        self.x = np.ascontiguousarray(np.append(x[:-1][keep], x[-1]))
+        self.c = np.ascontiguousarray(c[:, keep].reshape(c.shape[0], int(keep.sum()), -1))
+
+    def __call__(self, t, nder: int = 0) -> np.ndarray:
+        t = np.ascontiguousarray(np.atleast_1d(np.asarray(t, dtype=float)))
+        out = np.empty((nder + 1, t.size, self.c.shape[2]))
+        _pp_eval(self.x, self.c, t, nder, out)
+        return out
+
+
+def _pp_eval_py(x, c, t, nder, out):
+    """Value and derivatives up to nder of piecewise polynomials (c[j, i, d]: coefficient of
+    (t - x_i)^(K-1-j) on piece i) at times t (the end pieces are continued beyond x)."""
+    K, m, dims = c.shape
+    for p in range(t.size):
+        i = np.searchsorted(x, t[p], side="right") - 1
+        i = min(max(i, 0), m - 1)
+        dt = t[p] - x[i]
+        for d in range(dims):
+            for r in range(nder + 1):  # r-th derivative by Horner on the differentiated coefficients
+                acc = 0.0
+                for j in range(K - r):
+                    power = K - 1 - j
+                    f = 1.0
+                    for e in range(r):
+                        f *= power - e
+                    acc = acc * dt + f * c[j, i, d]
+                out[r, p, d] = acc
+
+
+def _quaternion_rates_py(P, R, om, al, rates):
+    """From the quaternion spline's value and derivatives P (3, n, 4) (x, y, z, w): the unit quaternion's
+    rotation R (n, 3, 3) and, with ``rates``, omega = 2 vec(q' q*) and alpha = 2 vec(q'' q*) (W)."""
+    n = P.shape[1]
+    q = np.empty(4)
+    q1 = np.empty(4)
+    q2 = np.empty(4)
+    for k in range(n):
+        p0, p1, p2 = P[0, k], P[1, k], P[2, k]
+        nn = np.sqrt(p0[0] ** 2 + p0[1] ** 2 + p0[2] ** 2 + p0[3] ** 2)
+        for a in range(4):
+            q[a] = p0[a] / nn
+        x, y, z, w = q[0], q[1], q[2], q[3]
+        R[k, 0, 0], R[k, 0, 1], R[k, 0, 2] = 1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)
+        R[k, 1, 0], R[k, 1, 1], R[k, 1, 2] = 2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)
+        R[k, 2, 0], R[k, 2, 1], R[k, 2, 2] = 2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)
+        if not rates:
+            continue
+        pp1 = p0[0] * p1[0] + p0[1] * p1[1] + p0[2] * p1[2] + p0[3] * p1[3]
+        n1 = pp1 / nn
+        n2 = (p1[0] ** 2 + p1[1] ** 2 + p1[2] ** 2 + p1[3] ** 2
+              + p0[0] * p2[0] + p0[1] * p2[1] + p0[2] * p2[2] + p0[3] * p2[3]) / nn - pp1 ** 2 / nn ** 3
+        for a in range(4):
+            q1[a] = p1[a] / nn - p0[a] * n1 / nn ** 2
+            q2[a] = p2[a] / nn - 2 * p1[a] * n1 / nn ** 2 - p0[a] * n2 / nn ** 2 + 2 * p0[a] * n1 ** 2 / nn ** 3
+        for out, a_ in ((om, q1), (al, q2)):  # 2 vec(a q*) = 2 (-a_w q_v + q_w a_v - a_v x q_v)
+            av0, av1, av2, aw = a_[0], a_[1], a_[2], a_[3]
+            out[k, 0] = 2 * (-aw * x + w * av0 - (av1 * z - av2 * y))
+            out[k, 1] = 2 * (-aw * y + w * av1 - (av2 * x - av0 * z))
+            out[k, 2] = 2 * (-aw * z + w * av2 - (av0 * y - av1 * x))
+
+
+try:
+    import numba as _nb
+
+    _pp_eval = _nb.njit(cache=True, nogil=True)(_pp_eval_py)
+    _quaternion_rates = _nb.njit(cache=True, nogil=True)(_quaternion_rates_py)
+except ImportError:  # pragma: no cover
+    _pp_eval, _quaternion_rates = _pp_eval_py, _quaternion_rates_py
+
+
 class QuaternionSpline:
     """C4 rotation interpolation: quintic spline of sign-continuous quaternions, renormalised.
 
@@ -157,34 +248,21 @@ class QuaternionSpline:
         q = Rotation.from_matrix(R).as_quat()  # (x, y, z, w)
         flip = np.cumprod(np.where(np.einsum("ij,ij->i", q[1:], q[:-1]) < 0, -1.0, 1.0))
         q[1:] *= flip[:, None]
-        self._p = make_interp_spline(t, q, k=5)
-        self._p1 = self._p.derivative()
-        self._p2 = self._p1.derivative()
+        self._p = Piecewise(make_interp_spline(t, q, k=5))
+
+    def _eval(self, t, rates: bool):
+        P = self._p(t, 2 if rates else 0)
+        n = P.shape[1]
+        R, om, al = np.empty((n, 3, 3)), np.empty((n, 3)), np.empty((n, 3))
+        _quaternion_rates(P, R, om, al, rates)
+        return R, om, al
 
     def rotation(self, t):
         """R_WC (n, 3, 3) alone."""
-        p = self._p(t)
-        return Rotation.from_quat(p / np.linalg.norm(p, axis=1, keepdims=True)).as_matrix()
+        return self._eval(t, False)[0]
 
     def __call__(self, t):
-        p, p1, p2 = self._p(t), self._p1(t), self._p2(t)
-        n = np.linalg.norm(p, axis=1, keepdims=True)
-        pp1 = np.sum(p * p1, axis=1, keepdims=True)
-        n1 = pp1 / n
-        n2 = (np.sum(p1 * p1, axis=1, keepdims=True) + np.sum(p * p2, axis=1, keepdims=True)) / n - pp1**2 / n**3
-        q = p / n
-        q1 = p1 / n - p * n1 / n**2
-        q2 = p2 / n - 2 * p1 * n1 / n**2 - p * n2 / n**2 + 2 * p * n1**2 / n**3
-        R = Rotation.from_quat(q).as_matrix()
-        return R, 2 * _vec_of_product_with_conjugate(q1, q), 2 * _vec_of_product_with_conjugate(q2, q)
-
-
-def _vec_of_product_with_conjugate(a, q):
-    """Vector part of a (x) q* for quaternions stored (x, y, z, w)."""
-    av, aw = a[:, :3], a[:, 3:]
-    qv, qw = q[:, :3], q[:, 3:]
-    # (aw, av) (x) (qw, -qv): vector = -aw qv + qw av - av x qv
-    return -aw * qv + qw * av - np.cross(av, qv)
+        return self._eval(t, True)
 
 
 def write_grip_csv(path, kin: FrameKinematics, derivatives: bool = True) -> None:
