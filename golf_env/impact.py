@@ -380,8 +380,12 @@ def _brackets(res, cross, n_valid):
     Yc = np.zeros((B, 4, 3 * m))
     live = np.nonzero(cross >= 0)[0]
     if isinstance(res, SwingResult):
-        hist = (np.concatenate([res.q, res.qd], axis=1)[None], res.qdd[None])
-    elif res.Y is not None:
+        for j in range(4):
+            k = cross[0] - 1 + j
+            if cross[0] >= 0 and 0 <= k < n_valid[0]:
+                Yc[0, j, :m], Yc[0, j, m:2 * m], Yc[0, j, 2 * m:] = res.q[k], res.qd[k], res.qdd[k]
+        return Yc
+    if res.Y is not None:
         hist = (res.Y, res.Ydd)
     else:
         same = (res.crossing == cross) & (cross >= 0)

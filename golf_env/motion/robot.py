@@ -144,17 +144,23 @@ class PendulumDrive:
         return paths, T
 
 
-def _torque_law(p, t, y):
-    """(hub torque, wrist torque) of the passive-wrist law at time t (s) and state y (N m)."""
+def _law_time(p, t, th):
+    """The passive-wrist law's terms that depend on time alone, into th (2,): hub torque (N m) and the
+    wrist hold's weight (1 held, 0 released)."""
     hub, t_ramp, w_ramp, t_brake, w_brake, brake_ratio = p[8], p[9], p[10], p[11], p[12], p[13]
-    t_rel, w_rel, lim, k_hold, c_hold, beta0, tau_rel = p[14], p[15], p[16], p[17], p[18], p[19], p[20]
+    t_rel, w_rel = p[14], p[15]
     ramp = 0.5 * (1.0 + np.tanh((t - t_ramp) / w_ramp))
     brake = 0.5 * (1.0 + np.tanh((t - t_brake) / w_brake))
-    tau_h = hub * (ramp - (1.0 + brake_ratio) * brake)
-    hold = 0.5 * (1.0 - np.tanh((t - t_rel) / w_rel))
-    tau_w = (-hold * lim * np.tanh((k_hold * (y[1] - y[0] - beta0) + c_hold * (y[3] - y[2])) / lim)
-             + (1.0 - hold) * tau_rel)
-    return tau_h, tau_w
+    th[0] = hub * (ramp - (1.0 + brake_ratio) * brake)
+    th[1] = 0.5 * (1.0 - np.tanh((t - t_rel) / w_rel))
+
+
+def _law_wrist(p, y, hold):
+    """Wrist torque (N m) of the law: a torque-limited hold of the cock angle while held, then the
+    uncocking torque."""
+    lim, k_hold, c_hold, beta0, tau_rel = p[16], p[17], p[18], p[19], p[20]
+    return (-hold * lim * np.tanh((k_hold * (y[1] - y[0] - beta0) + c_hold * (y[3] - y[2])) / lim)
+            + (1.0 - hold) * tau_rel)
 
 
 def _pendulum_dynamics(p, y, tau_h, tau_w, out):
@@ -170,30 +176,34 @@ def _pendulum_dynamics(p, y, tau_h, tau_w, out):
     out[1] = (m11 * b2 - m12 * b1) / det
 
 
-def _pendulum_accel(p, t, y, out, tau):
-    """Accelerations at time t: with ``tau`` None-like (tau[0] is NaN) from the torque law, else the
-    given (hub, wrist) torques ``tau``; returns the wrist torque (N m)."""
+def _pendulum_accel(p, th, y, out, tau):
+    """Accelerations into out under the given (hub, wrist) torques ``tau``, or, when tau[0] is NaN, the
+    torque law with its time terms ``th`` (``_law_time``); returns the wrist torque (N m)."""
     if np.isnan(tau[0]):
-        tau_h, tau_w = _torque_law(p, t, y)
+        tau_h, tau_w = th[0], _law_wrist(p, y, th[1])
     else:
         tau_h, tau_w = tau[0], tau[1]
     _pendulum_dynamics(p, y, tau_h, tau_w, out)
     return tau_w
 
 
-def _rk4_pendulum_step(p, t, y, h, tau, k1, k2, k3, k4, yt):
-    """One RK4 step of the pendulum state y (4,) in place; k1 holds the accelerations at (t, y)."""
+def _rk4_pendulum_step(p, t, y, h, tau, k1, k2, k3, k4, yt, th):
+    """One RK4 step of the pendulum state y (4,) from t in place; k1 holds the accelerations at the
+    step's start. With the torque law (tau[0] NaN) its time terms are evaluated once per distinct stage
+    time into th (the midpoint serves two stages)."""
     yt[0], yt[1] = y[0] + 0.5 * h * y[2], y[1] + 0.5 * h * y[3]
     yt[2], yt[3] = y[2] + 0.5 * h * k1[0], y[3] + 0.5 * h * k1[1]
-    _pendulum_accel(p, t + 0.5 * h, yt, k2, tau)
+    _law_time(p, t + 0.5 * h, th)
+    _pendulum_accel(p, th, yt, k2, tau)
     v2a, v2b = yt[2], yt[3]
     yt[0], yt[1] = y[0] + 0.5 * h * v2a, y[1] + 0.5 * h * v2b
     yt[2], yt[3] = y[2] + 0.5 * h * k2[0], y[3] + 0.5 * h * k2[1]
-    _pendulum_accel(p, t + 0.5 * h, yt, k3, tau)
+    _pendulum_accel(p, th, yt, k3, tau)
     v3a, v3b = yt[2], yt[3]
     yt[0], yt[1] = y[0] + h * v3a, y[1] + h * v3b
     yt[2], yt[3] = y[2] + h * k3[0], y[3] + h * k3[1]
-    _pendulum_accel(p, t + h, yt, k4, tau)
+    _law_time(p, t + h, th)
+    _pendulum_accel(p, th, yt, k4, tau)
     v4a, v4b = yt[2], yt[3]
     y0a = y[0] + h / 6.0 * (y[2] + 2 * v2a + 2 * v3a + v4a)
     y0b = y[1] + h / 6.0 * (y[3] + 2 * v2b + 2 * v3b + v4b)
@@ -202,7 +212,7 @@ def _rk4_pendulum_step(p, t, y, h, tau, k1, k2, k3, k4, yt):
     y[0], y[1] = y0a, y0b
 
 
-def _pendulum_rk4_py(p, y0, h, n, stop_angle=np.inf, tail=0.0):
+def _pendulum_rk4_py(p, y0, h, n, stop_angle, tail):
     """Fixed-step RK4 of the torque-law pendulum from t = 0: states (k+1, 4) [th1, th2, w1, w2] and
     accelerations (k+1, 2). It stops at k = n, or ``tail`` seconds after the club angle th2 first
     rises through ``stop_angle``."""
@@ -212,18 +222,28 @@ def _pendulum_rk4_py(p, y0, h, n, stop_angle=np.inf, tail=0.0):
     k1, k2, k3, k4 = np.empty(2), np.empty(2), np.empty(2), np.empty(2)
     yt = np.empty(4)
     tau = np.full(2, np.nan)
+    th = np.empty(2)
     last = n
     for i in range(n + 1):
         t = i * h
         Y[i] = y
-        _pendulum_accel(p, t, y, k1, tau)
+        _law_time(p, t, th)
+        _pendulum_accel(p, th, y, k1, tau)
         A[i] = k1
         if last == n and i > 0 and Y[i - 1, 1] < stop_angle <= y[1]:
             last = min(n, int(np.ceil((t + tail) / h)) + 1)
         if i >= last:
             return Y[: i + 1], A[: i + 1]
-        _rk4_pendulum_step(p, t, y, h, tau, k1, k2, k3, k4, yt)
+        _rk4_pendulum_step(p, t, y, h, tau, k1, k2, k3, k4, yt, th)
     return Y, A
+
+
+def pendulum_rk4(p, y0, h: float, n: int, stop_angle: float = np.inf, tail: float = 0.0):
+    """Fixed-step RK4 (step h, at most n steps) of the torque-law pendulum with parameters p
+    (``PendulumDrive.params``) from the state y0 [th1, th2, w1, w2] at t = 0: states and accelerations
+    at the nodes (see ``_pendulum_rk4_py`` for the early stop)."""
+    return _pendulum_rk4(np.asarray(p, dtype=float), np.asarray(y0, dtype=float), float(h), int(n),
+                         float(stop_angle), float(tail))
 
 
 def _pendulum_advance_py(p, Y0, tau, h, nsub, every, out_y, out_a):
@@ -233,14 +253,15 @@ def _pendulum_advance_py(p, Y0, tau, h, nsub, every, out_y, out_a):
     B = Y0.shape[0]
     k1, k2, k3, k4 = np.empty(2), np.empty(2), np.empty(2), np.empty(2)
     yt = np.empty(4)
+    th = np.zeros(2)  # the law's time terms: unused, the torques are given
     for b in range(B):
         y = Y0[b]
-        _pendulum_accel(p, 0.0, y, k1, tau[b])
+        _pendulum_accel(p, th, y, k1, tau[b])
         out_y[b, 0] = y
         out_a[b, 0] = k1
         for i in range(nsub):
-            _rk4_pendulum_step(p, i * h, y, h, tau[b], k1, k2, k3, k4, yt)
-            _pendulum_accel(p, (i + 1) * h, y, k1, tau[b])
+            _rk4_pendulum_step(p, i * h, y, h, tau[b], k1, k2, k3, k4, yt, th)
+            _pendulum_accel(p, th, y, k1, tau[b])
             if (i + 1) % every == 0:
                 j = (i + 1) // every
                 out_y[b, j] = y
@@ -273,15 +294,16 @@ class ProgrammedDrive:
         from scipy.optimize import brentq
 
         t = np.asarray(self.t, dtype=float)
-
-        def curve(y):
-            # start from rest (zero rate and acceleration at the top); free end
-            sp = make_interp_spline(t, np.asarray(y, dtype=float), k=5,
-                                    bc_type=([(1, 0.0), (2, 0.0)], [(3, 0.0), (4, 0.0)]))
-            tk = np.linspace(t[0], t[-1], int(np.ceil((t[-1] - t[0]) / 5e-4)) + 1)
-            return QuinticHermite(tk, sp(tk), sp.derivative()(tk), sp.derivative(2)(tk))
-
-        paths = JointPaths(curve(self.arm), curve(self.club), curve(self.roll) if self.roll is not None else None)
+        curves = [self.arm, self.club] + ([self.roll] if self.roll is not None else [])
+        # one quintic spline of every joint (its columns): from rest at the top (zero rate and
+        # acceleration), free end; resampled at 0.5 ms knots as C2 quintic Hermites
+        z = np.zeros(len(curves))
+        sp = make_interp_spline(t, np.stack([np.asarray(c, dtype=float) for c in curves], axis=1), k=5,
+                                bc_type=([(1, z), (2, z)], [(3, z), (4, z)]))
+        tk = np.linspace(t[0], t[-1], int(np.ceil((t[-1] - t[0]) / 5e-4)) + 1)
+        y, dy, ddy = sp(tk), sp.derivative()(tk), sp.derivative(2)(tk)
+        hermite = [QuinticHermite(tk, y[:, j], dy[:, j], ddy[:, j]) for j in range(len(curves))]
+        paths = JointPaths(hermite[0], hermite[1], hermite[2] if self.roll is not None else None)
         g = lambda x: float(paths.club(x)) - theta_imp  # noqa: E731
         grid = np.linspace(t[0], t[-1], 400)
         vals = paths.club(grid) - theta_imp
@@ -598,12 +620,14 @@ class RobotBatch(BatchMotion):
 try:
     import numba as _nb
 
-    _torque_law = _nb.njit(cache=True)(_torque_law)
-    _pendulum_dynamics = _nb.njit(cache=True)(_pendulum_dynamics)
-    _pendulum_accel = _nb.njit(cache=True)(_pendulum_accel)
-    _rk4_pendulum_step = _nb.njit(cache=True)(_rk4_pendulum_step)
-    pendulum_rk4 = _nb.njit(cache=True)(_pendulum_rk4_py)
+    _inline = _nb.njit(cache=True, inline="always")  # helpers inlined: no per-call array reference counting
+    _law_time = _inline(_law_time)
+    _law_wrist = _inline(_law_wrist)
+    _pendulum_dynamics = _inline(_pendulum_dynamics)
+    _pendulum_accel = _inline(_pendulum_accel)
+    _rk4_pendulum_step = _inline(_rk4_pendulum_step)
+    _pendulum_rk4 = _nb.njit(cache=True, nogil=True)(_pendulum_rk4_py)
     _pendulum_advance = _nb.njit(cache=True)(_pendulum_advance_py)
     _planar_two_link = _nb.njit(cache=True, nogil=True)(_planar_two_link_py)
 except ImportError:  # pragma: no cover
-    pendulum_rk4, _pendulum_advance, _planar_two_link = _pendulum_rk4_py, _pendulum_advance_py, _planar_two_link_py
+    _pendulum_rk4, _pendulum_advance, _planar_two_link = _pendulum_rk4_py, _pendulum_advance_py, _planar_two_link_py
