@@ -40,7 +40,7 @@ def _imports():
     try:
         from golf_env.robots import list_profiles, load_profile
     except ImportError:
-        from golf_env.robots.profile import list_profiles, load_profile
+        from golf_env.motion.profile import list_profiles, load_profile
     try:
         from golf_env.mocap import read_markers
         from golf_env.mocap.pipeline import compare, recover_swing

@@ -10,7 +10,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from golf_env.club.catalog import list_clubs
-from golf_env.dynamics.model import drive_coefficients
+from golf_env.dynamics.drive import drive_coefficients
 from golf_env.dynamics.verification import beam, build, mode_families, rotating_frequencies, tip_body
 from golf_env.frequency import shaft_frequency
 

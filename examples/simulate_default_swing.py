@@ -11,7 +11,7 @@ from golf_env.simulate import simulate
 
 out = Path(sys.argv[1] if len(sys.argv) > 1 else "out/example-default")
 out.mkdir(parents=True, exist_ok=True)
-result = simulate("driver-S", "default")  # catalogue club, analytic double-pendulum downswing
+result = simulate("driver-S", "default", full_history=True)  # the whole motion (saved below)
 report = find_impact(result)
 print(report.table())
 F, M = result.grip_wrench

@@ -45,6 +45,7 @@ from golf_env.constants import BALL_RADIUS, IMPACT_WINDOW, MPH
 from golf_env.dynamics.drive import drive_of_frame
 from golf_env.dynamics.integrator import SLOW_FRACTION, point_W
 from golf_env.dynamics.model import ClubModel
+from golf_env.motion.splines import cubic_hermite_root, hermite_state
 from golf_env.simulate import BatchResult, SwingResult, simulate_batch
 
 WINDOW = IMPACT_WINDOW
@@ -146,30 +147,17 @@ def _detect_py(face, n_valid, ball_radius, window, top, cross):
                 break
 
 
-def _hermite_root_py(y0, d0, y1, d1):
-    """u in [0, 1] where the cubic Hermite with values y0 < 0 <= y1 and scaled rates d0, d1 crosses
-    zero (bisection to 2^-60, as ``motion.splines.cubic_hermite_root``)."""
-    lo, hi = 0.0, 1.0
-    for _ in range(60):
-        u = 0.5 * (lo + hi)
-        f = ((2 * u ** 3 - 3 * u ** 2 + 1) * y0 + (u ** 3 - 2 * u ** 2 + u) * d0 + (-2 * u ** 3 + 3 * u ** 2) * y1
-             + (u ** 3 - u ** 2) * d1)
-        if f < 0:
-            lo = u
-        else:
-            hi = u
-    return 0.5 * (lo + hi)
-
-
-def _hermite_at_py(Yc, h, u, m, out):
-    """Modal [q, qd] (2m,) at fraction u of a step h between bracket nodes Yc (2, 3m) [q, qd, qdd]."""
-    h00 = 2 * u ** 3 - 3 * u ** 2 + 1
-    h10 = u ** 3 - 2 * u ** 2 + u
-    h01 = -2 * u ** 3 + 3 * u ** 2
-    h11 = u ** 3 - u ** 2
-    for i in range(m):
-        out[i] = h00 * Yc[0, i] + h10 * h * Yc[0, m + i] + h01 * Yc[1, i] + h11 * h * Yc[1, m + i]
-        out[m + i] = h00 * Yc[0, m + i] + h10 * h * Yc[0, 2 * m + i] + h01 * Yc[1, m + i] + h11 * h * Yc[1, 2 * m + i]
+def _roots_py(face, cross, t, ball_radius, t_root):
+    """For every member with a crossing (node cross[b]): the time t_root[b] where the cubic Hermite of
+    the face centre's x (values and rates at the bracketing nodes) passes -R_b."""
+    for b in range(face.shape[0]):
+        n = cross[b]
+        if n < 0:
+            continue
+        hb = t[b, n + 1] - t[b, n]
+        u = cubic_hermite_root(face[b, n, 0] + ball_radius, face[b, n, 3] * hb, face[b, n + 1, 0] + ball_radius,
+                               face[b, n + 1, 3] * hb)
+        t_root[b] = t[b, n] + u * hb
 
 
 def _frame_at(kin, dt, out):
@@ -219,7 +207,10 @@ def _polish_py(live, Yc, tb, t0, step, n, imax, t_root, kin0, g, ball_radius, fm
         for it in range(iterations + 1):  # Newton on x + R_b = 0 along the continuous solution, then the state
             j = _interval(ts, t0[b], step[b], n[b], imax[b])
             hb = tb[b, j + 1] - tb[b, j]
-            _hermite_at_py(Yc[b, j: j + 2], hb, (ts - tb[b, j]) / hb, m, y)
+            yq, yv = hermite_state(Yc[b, j, :m], Yc[b, j, m:2 * m], Yc[b, j, 2 * m:], Yc[b, j + 1, :m],
+                                   Yc[b, j + 1, m:2 * m], Yc[b, j + 1, 2 * m:], hb, (ts - tb[b, j]) / hb)
+            y[:m] = yq
+            y[m:] = yv
             _frame_at(kin0[b], ts - t_root[b], kk)
             drive_of_frame(kk, 0, g, d, 0, 1)
             point_W(y, y[m:], 0, 1, d, kk, 0, fm[0], fm[1], fm[2], fm[3], fm[4], fm[5], fm[6], face)
@@ -324,16 +315,15 @@ try:
     import numba as _nb
 
     detect = _nb.njit(cache=True)(_detect_py)
-    _hermite_at_py = _nb.njit(cache=True)(_hermite_at_py)
     _frame_at = _nb.njit(cache=True)(_frame_at)
     _rotvec = _nb.njit(cache=True)(_rotvec)
     _face_metrics_py = _nb.njit(cache=True)(_face_metrics_py)
     _metrics_py = _nb.njit(cache=True)(_metrics_py)
-    _hermite_root = _nb.njit(cache=True)(_hermite_root_py)
+    _roots = _nb.njit(cache=True)(_roots_py)
     _interval = _nb.njit(cache=True)(_interval)
     _polish = _nb.njit(cache=True)(_polish_py)
 except ImportError:  # pragma: no cover
-    detect, _hermite_root, _polish = _detect_py, _hermite_root_py, _polish_py
+    detect, _roots, _polish = _detect_py, _roots_py, _polish_py
 
 
 # ---- reports -------------------------------------------------------------------------------------
@@ -433,14 +423,8 @@ def impact_table(res, ball_radius: float = BALL_RADIUS, window: float = WINDOW) 
     detect(face, n_valid, float(ball_radius), float(window), top, cross)
     live = cross >= 0
     rows = np.arange(B)
-    n0 = np.maximum(cross, 0)
-    t_n = t[rows, n0]
-    h = t[rows, np.minimum(n0 + 1, t.shape[1] - 1)] - t_n
-    u = np.zeros(B)
-    for b in np.nonzero(live)[0]:
-        n = cross[b]
-        u[b] = _hermite_root(face[b, n, 0] + ball_radius, face[b, n, 3] * h[b], face[b, n + 1, 0] + ball_radius,
-                             face[b, n + 1, 3] * h[b])
+    t_root = t[rows, np.maximum(cross, 0)].copy()
+    _roots(face, cross, t, float(ball_radius), t_root)
     Yc = _brackets(res, cross, n_valid)
     nodes = np.clip(cross[:, None] + np.arange(-1, 3), 0, t.shape[1] - 1)
     tb = np.ascontiguousarray(t[rows[:, None], nodes])
@@ -455,7 +439,6 @@ def impact_table(res, ball_radius: float = BALL_RADIUS, window: float = WINDOW) 
             np.ascontiguousarray(head.face_normal), head.handedness == "left", t[rows, top].copy(), out, state)
     # Newton from the Hermite root with the exact grip motion there, then again from the first iterate
     # (~1e-9 s away) with the exact motion there; the last correction (~1e-17 s) expands it to first order
-    t_root = t_n + u * h
     _polish(live, Yc, *grid, t_root, _exact_frames(res, t_root, live, t), *args, 1)
     t_root = np.where(live, state[:, 9], t_root)
     _polish(live, Yc, *grid, t_root, _exact_frames(res, t_root, live, t), *args, 1)

@@ -181,3 +181,15 @@ def test_the_checker_finds_a_two_module_cycle(tmp_path):
         p.write_text(p.read_text() + f"\nimport golf_env.{b}\n")
     bad = check_layers(dst)
     assert any("cycle" in b and "golf_env.constants" in b and "golf_env.geometry" in b for b in bad)
+
+
+def test_import_golf_env_stays_light():
+    """The core imports none of the heavy optional packages (DESIGN section 2)."""
+    import subprocess
+    import sys
+
+    heavy = ["torch", "stable_baselines3", "meshcat", "ezc3d", "dask", "exudyn", "matplotlib", "gymnasium"]
+    code = ("import sys, golf_env, golf_env.simulate, golf_env.impact, golf_env.robots, golf_env.mocap; "
+            f"print([m for m in {heavy!r} if m in sys.modules])")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert r.stdout.strip() == "[]", r.stdout

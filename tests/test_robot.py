@@ -198,3 +198,98 @@ def test_full_swing_from_address_with_backswing_is_calibrated_too(name):
     assert 0.2 < rep["downswing_time_s"] < 0.35 and rep["time_s"] > 0
     hands = np.linalg.norm(r.kin.velocity, axis=1)
     assert rep["grip_speed_mps"] < 0.7 * hands[(r.t > 0) & (r.t < rep["time_s"])].max()  # hands slow first
+
+
+def test_calibration_uses_the_callers_model_options_and_step():
+    """A profile calibrated on a 6-mode model at 0.5 ms meets its target on that model and step, differs
+    from the default calibration, and is cached per (options, dt)."""
+    from golf_env.dynamics import ClubModel, ModelOptions
+
+    prof, club = load_profile("iron-byron"), get_club()
+    opts, dt = ModelOptions(n_modes=6), 5e-4
+    cal = prof.calibrate(club, options=opts, dt=dt)
+    default = prof.calibrate(club)
+    assert cal is not default and cal.scale != default.scale
+    robot = prof.robot(club, cal.scale, cal.placement, cal.attack_input_deg)
+    on_model = find_impact(simulate(model=ClubModel.build(club, opts), motion=robot, dt=dt))
+    assert on_model["club_speed_mps"] == pytest.approx(prof.target_speed, rel=2e-6)
+    assert prof.calibrate(club, options=opts, dt=dt) is cal
+    assert prof.motion(club, options=opts, dt=dt).placement.tolist() == list(cal.placement)
+
+
+def test_calibration_cache_is_bounded():
+    from golf_env.robots.calibration import BoundedCache
+
+    cache = BoundedCache(3)
+    for k in range(10):
+        cache.put(k, k * k)
+        cache.get(max(0, k - 2))  # recently used entries stay
+    assert len(cache) == 3 and cache.get(9) == 81 and cache.get(0) is None
+
+
+def test_rig_forward_kinematics_from_joint_states_is_the_robots():
+    """A rig set up standalone for a robot's impact pose has that robot's hub, and its forward
+    kinematics of the robot's joint paths are the robot's swing."""
+    from golf_env.motion.robot import RobotRig
+
+    club = get_club()
+    robot = SwingRobot(club, PendulumDrive(), path_deg=1.5, attack_deg=-1.0, face_roll_deg=0.5)
+    pose = robot.rig.impact_pose
+    rig = RobotRig(club, robot.arm_length, 1.5, -1.0, 0.5, impact_arm=pose[0], impact_club=pose[1],
+                   impact_roll=pose[2])
+    assert np.allclose(rig.hub, robot.hub, atol=1e-15)
+    t = np.linspace(0.0, robot.t_end, 50)
+    a, b = rig.kinematics(t, *robot.joint_angles(t)), robot.kinematics(t)
+    for f in ("position", "R", "velocity", "acceleration", "omega", "alpha"):
+        assert np.array_equal(getattr(a, f), getattr(b, f)), f
+
+
+def test_joint_stepper_with_torque_inputs_swings_the_flexible_club_like_the_robot():
+    """An environment's loop: the pendulum's joints stepped 1 ms at a time under the passive-wrist law's
+    torques (held over each step), the rig's forward kinematics at the RK4 stage times, ClubPhysics
+    stepped on them. The strike matches the robot's own continuous-law swing: the same node, the
+    club speed there within 0.2 %. Without torques or gravity the joints conserve their energy."""
+    from golf_env.dynamics import ClubModel, ClubPhysics
+    from golf_env.motion.robot import PendulumJoints, law_torques
+
+    club = get_club()
+    drive = PendulumDrive()
+    robot = SwingRobot(club, drive)
+    model = ClubModel.build(club)
+    joints = PendulumJoints(club, robot.plane, robot.arm_length)
+    prm = drive.params(club, robot.plane, robot.arm_length)
+    joints.reset([drive.arm_top, drive.arm_top + drive.beta0, 0.0, 0.0])
+    phys = ClubPhysics(model, 1, 1e-3)
+
+    def kin(t, ang, rate, acc):
+        z = np.zeros(t.size)
+        return robot.rig.kinematics(t, (ang[:, 0], rate[:, 0], acc[:, 0]), (ang[:, 1], rate[:, 1], acc[:, 1]),
+                                    (z, z, z)).map(lambda a: a[None])
+
+    t0, first, speed_at = 0.0, True, None
+    for _ in range(400):
+        tau_h, tau_w = law_torques(prm, t0, joints.state[0])
+        start = joints.state.copy()
+        ang, rate, acc = joints.step(tau_h, tau_w, 1e-3, 2)
+        k = kin(t0 + np.array([0.0, 5e-4, 1e-3]), ang[0], rate[0], acc[0])
+        if first:
+            phys.reset(k)
+            first = False
+        phys.step(k)
+        t0 += 1e-3
+        if phys.impact_node[0] >= 0:
+            speed_at, node = phys.club_speed()[0], int(phys.node[0])
+            break
+        assert np.all(np.isfinite(start))
+    ref = simulate(model=model, motion=robot, full_history=True)
+    ref_node = int(np.searchsorted(ref.t, find_impact(ref)["time_s"]))  # the node just after the strike
+    assert node == ref_node
+    assert speed_at == pytest.approx(ref.club_speed[node], rel=2e-3)  # measured 0.03 %
+    free = PendulumJoints(club, robot.plane, robot.arm_length, n=2)
+    free.params[7] = 0.0  # no gravity in the plane: the energy is the kinetic energy
+    free.reset(np.array([[-2.0, -3.2, 3.0, -4.0], [-1.0, -1.5, 8.0, 12.0]]))
+    ang, rate, _ = free.step(0.0, 0.0, 0.3, 300)
+    r, m2, l2, I2, m1, l1, I1 = free.params[:7]
+    T = 0.5 * ((I1 + m2 * r * r) * rate[..., 0] ** 2 + 2 * m2 * r * l2 * np.cos(ang[..., 0] - ang[..., 1])
+               * rate[..., 0] * rate[..., 1] + I2 * rate[..., 1] ** 2)
+    assert np.max(np.abs(T - T[:, :1]) / T[:, :1]) < 1e-9

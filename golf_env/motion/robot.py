@@ -155,6 +155,13 @@ def _law_time(p, t, th):
     th[1] = 0.5 * (1.0 - np.tanh((t - t_rel) / w_rel))
 
 
+def _law_torques_py(p, t, y):
+    """(hub, wrist) torques (N m) of the passive-wrist law at time t (s) and pendulum state y."""
+    th = np.empty(2)
+    _law_time(p, t, th)
+    return th[0], _law_wrist(p, y, th[1])
+
+
 def _law_wrist(p, y, hold):
     """Wrist torque (N m) of the law: a torque-limited hold of the cock angle while held, then the
     uncocking torque."""
@@ -627,7 +634,9 @@ try:
     _pendulum_accel = _inline(_pendulum_accel)
     _rk4_pendulum_step = _inline(_rk4_pendulum_step)
     _pendulum_rk4 = _nb.njit(cache=True, nogil=True)(_pendulum_rk4_py)
+    law_torques = _nb.njit(cache=True)(_law_torques_py)
     _pendulum_advance = _nb.njit(cache=True)(_pendulum_advance_py)
     _planar_two_link = _nb.njit(cache=True, nogil=True)(_planar_two_link_py)
 except ImportError:  # pragma: no cover
     _pendulum_rk4, _pendulum_advance, _planar_two_link = _pendulum_rk4_py, _pendulum_advance_py, _planar_two_link_py
+    law_torques = _law_torques_py

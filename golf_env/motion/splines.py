@@ -20,13 +20,13 @@ _BASIS = np.array([
 ], dtype=float).T
 
 
-def cubic_hermite_basis(u):
+def _cubic_hermite_basis(u):
     """The cubic Hermite basis (h00, h10, h01, h11) at u in [0, 1]: a curve with values y0, y1 and
     rates y0', y1' over a step h is h00 y0 + h10 h y0' + h01 y1 + h11 h y1'."""
     return 2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u, -2 * u**3 + 3 * u**2, u**3 - u**2
 
 
-def hermite_state(q0, qd0, qdd0, q1, qd1, qdd1, h, u):
+def _hermite_state(q0, qd0, qdd0, q1, qd1, qdd1, h, u):
     """Club state between two nodes a step h apart, at fraction u: q from the cubic Hermite of (q, qd),
     qd from that of (qd, qdd) (arrays broadcast; u scalar or with a trailing axis)."""
     h00, h10, h01, h11 = cubic_hermite_basis(u)
@@ -35,15 +35,28 @@ def hermite_state(q0, qd0, qdd0, q1, qd1, qdd1, h, u):
     return q, qd
 
 
-def cubic_hermite_root(y0, d0, y1, d1, iterations: int = 60) -> float:
+def _cubic_hermite_root(y0, d0, y1, d1, iterations=60):
     """u in [0, 1] where the cubic Hermite with values y0 < 0 <= y1 and scaled rates d0 = h y0',
     d1 = h y1' crosses zero (bisection, 2^-60)."""
     lo, hi = 0.0, 1.0
     for _ in range(iterations):
         u = 0.5 * (lo + hi)
         h00, h10, h01, h11 = cubic_hermite_basis(u)
-        lo, hi = (u, hi) if h00 * y0 + h10 * d0 + h01 * y1 + h11 * d1 < 0 else (lo, u)
+        if h00 * y0 + h10 * d0 + h01 * y1 + h11 * d1 < 0:
+            lo = u
+        else:
+            hi = u
     return 0.5 * (lo + hi)
+
+
+try:  # compiled, and callable from Python: the one Hermite basis, state and root of the package
+    import numba as _nb
+
+    cubic_hermite_basis = _nb.njit(cache=True)(_cubic_hermite_basis)
+    hermite_state = _nb.njit(cache=True)(_hermite_state)
+    cubic_hermite_root = _nb.njit(cache=True)(_cubic_hermite_root)
+except ImportError:  # pragma: no cover
+    cubic_hermite_basis, hermite_state, cubic_hermite_root = _cubic_hermite_basis, _hermite_state, _cubic_hermite_root
 
 
 class QuinticHermite:
