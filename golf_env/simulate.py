@@ -15,11 +15,12 @@ import csv
 from dataclasses import dataclass
 from functools import cached_property
 
+import numba
 import numpy as np
 
 from golf_env.club.catalog import load_club
 from golf_env.club.spec import ClubSpec
-from golf_env.dynamics.drive import N_DRIVE, FrameKinematics, n_steps, stage_times
+from golf_env.dynamics.drive import N_DRIVE, FrameKinematics, n_steps, pack_frames, stage_times
 from golf_env.dynamics.model import ClubModel, ModelOptions
 from golf_env.dynamics.outputs import club_energies, grip_wrench, head_point, head_rotation, head_state
 from golf_env.dynamics.physics import DEFAULT_DT, DIVERGED, STOPPED, ClubPhysics
@@ -232,9 +233,10 @@ def simulate(club="driver-S", motion="default", *, dt: float = DEFAULT_DT, optio
     mot = _as_motion(motion, mdl.club)
     N = n_steps(mot.duration, dt, mot.name)
     kin = mot.kinematics(stage_times(mot.t_start, N, dt)).map(lambda a: a[None])
+    frames = pack_frames(kin)
     phys = _physics(mdl, 1, dt, full_history, parallel=False)
-    phys.reset(kin, state=initial_state)
-    hist = phys.step(kin, history=True)
+    phys.reset(frames, state=initial_state, t0=mot.t_start)
+    hist = phys.step(frames, history=True)
     phys.raise_if_diverged(mot.name)
     n = int(hist.n_done[0])
     nodes = kin.select((0, slice(0, 2 * n - 1, 2)))
@@ -346,8 +348,6 @@ def simulate_batch(club="driver-S", motions=(), *, dt: float = DEFAULT_DT, optio
                       crossing=np.full(B, -1, dtype=np.int64), bracket=np.zeros((B, 4, 3 * m)), model=mdl,
                       motions=motions, dt=dt, keep=keep)
     if threads is None:
-        import numba
-
         threads = numba.get_num_threads() if parallel else 1
     parts = [np.arange(a, min(B, a + chunk)) for a in range(0, B, chunk)]
 
