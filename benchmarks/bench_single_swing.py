@@ -5,7 +5,8 @@
 Prints the median and 10th/90th percentiles of: the default club on the default downswing
 (``simulate`` + ``find_impact``, and each part), the same swing read from a 281-row grip CSV
 (poses only, 1 ms rows, quintic and rotation splines), and one ``ClubPhysics`` step (B = 1) of one RK4
-step and of a 10 ms control interval, each with a face-centre read.
+step and of a 10 ms control interval, each with a face-centre read, from the packed club frames an
+environment produces (and, for comparison, from a FrameKinematics, which the step packs).
 """
 
 import argparse
@@ -17,6 +18,7 @@ import numpy as np
 
 from golf_env.club.catalog import get_club
 from golf_env.dynamics import ClubModel, ClubPhysics, n_steps, stage_times
+from golf_env.dynamics.drive import pack_frames
 from golf_env.impact import find_impact
 from golf_env.motion import DefaultSwing, SampledGripMotion, write_grip_csv
 from golf_env.simulate import DEFAULT_DT, simulate
@@ -52,12 +54,15 @@ def main():
     phys = ClubPhysics(model, 1, DEFAULT_DT)
     phys.reset(kin)
 
-    def physics_step(k):
+    frames = pack_frames(kin)
+
+    def physics_step(k, packed):
         def run():
             if phys.node[0] + k > N:
                 phys.reset(kin)
             s = 2 * int(phys.node[0])
-            phys.step(kin.select((slice(None), slice(s, s + 2 * k + 1))))
+            part = frames[s: s + 2 * k + 1] if packed else kin.select((slice(None), slice(s, s + 2 * k + 1)))
+            phys.step(part)
             return phys.face_center()
         return run
 
@@ -66,8 +71,9 @@ def main():
         ("  simulate() (motion sampling + RK4)", lambda: simulate(model=model, motion=motion), "ms"),
         ("  find_impact() on its result", lambda: find_impact(result), "ms"),
         (f"grip CSV ({rows} rows) + find_impact()", lambda: find_impact(simulate(model=model, motion=csv_motion)), "ms"),
-        ("ClubPhysics.step, 1 RK4 step + face read", physics_step(1), "us"),
-        ("ClubPhysics.step, 10 steps (10 ms) + face", physics_step(10), "us"),
+        ("ClubPhysics.step, 1 RK4 step + face read", physics_step(1, True), "us"),
+        ("ClubPhysics.step, 10 steps (10 ms) + face", physics_step(10, True), "us"),
+        ("  the same from FrameKinematics (packs)", physics_step(10, False), "us"),
     ]
     print(f"default club {model.club.name}, {model.n_modes} modes, dt = {DEFAULT_DT * 1e3:g} ms, {N} steps "
           f"({motion.duration * 1e3:.0f} ms of swing; simulate stops {len(result.t) - 1} steps in, after the strike), "

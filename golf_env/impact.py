@@ -46,7 +46,7 @@ from golf_env.dynamics.drive import drive_of_frame
 from golf_env.dynamics.integrator import SLOW_FRACTION, point_W
 from golf_env.dynamics.model import ClubModel
 from golf_env.motion.splines import cubic_hermite_root, hermite_state
-from golf_env.simulate import BatchResult, SwingResult, simulate_batch
+from golf_env.simulate import SwingResult, simulate_batch
 
 WINDOW = IMPACT_WINDOW
 MPS_TO_MPH = 1.0 / MPH

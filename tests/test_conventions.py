@@ -9,7 +9,7 @@ from golf_env.dynamics import ClubModel, ModelOptions
 from golf_env.dynamics.drive import drive_coefficients
 from golf_env.impact import impact_metrics
 from golf_env.motion.base import HeldGripMotion
-from golf_env.dynamics.outputs import grip_wrench, head_point, head_state
+from golf_env.dynamics.outputs import head_point, head_state
 from golf_env.simulate import simulate
 
 LIE = np.radians(58.0)

@@ -106,6 +106,10 @@ class ClubPhysics:
         self.strike_speed = STRIKE_SPEED_MIN
         #: node (from reset) at which each member's motion ends; it integrates no further
         self.last_node = np.full(n, np.iinfo(np.int64).max, dtype=np.int64)
+        # the kernel's arguments that are the same arrays at every call (updated in place)
+        self._state = (self.y, self.ydd, self.node, self.status, self._di, self._df, self._yprev, self.bracket)
+        self._const = (*self._sys, *self._pm, self.ball_radius, self.window)
+        self._outs = (self._n_done, self._dcur, self._kcur, self._dnorm)
 
     # ---- state -----------------------------------------------------------------------------------
     @property
@@ -157,6 +161,9 @@ class ClubPhysics:
         (undeformed at rest relative to C), or modal states (n, 2m) or (2m,).
         """
         frames, times = self._frames(kinematics, t0)
+        if times is None:
+            raise ValueError("packed frames need the members' start times t0")
+        times = np.broadcast_to(np.asarray(times, dtype=float), (self.n,))
         first = frames[:1]
         sel = np.ones(self.n, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
         if sel.shape != (self.n,):
@@ -186,7 +193,7 @@ class ClubPhysics:
         as at the interval's start, finite); with ``stop_after`` >= 0 a member is STOPPED that many
         steps after its strike. Returns the interval's node outputs when ``history`` is True (states,
         accelerations, drive, face track) or "face" (the face track only)."""
-        frames, _ = self._frames(kinematics, self.t0)
+        frames, _ = self._frames(kinematics, None)
         if frames.shape[0] < 3 or frames.shape[0] % 2 == 0:
             raise ValueError(f"a step needs 2k+1 >= 3 stage samples per member, got {frames.shape[0]}")
         return self._run(frames, first=False, history=history)
@@ -196,9 +203,7 @@ class ClubPhysics:
         if isinstance(kinematics, np.ndarray):
             if kinematics.ndim != 3 or kinematics.shape[1:] != (self.n, FRAME):
                 raise ValueError(f"packed frames must be shaped (samples, {self.n}, {FRAME}), got {kinematics.shape}")
-            if t0 is None:
-                raise ValueError("packed frames need the members' start times t0")
-            return kinematics, np.broadcast_to(np.asarray(t0, dtype=float), (self.n,))
+            return kinematics, t0
         kin = _stage_kinematics(kinematics, self.n)
         return pack_frames(kin), np.asarray(kin.t, dtype=float)[:, 0]
 
@@ -216,10 +221,8 @@ class ClubPhysics:
             hist = None
             outs = (_EMPTY3,) * 4
         fn = ig.integrate_parallel if self.parallel else ig.integrate_serial
-        fn(self.y, self.ydd, self.node, self.status, self._di, self._df, self._yprev, self.bracket,
-           np.ascontiguousarray(frames), self._gravity, self.dt, first, *self._sys, *self._pm, self.ball_radius,
-           self.window, int(self.stop_after), float(self.strike_speed), self.last_node, *outs, self._n_done,
-           self._dcur, self._kcur, self._dnorm, self.lanes)
+        fn(*self._state, np.ascontiguousarray(frames), self._gravity, self.dt, first, *self._const,
+           int(self.stop_after), float(self.strike_speed), self.last_node, *outs, *self._outs, self.lanes)
         if hist is not None:
             hist.n_done = self._n_done.copy()
         return hist
