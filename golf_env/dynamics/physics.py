@@ -1,8 +1,9 @@
 """ClubPhysics: a stateful batch of flexible clubs for step-wise control (dm_control's ``Physics``).
 
 The physics knows the club and its state; it knows nothing of rewards. Its input is the club
-frame's kinematics at the RK4 stage times of each control interval (``FrameKinematics`` of shape
-(n, 2k+1)), from any source: a robot rig's forward kinematics, a recorded motion, a policy.
+frame's kinematics at the RK4 stage times of each control interval, from any source (a robot rig's
+forward kinematics, a recorded motion, a policy): a ``FrameKinematics`` of shape (n, 2k+1), or the
+kernel's packed frames (2k+1, n, 24) (``golf_env.dynamics.drive.pack_frames``), the fast path.
 Its outputs are named accessors on the members' current nodes, each a few microseconds, and a
 per-member status instead of an exception:
 
