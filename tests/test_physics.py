@@ -135,3 +135,21 @@ def test_physics_never_emits_nan_for_bad_input(default_model):
     phys.step(kin)
     assert list(phys.status) == [DIVERGED, RUNNING]
     assert np.all(np.isfinite(phys.y))
+
+
+def test_compiled_head_point_is_the_models_second_order_point(default_model):
+    """The integrator's compiled head point (face centre, CG, any offset) equals the model's numpy
+    definition (second-order position with the axial stretch, first-order relative velocity) over a
+    whole swing."""
+    from golf_env.dynamics.outputs import head_point
+    from golf_env.geometry import cross3
+
+    r = simulate(model=default_model, full_history=True)
+    for offset in (default_model.club.head.face_center, default_model.club.head.cg, np.array([0.01, -0.05, 0.02])):
+        p_C, _ = default_model.point_in_C(r.q, offset, r.drive)
+        v_rel = default_model.point_velocity_in_C(r.q, r.qd, offset)
+        Rp = np.einsum("nij,nj->ni", r.kin.R, p_C)
+        pos = r.kin.position + Rp
+        vel = r.kin.velocity + cross3(r.kin.omega, Rp) + np.einsum("nij,nj->ni", r.kin.R, v_rel)
+        got_r, got_v = head_point(default_model, r.kin, r.q, r.qd, r.drive, offset)
+        assert np.allclose(got_r, pos, rtol=0, atol=1e-13) and np.allclose(got_v, vel, rtol=0, atol=1e-11)

@@ -55,16 +55,6 @@ class FrameKinematics:
         """The kinematics at ``index`` (an int, slice or index array) of the leading axis."""
         return self.map(lambda a: a[index])
 
-    def flat(self) -> "FrameKinematics":
-        """Batch kinematics (B, n, ...) as one sequence (B n, ...)."""
-        lead = self.t.ndim
-        return self.map(lambda a: a.reshape((-1,) + a.shape[lead:]))
-
-    @staticmethod
-    def concatenate(parts, axis: int = 0) -> "FrameKinematics":
-        return FrameKinematics(*(np.concatenate([getattr(k, f.name) for k in parts], axis=axis)
-                                 for f in fields(FrameKinematics)))
-
     @staticmethod
     def stack(parts) -> "FrameKinematics":
         """Members (each (n, ...)) stacked into a batch (B, n, ...)."""
@@ -87,14 +77,6 @@ class FrameKinematics:
             k.t = k.t + time_shift
         return k
 
-    def time_scaled(self, scale) -> "FrameKinematics":
-        """Rates multiplied by ``scale`` and accelerations by ``scale**2`` (broadcast against the leading
-        axes): the kinematics of the same path run ``scale`` times faster (``t`` is left to the caller)."""
-        s = np.asarray(scale, dtype=float)[..., None]
-        return FrameKinematics(t=self.t, position=self.position, R=self.R, velocity=self.velocity * s,
-                               acceleration=self.acceleration * (s * s), omega=self.omega * s,
-                               alpha=self.alpha * (s * s))
-
     def drive(self, gravity: float = GRAVITY) -> np.ndarray:
         """Drive coefficients (..., 15) of the club model, everything expressed in C."""
         lead = self.R.shape[:-2]
@@ -102,24 +84,12 @@ class FrameKinematics:
         d = _frame_drive(flat(self.R), flat(self.acceleration), flat(self.alpha), flat(self.omega), float(gravity))
         return d.reshape(lead + (N_COEFF,))
 
-    def point(self, p_C: np.ndarray):
-        """Position and velocity in W of points with C-frame coordinates ``p_C`` (n, 3)."""
-        r = self.position + np.einsum("nij,nj->ni", self.R, p_C)
-        v = self.velocity + np.cross(self.omega, np.einsum("nij,nj->ni", self.R, p_C))
-        return r, v
-
 
 def drive_coefficients(A, alpha, omega) -> np.ndarray:
     """Drive coefficients (..., 15): the 12 of the module docstring plus omega (3), all in C."""
     A, alpha, omega = (np.asarray(x, dtype=float) for x in (A, alpha, omega))
     wp = [omega[..., i] * omega[..., j] for i, j in PAIRS]
     return np.concatenate([A, alpha, np.stack(wp, axis=-1), omega], axis=-1)
-
-
-def frame_drive(R, acceleration, alpha, omega, gravity: float) -> np.ndarray:
-    """Drive coefficients (n, 15) from W-frame kinematics: R_WC (n, 3, 3), a0, alpha, omega (n, 3)."""
-    R, a, al, w = (np.ascontiguousarray(np.asarray(x, dtype=float)) for x in (R, acceleration, alpha, omega))
-    return _frame_drive(R, a, al, w, float(gravity))
 
 
 #: a packed club-frame sample (the kernels' unit): position 0:3, R_WC 3:12 (row-major), velocity

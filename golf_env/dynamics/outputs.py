@@ -11,7 +11,8 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from golf_env.dynamics.basis import ShapeBasis
-from golf_env.dynamics.drive import N_DRIVE, FrameKinematics
+from golf_env.dynamics.drive import N_DRIVE, FrameKinematics, pack_frames
+from golf_env.dynamics.integrator import points_W
 from golf_env.dynamics.model import ClubModel
 from golf_env.geometry import cross3
 
@@ -44,13 +45,16 @@ def head_state(model: ClubModel, kin: FrameKinematics, q, qd, t: float = 0.0) ->
 
 
 def head_point(model, kin, q, qd, drive, offset_H):
-    """Position and velocity in W (n, 3) of a head point (offset from the tip, in H) for n states."""
-    p_C, _ = model.point_in_C(q, offset_H, drive)
-    v_rel = model.point_velocity_in_C(q, qd, offset_H)
-    r = kin.position + np.einsum("nij,nj->ni", kin.R, p_C)
-    Rp = np.einsum("nij,nj->ni", kin.R, p_C)
-    v = kin.velocity + cross3(kin.omega, Rp) + np.einsum("nij,nj->ni", kin.R, v_rel)
-    return r, v
+    """Position and velocity in W (n, 3) of a head point (offset from the tip, in H) for n states: the
+    integrator's compiled evaluation (``integrator.point_W``) of the model's second-order point
+    (``ClubModel.point_in_C``, ``point_velocity_in_C``) with the drive (n, 15) for the axial stretch."""
+    q, qd = np.atleast_2d(q), np.atleast_2d(qd)
+    n = q.shape[0]
+    frames = np.ascontiguousarray(pack_frames(kin.map(lambda a: np.asarray(a)[None]))[:, 0])
+    out = np.empty((n, 6))
+    points_W(np.ascontiguousarray(np.concatenate([q, qd], axis=1)), np.ascontiguousarray(drive, dtype=float),
+             frames, *model.point_map(offset_H).arrays(), out)
+    return out[:, :3], out[:, 3:]
 
 
 def head_rotation(model, R_WC, phi):
