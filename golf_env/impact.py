@@ -227,18 +227,8 @@ def _polish_py(live, Yc, tb, t0, step, n, imax, t_root, kin0, g, ball_radius, fm
                 tip[a] += P2[a, j] * y[j]
         # head rotation R_WH = R_WC exp(phi~) R_CH, face normal n = R_WH n_H
         Rphi = _rotvec(phi)
-        nrm = np.zeros(3)
-        tangent = np.zeros(3)
-        for a in range(3):
-            for i in range(3):
-                ri = 0.0
-                for j in range(3):
-                    rj = 0.0
-                    for k in range(3):
-                        rj += R_CH[j, k] * n_H[k]
-                    ri += Rphi[i, j] * rj
-                nrm[a] += R[a, i] * ri
-                tangent[a] += R[a, i] * Rphi[i, 0]
+        nrm = R @ (Rphi @ (R_CH @ n_H))
+        tangent = R @ Rphi[:, 0]
         for a in range(3):
             state[b, a] = face[a]
             state[b, 3 + a] = face[3 + a]
