@@ -42,7 +42,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from golf_env.constants import BALL_RADIUS, IMPACT_WINDOW, MPH
-from golf_env.dynamics.drive import drive_of_frame
+from golf_env.dynamics.drive import drive_of_frame, pack_frames
 from golf_env.dynamics.integrator import SLOW_FRACTION, point_W
 from golf_env.dynamics.model import ClubModel
 from golf_env.motion.splines import cubic_hermite_root, hermite_state
@@ -391,15 +391,13 @@ def _brackets(res, cross, n_valid):
 
 
 def _exact_frames(res, t_star, live, t_nodes):
-    """The exact club frame (B, 24) packed [pos, R, vel, acc, omega, alpha] at t_star (live members)."""
-    B = t_star.size
+    """The exact club frame (B, 24) packed (``drive.FRAME``) at t_star (live members)."""
     tt = np.where(live, t_star, t_nodes[:, 0])
     if isinstance(res, SwingResult):
-        k = res.motion.kinematics(tt)
+        frames = pack_frames(res.motion.kinematics(tt).map(lambda a: a[None]))[:, 0]
     else:
-        k = res.motions.kinematics(tt[:, None]).select((slice(None), 0))
-    return np.ascontiguousarray(np.concatenate([k.position, k.R.reshape(B, 9), k.velocity, k.acceleration, k.omega,
-                                                k.alpha], axis=1))
+        frames = res.motions.frames(tt[:, None])[0]
+    return np.ascontiguousarray(frames)
 
 
 def impact_table(res, ball_radius: float = BALL_RADIUS, window: float = WINDOW) -> ImpactTable:

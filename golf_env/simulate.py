@@ -337,7 +337,9 @@ def simulate_batch(club="driver-S", motions=(), *, dt: float = DEFAULT_DT, optio
         raise ValueError("simulate_batch needs at least one motion")
     t0 = np.asarray(motions.t_start, dtype=float)
     t_end = np.asarray(motions.t_end, dtype=float)
-    N_b = np.array([n_steps(d, dt, motions.name, "motions last") for d in (t_end - t0).tolist()], dtype=np.int64)
+    duration = t_end - t0
+    n_steps(float(duration.min()), dt, motions.name, "motions last")  # the error when one has no step
+    N_b = np.floor(duration / dt + 1e-9).astype(np.int64)  # n_steps of every member
     N = int(N_b.max())
     m = mdl.n_modes
     history = keep != "report"

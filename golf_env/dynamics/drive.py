@@ -80,8 +80,8 @@ class FrameKinematics:
     def drive(self, gravity: float = GRAVITY) -> np.ndarray:
         """Drive coefficients (..., 15) of the club model, everything expressed in C."""
         lead = self.R.shape[:-2]
-        flat = lambda a: np.ascontiguousarray(a.reshape((-1,) + a.shape[len(lead):]), dtype=float)  # noqa: E731
-        d = _frame_drive(flat(self.R), flat(self.acceleration), flat(self.alpha), flat(self.omega), float(gravity))
+        row = self.map(lambda a: np.asarray(a).reshape((1, -1) + np.shape(a)[len(lead):]))  # one member
+        d = drives_of_frames(np.ascontiguousarray(pack_frames(row)[:, 0]), float(gravity))
         return d.reshape(lead + (N_COEFF,))
 
 
@@ -199,33 +199,17 @@ def _drives_of_frames_py(kf, g):
     return out.reshape((n, N_COEFF))
 
 
-def _frame_drive_py(R, a, al, w, g):
-    n = R.shape[0]
-    out = np.empty(n * N_COEFF)
-    kf = np.zeros((1, FRAME))
-    for p in range(n):
-        for i in range(3):
-            kf[0, 15 + i] = a[p, i]
-            kf[0, 18 + i] = w[p, i]
-            kf[0, 21 + i] = al[p, i]
-            for j in range(3):
-                kf[0, 3 + 3 * i + j] = R[p, i, j]
-        _drive_of_frame(kf, 0, g, out, p * N_COEFF, 1)
-    return out.reshape((n, N_COEFF))
-
-
 try:
     import numba as _nb
 
     _pack_frames = _nb.njit(cache=True, nogil=True)(_pack_frames_py)
     drive_of_frame = _nb.njit(cache=True, inline="always")(_drive_of_frame)
     _drive_of_frame = drive_of_frame
-    _frame_drive = _nb.njit(cache=True, nogil=True)(_frame_drive_py)
     drives_of_frames = _nb.njit(cache=True)(_drives_of_frames_py)
     _turn_into = _nb.njit(cache=True, inline="always")(_turn_into)
     _transform_pack = _nb.njit(cache=True, nogil=True)(_transform_pack_py)
 except ImportError:  # pragma: no cover
-    _pack_frames, drive_of_frame, _frame_drive = _pack_frames_py, _drive_of_frame, _frame_drive_py
+    _pack_frames, drive_of_frame = _pack_frames_py, _drive_of_frame
     drives_of_frames, _transform_pack = _drives_of_frames_py, _transform_pack_py
 
 

@@ -184,8 +184,7 @@ class ClubPhysics:
         self.status[sel] = RUNNING
         self.status[~sel] = DIVERGED  # park the others for this call
         self._run(first, first=True)
-        self.status[~sel] = keep[~sel]
-        self._check_finite(sel)
+        self.status[~sel] = keep[~sel]  # a non-finite start was flagged by the kernel at node 0
 
     def step(self, kinematics, history: bool | str = False) -> History | None:
         """Advance every RUNNING member by k steps: ``kinematics`` (a FrameKinematics (n, 2k+1, ...) or
@@ -227,10 +226,6 @@ class ClubPhysics:
         if hist is not None:
             hist.n_done = self._n_done.copy()
         return hist
-
-    def _check_finite(self, sel) -> None:
-        bad = sel & ~np.isfinite(self.y).all(axis=1)
-        self.status[bad] = DIVERGED
 
     def raise_if_diverged(self, source: str = "swing") -> None:
         """SimulationError naming the first diverged member, its time and state norm (if any)."""
