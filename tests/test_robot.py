@@ -31,7 +31,7 @@ def test_calibrated_profile_meets_its_promises(name, club):
     prof = load_profile(name)
     rep = find_impact(simulate(club, prof.motion(club)))
     assert rep.impact
-    assert rep["club_speed_mps"] == pytest.approx(prof.target_speed, rel=5e-3)
+    assert rep["club_speed_mps"] == pytest.approx(prof.target_speed, rel=1e-9)
     assert np.hypot(rep["impact_toe_offset_m"], rep["impact_high_offset_m"]) < prof.strike_tolerance
     assert 0.2 < rep["downswing_time_s"] < 0.35
     if abs(prof.attack_deg) >= 0.5:
@@ -212,7 +212,8 @@ def test_calibration_uses_the_callers_model_options_and_step():
     assert cal is not default and cal.scale != default.scale
     robot = prof.robot(club, cal.scale, cal.placement, cal.attack_input_deg)
     on_model = find_impact(simulate(model=ClubModel.build(club, opts), motion=robot, dt=dt))
-    assert on_model["club_speed_mps"] == pytest.approx(prof.target_speed, rel=2e-6)
+    # the scale is solved until the speed is on target to SPEED_RTOL (1e-10); 1e-9 leaves room for round-off
+    assert on_model["club_speed_mps"] == pytest.approx(prof.target_speed, rel=1e-9)
     assert prof.calibrate(club, options=opts, dt=dt) is cal
     assert prof.motion(club, options=opts, dt=dt).placement.tolist() == list(cal.placement)
 

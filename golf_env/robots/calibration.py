@@ -100,6 +100,47 @@ def _impact_frame(rep):
     return face_frame(np.array([np.cos(lo) * np.cos(fa), -np.cos(lo) * np.sin(fa), np.sin(lo)]))
 
 
+#: the scale is solved until the impact speed is within this fraction of the target
+SPEED_RTOL = 1e-10
+
+
+def _solve_scale(f, k, slope, target):
+    """The drive scale ``x`` with ``f(x) = 0`` (impact speed minus target, m/s), starting at ``k``.
+
+    Secant steps from ``k``; the first step uses ``slope`` (d speed / d scale from the previous round)
+    or, in the first round, speed proportional to scale (a dynamically similar swing). Converged when
+    ``|f| <= SPEED_RTOL * target``. Steps are kept within a factor of 1.5; if the secant does not
+    converge in 10 steps, a bracketing Brent solve to the same tolerance takes over. Returns
+    ``(scale, slope at the root)``.
+    """
+    tol = SPEED_RTOL * target
+    x0, f0 = k, f(k)
+    if abs(f0) <= tol:
+        return x0, slope if slope is not None else (f0 + target) / x0
+    s = slope if slope is not None and np.isfinite(slope) and slope > 0 else (f0 + target) / x0
+    for _ in range(10):
+        if not (np.isfinite(s) and s > 0):
+            break
+        x1 = min(max(x0 - f0 / s, x0 / 1.5), x0 * 1.5)
+        f1 = f(x1)
+        if abs(f1) <= tol:
+            return x1, s
+        if f1 == f0:
+            break
+        s = (f1 - f0) / (x1 - x0)
+        x0, f0 = x1, f1
+    lo, hi = k * 0.85, k * 1.15
+    flo, fhi = f(lo), f(hi)
+    while flo > 0:
+        hi, fhi, lo = lo, flo, lo * 0.85
+        flo = f(lo)
+    while fhi < 0:
+        lo, flo, hi = hi, fhi, hi * 1.15
+        fhi = f(hi)
+    x = brentq(f, lo, hi, xtol=1e-12, rtol=4 * np.finfo(float).eps)
+    return x, (fhi - flo) / (hi - lo)
+
+
 def calibrate(profile, club, use_cache: bool = True, full_swing: bool = False, options: ModelOptions | None = None,
               dt: float = DEFAULT_DT) -> Calibration:
     """Set the drive so the flexible club meets the ball at the target speed, on the face centre,
@@ -126,6 +167,7 @@ def calibrate(profile, club, use_cache: bool = True, full_swing: bool = False, o
         return state["rep"]
 
     k = 1.0
+    slope = None
     it = 0
     for it in range(1, 6):
         seen.clear()  # the placement and attack changed: every scale is measured anew
@@ -133,15 +175,7 @@ def calibrate(profile, club, use_cache: bool = True, full_swing: bool = False, o
         def f(x):
             return measure(x)["club_speed_mps"] - profile.target_speed
 
-        lo, hi = k * 0.85, k * 1.15
-        flo, fhi = f(lo), f(hi)
-        while flo > 0:
-            hi, fhi, lo = lo, flo, lo * 0.85
-            flo = f(lo)
-        while fhi < 0:
-            lo, flo, hi = hi, fhi, hi * 1.15
-            fhi = f(hi)
-        k = brentq(f, lo, hi, xtol=1e-6, rtol=1e-7)
+        k, slope = _solve_scale(f, k, slope, profile.target_speed)
         rep = measure(k)
         toe, up = _impact_frame(rep)
         d_toe, d_high = rep["impact_toe_offset_m"], rep["impact_high_offset_m"]
