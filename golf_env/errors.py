@@ -7,6 +7,17 @@ diverges; it never returns NaN.
 
 from __future__ import annotations
 
+import numpy as np
+
+
+def brief(value, limit: int = 60) -> str:
+    """A value as it should appear in an error message: Python's repr of plain numbers (never
+    ``np.float64(...)``), shortened to ``limit`` characters (a field may hold a huge list)."""
+    if isinstance(value, np.generic):
+        value = value.item()
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 4] + " ..."
+
 
 class GolfEnvError(Exception):
     """Base class of golf_env errors."""
@@ -51,4 +62,5 @@ class SimulationError(GolfEnvError, RuntimeError):
     def __init__(self, message: str, time: float = float("nan"), state_norm: float = float("nan")):
         self.time = time
         self.state_norm = state_norm
-        super().__init__(f"{message} (t = {time:.6f} s, |state| = {state_norm:.3e})")
+        where = f" (t = {time:.6f} s, |state| = {state_norm:.3e})" if time == time else ""
+        super().__init__(message + where)

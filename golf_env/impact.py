@@ -45,10 +45,13 @@ from golf_env.constants import BALL_RADIUS, IMPACT_WINDOW, MPH
 from golf_env.dynamics.drive import drive_of_frame, pack_frames
 from golf_env.dynamics.integrator import SLOW_FRACTION, point_W
 from golf_env.dynamics.model import ClubModel
+from golf_env.errors import SimulationError
 from golf_env.motion.splines import cubic_hermite_root, hermite_state
 from golf_env.simulate import SwingResult, simulate_batch
 
 WINDOW = IMPACT_WINDOW
+#: fastest head, hands or grip speed a report may hold (m/s; the longest drivers swing near 65 m/s)
+MAX_SPEED = 90.0
 MPS_TO_MPH = 1.0 / MPH
 
 #: the metrics of a report, in order (``ImpactReport.metrics`` keys)
@@ -74,6 +77,18 @@ class ImpactReport:
         if self.impact:
             return {"impact": True, **self.metrics}
         return {"impact": None, "reason": self.reason, "closest_approach": self.closest_approach}
+
+    def check_physical(self, source: str) -> "ImpactReport":
+        """This report, or a SimulationError naming ``source`` (the club and motion) when a metric is
+        not finite or a speed is outside the physical range of golf (at most :data:`MAX_SPEED`): no
+        report is written with a NaN or an impossible speed."""
+        for k, v in self.metrics.items():
+            if isinstance(v, float) and not np.isfinite(v):
+                raise SimulationError(f"{source}: the impact report's {k} is not finite; no report written")
+            if k.endswith("_mps") and abs(v) > MAX_SPEED:
+                raise SimulationError(f"{source}: {k} = {v:.4g} m/s at impact, beyond the {MAX_SPEED:g} m/s of any "
+                                      "golf swing; no report written (check the motion's units)")
+        return self
 
     def to_json(self, path=None, **kw) -> str:
         s = json.dumps(self.to_dict(), indent=2, default=float, **kw)
@@ -228,7 +243,7 @@ def _polish_py(live, Yc, tb, t0, step, n, imax, t_root, kin0, g, ball_radius, fm
         # head rotation R_WH = R_WC exp(phi~) R_CH, face normal n = R_WH n_H
         Rphi = _rotvec(phi)
         nrm = R @ (Rphi @ (R_CH @ n_H))
-        tangent = R @ Rphi[:, 0]
+        tangent = R @ np.ascontiguousarray(Rphi[:, 0])
         for a in range(3):
             state[b, a] = face[a]
             state[b, 3 + a] = face[3 + a]

@@ -125,7 +125,10 @@ class SwingResult:
 
     # ---- interpolation on the continuous solution ---------------------------------------------
     def state_at(self, t: float):
-        """Modal (q, qd) at time t: cubic Hermite between nodes (q with qd, qd with qdd)."""
+        """Modal (q, qd) at time t: cubic Hermite between nodes (q with qd, qd with qdd); a ValueError
+        outside the simulated interval (no extrapolation)."""
+        if not self.t[0] - 1e-12 <= t <= self.t[-1] + 1e-12:
+            raise ValueError(f"t = {float(t)!r} s is outside the simulated interval [{self.t[0]:.6g}, {self.t[-1]:.6g}] s")
         i = int(np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(self.t) - 2))
         h = self.t[i + 1] - self.t[i]
         q, qd = hermite_state(self.q[i], self.qd[i], self.qdd[i], self.q[i + 1], self.qd[i + 1], self.qdd[i + 1],
@@ -237,7 +240,7 @@ def simulate(club="driver-S", motion="default", *, dt: float = DEFAULT_DT, optio
     phys = _physics(mdl, 1, dt, full_history, parallel=False)
     phys.reset(frames, state=initial_state, t0=mot.t_start)
     hist = phys.step(frames, history=True)
-    phys.raise_if_diverged(mot.name)
+    phys.raise_if_diverged(f"club {mdl.club.name} on motion {mot.name}")
     n = int(hist.n_done[0])
     nodes = kin.select((0, slice(0, 2 * n - 1, 2)))
     m = mdl.n_modes
@@ -339,6 +342,7 @@ def simulate_batch(club="driver-S", motions=(), *, dt: float = DEFAULT_DT, optio
     t_end = np.asarray(motions.t_end, dtype=float)
     duration = t_end - t0
     n_steps(float(duration.min()), dt, motions.name, "motions last")  # the error when one has no step
+    n_steps(float(duration.max()), dt, motions.name, "motions last")  # ... or too many
     N_b = np.floor(duration / dt + 1e-9).astype(np.int64)  # n_steps of every member
     N = int(N_b.max())
     m = mdl.n_modes

@@ -43,3 +43,17 @@ def test_clubs_and_frequency():
 def test_every_command_has_help():
     for cmd in ("simulate", "frequency", "clubs", "profiles"):
         assert "usage" in golf_env(cmd, "--help")
+
+
+def test_a_closed_pipe_is_not_a_failure():
+    """`golf-env clubs | head -1`: the reader goes away; no BrokenPipeError traceback, status 0."""
+    r = subprocess.run(f"{sys.executable} -m golf_env.cli clubs | head -1", shell=True, capture_output=True, text=True,
+                       timeout=600)
+    assert r.stdout.startswith("name") and r.stderr == ""
+
+
+def test_debug_shows_the_traceback_of_a_failure(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "golf_env.cli", "--debug", "simulate", "--dt", "1e-9", "--out",
+                        str(tmp_path / "a" / "b")], capture_output=True, text=True, timeout=600)
+    assert r.returncode != 0 and "Traceback" in r.stderr and "ConfigError" in r.stderr
+    assert not (tmp_path / "a").exists()  # the parents made for the result are removed with it

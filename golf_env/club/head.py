@@ -13,8 +13,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from golf_env.club.properties import check_mapping, number_field
-from golf_env.errors import ConfigError
+from golf_env.errors import ConfigError, brief
 from golf_env.geometry import MIRROR, mirror_matrix
+
+#: physical ranges of golf heads (checked on club files)
+MAX_MASS = 2.0
+MAX_OFFSET = 0.15
+MAX_INERTIA = 0.01
 
 _FIELDS = {"mass", "cg", "inertia", "face_center", "loft_deg", "lie_deg", "face_angle_deg", "handedness"}
 
@@ -95,9 +100,9 @@ class HeadSpec:
             try:
                 a = np.asarray(d[name], dtype=float)
             except (TypeError, ValueError):
-                raise ConfigError(f"expected numbers of shape {shape}, got {d[name]!r}", source, f"{prefix}.{name}")
+                raise ConfigError(f"expected numbers of shape {shape}, got {brief(d[name])}", source, f"{prefix}.{name}")
             if a.shape != shape or not np.all(np.isfinite(a)):
-                raise ConfigError(f"expected finite numbers of shape {shape}, got {d[name]!r}",
+                raise ConfigError(f"expected finite numbers of shape {shape}, got {brief(d[name])}",
                                   source, f"{prefix}.{name}")
             return a
 
@@ -106,12 +111,30 @@ class HeadSpec:
 
         hand = d.get("handedness", "right")
         if hand not in ("right", "left"):
-            raise ConfigError(f"expected 'right' or 'left', got {hand!r}", source, f"{prefix}.handedness")
+            raise ConfigError(f"expected 'right' or 'left', got {brief(hand)}", source, f"{prefix}.handedness")
         spec = cls(mass=num("mass"), cg=vec("cg", (3,)), inertia=vec("inertia", (3, 3)),
                    face_center=vec("face_center", (3,)), loft_deg=num("loft_deg"), lie_deg=num("lie_deg"),
                    face_angle_deg=num("face_angle_deg", 0.0), handedness=hand)
         spec.validate(source, prefix)
+        spec.check_plausible(source, prefix)
         return spec
+
+    def check_plausible(self, source: str = "<HeadSpec>", prefix: str = "head") -> None:
+        """The physical ranges of golf heads, checked on every club file: mass at most
+        :data:`MAX_MASS`, CG and face centre within :data:`MAX_OFFSET` of the tip, principal moments
+        at most :data:`MAX_INERTIA` (a driver's is ~5e-4 kg m^2)."""
+        if self.mass > MAX_MASS:
+            raise ConfigError(f"is {self.mass:g} kg; a golf head weighs at most {MAX_MASS:g} kg (mass in kg?)",
+                              source, f"{prefix}.mass")
+        for name in ("cg", "face_center"):
+            d = float(np.linalg.norm(getattr(self, name)))
+            if d > MAX_OFFSET:
+                raise ConfigError(f"is {d:.3g} m from the shaft tip; a golf head's points lie within {MAX_OFFSET:g} m "
+                                  "of it (metres, in the tip frame H)", source, f"{prefix}.{name}")
+        ev = np.linalg.eigvalsh(np.asarray(self.inertia))
+        if ev[-1] > MAX_INERTIA:
+            raise ConfigError(f"largest principal moment {ev[-1]:.3g} kg m^2 is beyond the {MAX_INERTIA:g} kg m^2 "
+                              "of any golf head (kg m^2 about the CG?)", source, f"{prefix}.inertia")
 
     def validate(self, source: str = "<HeadSpec>", prefix: str = "head") -> None:
         if self.mass < 0:

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
-from golf_env.errors import ConfigError
+from golf_env.errors import ConfigError, brief
 
 
 @dataclass(frozen=True)
@@ -62,7 +62,7 @@ class Property:
         num = yaml_number(raw)
         if num is not None:
             if not np.isfinite(num):
-                raise ConfigError(f"expected a finite number, got {raw!r}", source, fieldname)
+                raise ConfigError(f"expected a finite number, got {brief(raw)}", source, fieldname)
             return cls.constant(num)
         if isinstance(raw, Property):
             return raw
@@ -86,7 +86,7 @@ class Property:
                 raise ConfigError(f"table stations s must be strictly increasing, got {s.tolist()}",
                                   source, fieldname + ".table")
             return cls.table(rows)
-        raise ConfigError(f"expected a number, {{poly: [c0..c6]}} or {{table: [[s, v], ...]}}, got {raw!r}",
+        raise ConfigError(f"expected a number, {{poly: [c0..c6]}} or {{table: [[s, v], ...]}}, got {brief(raw)}",
                           source, fieldname)
 
     # ---- evaluation ---------------------------------------------------------------------------
@@ -107,8 +107,9 @@ class Property:
         return -np.inf, np.inf
 
     def check(self, s_lo: float, s_hi: float, source: str, fieldname: str, n: int = 201,
-              allow_zero: bool = False) -> None:
-        """Raise ConfigError unless the property is defined, finite and positive on [s_lo, s_hi]."""
+              allow_zero: bool = False, bounds: tuple | None = None) -> None:
+        """Raise ConfigError unless the property is defined, finite and positive on [s_lo, s_hi] (and,
+        with ``bounds = (lo, hi, unit)``, inside that physical range)."""
         lo, hi = self.span
         tol = 1e-9
         if lo > s_lo + tol or hi < s_hi - tol:
@@ -122,6 +123,13 @@ class Property:
             need = "non-negative" if allow_zero else "positive"
             raise ConfigError(f"must be {need} along the shaft, but is {v[i]:g} at s = {s[i]:.4f} m",
                               source, fieldname)
+        if bounds is not None:
+            b_lo, b_hi, unit = bounds
+            out = (v < b_lo) | (v > b_hi)
+            if np.any(out):
+                i = int(np.argmax(out))
+                raise ConfigError(f"is {v[i]:g} {unit} at s = {s[i]:.4f} m, outside the range of golf shafts "
+                                  f"[{b_lo:g}, {b_hi:g}] {unit}: check the value and its units", source, fieldname)
 
     def to_yaml(self):
         if self.kind == "constant":
@@ -160,7 +168,7 @@ def check_mapping(d, allowed, source: str, prefix: str | None, what: str) -> Non
         raise ConfigError(f"expected a mapping of {what}", source, prefix)
     unknown = set(d) - set(allowed)
     if unknown:
-        raise ConfigError(f"unknown field(s) {sorted(unknown)}; allowed: {sorted(allowed)}", source, prefix)
+        raise ConfigError(f"unknown field(s) {sorted(map(str, unknown))}; allowed: {sorted(allowed)}", source, prefix)
 
 
 def number_field(d: dict, name: str, source: str, prefix: str, default=None) -> float:
@@ -171,5 +179,18 @@ def number_field(d: dict, name: str, source: str, prefix: str, default=None) -> 
         return float(default)
     v = yaml_number(d[name])
     if v is None or not np.isfinite(v):
-        raise ConfigError(f"expected a finite number, got {d[name]!r}", source, f"{prefix}.{name}")
+        raise ConfigError(f"expected a finite number, got {brief(d[name])}", source, f"{prefix}.{name}")
     return v
+
+
+def text_field(value, source: str, fieldname: str, long: bool = False) -> str:
+    """A name (one line of at most 200 characters) or, with ``long``, a description (at most 4000):
+    a string, or a plain number written as text."""
+    if isinstance(value, bool) or not isinstance(value, (str, int, float)):
+        raise ConfigError(f"expected text, got {brief(value)}", source, fieldname)
+    text = str(value)
+    if long and len(text) > 4000:
+        raise ConfigError("expected at most 4000 characters", source, fieldname)
+    if not long and (len(text) > 200 or "\n" in text):
+        raise ConfigError("expected one line of at most 200 characters", source, fieldname)
+    return text

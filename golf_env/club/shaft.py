@@ -18,6 +18,11 @@ import numpy as np
 from golf_env.club.properties import Property, check_mapping, number_field
 from golf_env.errors import ConfigError
 
+#: physical ranges of golf shafts checked on every club file (value range, unit); SI as everywhere
+RANGES = {"length": (0.3, 1.5, "m"), "EI": (1.0, 2000.0, "N m^2"), "GJ": (1.0, 2000.0, "N m^2/rad"),
+          "EA": (1e4, 1e9, "N"), "mass_per_length": (0.005, 1.0, "kg/m"), "rotary_inertia": (0.0, 1e-3, "kg m"),
+          "polar_inertia": (0.0, 2e-3, "kg m")}
+
 _FIELDS = {"length", "clamp", "EI", "EI_y", "EI_z", "GJ", "EA", "mass_per_length", "rotary_inertia",
            "polar_inertia", "damping_ratio", "spine_angle_deg"}
 
@@ -88,8 +93,10 @@ class ShaftSpec:
             return Property.parse(d[name], source, f"{prefix}.{name}")
 
         length = num("length")
-        if length <= 0:
-            raise ConfigError(f"must be positive, got {length}", source, f"{prefix}.length")
+        lo, hi, _ = RANGES["length"]
+        if not lo <= length <= hi:
+            raise ConfigError(f"must be between {lo:g} and {hi:g} m (a golf shaft), got {length:g}", source,
+                              f"{prefix}.length")
         clamp = num("clamp")
         if not 0 <= clamp < length:
             raise ConfigError(f"clamp {clamp} m must satisfy 0 <= clamp < length ({length} m): "
@@ -108,18 +115,24 @@ class ShaftSpec:
             mass_per_length=prop("mass_per_length"), rotary_inertia=rot,
             polar_inertia=prop("polar_inertia", _scaled(rot, 2.0)),
             damping_ratio=num("damping_ratio", 0.01), spine_angle_deg=num("spine_angle_deg", 0.0))
-        spec.validate(source, prefix)
+        spec.validate(source, prefix, plausible=True)
         return spec
 
-    def validate(self, source: str = "<ShaftSpec>", prefix: str = "shaft") -> None:
-        """Check every property where the model samples it (raises ConfigError)."""
+    def validate(self, source: str = "<ShaftSpec>", prefix: str = "shaft", plausible: bool = False) -> None:
+        """Check every property where the model samples it (raises ConfigError); with ``plausible``
+        also against the physical ranges of golf shafts (:data:`RANGES`), as for every club file."""
         names = ["EI_y", "EI_z"] if self.EI_y is not self.EI_z else ["EI"]
+
+        def rng(name):
+            return RANGES["EI" if name.startswith("EI") else name] if plausible else None
+
         for name in names + ["GJ", "EA"]:
             p = self.EI_y if name in ("EI", "EI_y") else getattr(self, name)
-            p.check(self.clamp, self.length, source, f"{prefix}.{name}")
-        self.mass_per_length.check(0.0, self.length, source, f"{prefix}.mass_per_length")
-        self.rotary_inertia.check(0.0, self.length, source, f"{prefix}.rotary_inertia", allow_zero=True)
-        self.polar_inertia.check(0.0, self.length, source, f"{prefix}.polar_inertia", allow_zero=True)
+            p.check(self.clamp, self.length, source, f"{prefix}.{name}", bounds=rng(name))
+        self.mass_per_length.check(0.0, self.length, source, f"{prefix}.mass_per_length",
+                                   bounds=rng("mass_per_length"))
+        for name in ("rotary_inertia", "polar_inertia"):
+            getattr(self, name).check(0.0, self.length, source, f"{prefix}.{name}", allow_zero=True, bounds=rng(name))
         if not 0 <= self.damping_ratio < 1:
             raise ConfigError(f"must be in [0, 1), got {self.damping_ratio}", source, f"{prefix}.damping_ratio")
 

@@ -8,9 +8,10 @@ from pathlib import Path
 import yaml
 
 from golf_env.club.head import HeadSpec
-from golf_env.club.properties import check_mapping
+from golf_env.club.properties import check_mapping, text_field
 from golf_env.club.shaft import ShaftSpec
 from golf_env.errors import ConfigError
+from golf_env.files import read_yaml
 
 _FIELDS = {"name", "description", "flex", "shaft", "head"}
 
@@ -37,9 +38,9 @@ class ClubSpec:
             if k not in d:
                 raise ConfigError("is required", source, k)
         name = d.get("name", Path(source).stem if source and not source.startswith("<") else "club")
-        return cls(name=str(name), shaft=ShaftSpec.from_dict(d["shaft"], source),
-                   head=HeadSpec.from_dict(d["head"], source), description=str(d.get("description", "")),
-                   flex=str(d.get("flex", "")))
+        return cls(name=text_field(name, source, "name"), shaft=ShaftSpec.from_dict(d["shaft"], source),
+                   head=HeadSpec.from_dict(d["head"], source), description=text_field(d.get("description", ""), source, "description", long=True),
+                   flex=text_field(d.get("flex", ""), source, "flex"))
 
     @property
     def handedness(self) -> str:
@@ -66,12 +67,4 @@ class ClubSpec:
 
 def load_club_yaml(path) -> ClubSpec:
     """Read and validate a club YAML file (errors name the file and the field)."""
-    path = Path(path)
-    src = str(path)
-    if not path.is_file():
-        raise ConfigError("file not found", src)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"not valid YAML: {exc}", src) from None
-    return ClubSpec.from_dict(data, src)
+    return ClubSpec.from_dict(read_yaml(path, "a club"), str(path))

@@ -16,6 +16,7 @@ import numpy as np
 
 from golf_env.constants import GRAVITY
 from golf_env.errors import ConfigError
+from golf_env.files import MAX_STEPS
 
 N_DRIVE = 12  # A (3), alpha (3), omega products (6): the coefficients the model's matrices multiply
 N_COEFF = 15  # ... plus omega (3), which multiplies the gyroscopic matrices
@@ -214,10 +215,19 @@ except ImportError:  # pragma: no cover
 
 
 def n_steps(duration: float, dt: float, source: str, what: str = "motion lasts") -> int:
-    """Whole RK4 steps of ``dt`` in ``duration`` (s); a ConfigError when there is not one."""
+    """Whole RK4 steps of ``dt`` in ``duration`` (s); a ConfigError when there is not one, when ``dt``
+    is not a positive finite step, or when there are more than ``MAX_STEPS`` (checked before any
+    buffer is allocated)."""
+    if not (np.isfinite(dt) and dt > 0):
+        raise ConfigError(f"the RK4 step must be a positive finite number of seconds, got {float(dt)!r}", source, "dt")
+    if not np.isfinite(duration):
+        raise ConfigError(f"{what} {float(duration)!r} s", source, "t")
     N = int(np.floor(duration / dt + 1e-9))
     if N < 1:
         raise ConfigError(f"{what} {duration:g} s, shorter than one step of {dt:g} s", source, "t")
+    if N > MAX_STEPS:
+        raise ConfigError(f"{what} {duration:g} s: {N} steps of {dt:g} s, more than the {MAX_STEPS} accepted "
+                          "(a larger step, or a shorter motion)", source, "dt")
     return N
 
 

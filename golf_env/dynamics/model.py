@@ -51,6 +51,7 @@ from golf_env.club.spec import ClubSpec
 from golf_env.constants import GRAVITY
 from golf_env.dynamics.basis import ShapeBasis, gauss
 from golf_env.dynamics.drive import N_DRIVE, PAIRS
+from golf_env.errors import ConfigError
 from golf_env.geometry import cross3, skew
 
 _EYE = np.eye(3)
@@ -138,11 +139,17 @@ class ClubModel:
     def build(cls, club: ClubSpec, options: ModelOptions | None = None) -> "ClubModel":
         opt = options or ModelOptions()
         if opt.n_bend < 1 or opt.n_torsion < 1:
-            raise ValueError("n_bend and n_torsion must be >= 1")
+            raise ConfigError(f"n_bend ({opt.n_bend}) and n_torsion ({opt.n_torsion}) must be >= 1", "model options",
+                              "n_bend")
+        n_raw = 2 * opt.n_bend + opt.n_torsion
+        if opt.n_modes is not None and not 1 <= opt.n_modes <= n_raw:
+            raise ConfigError(f"n_modes = {opt.n_modes}, but the model has {n_raw} Ritz functions (2 n_bend + "
+                              f"n_torsion = 2 x {opt.n_bend} + {opt.n_torsion}): give 1 to {n_raw}", "model options",
+                              "n_modes")
         raw = assemble_raw(club.shaft, club.head, opt)
         M, Ke = raw["M"], raw["Ke"]
         w2, Phi = _eigh(Ke, M)
-        m = len(w2) if opt.n_modes is None else min(opt.n_modes, len(w2))
+        m = len(w2) if opt.n_modes is None else opt.n_modes
         w2, Phi = w2[:m], Phi[:, :m]
         # fix the sign of each mode: largest raw component positive (reproducible output)
         idx = np.argmax(np.abs(Phi), axis=0)

@@ -16,7 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-from golf_env.errors import ConfigError
+from golf_env.errors import ConfigError, brief
+from golf_env.files import MAX_C3D_BYTES, MAX_SAMPLES, read_text, size_check
 
 UNIT_SCALE = {"m": 1.0, "mm": 1e-3, "cm": 1e-2}
 # rotations taking a lab frame whose vertical is the named axis (right-handed) to Z-up
@@ -43,6 +44,7 @@ class MarkerSet:
     xyz: np.ndarray
     labels: list
     source: str = "<markers>"
+    vertical_from: str = ""  # where the lab's vertical axis came from (error messages)
 
     @property
     def rate(self) -> float:
@@ -61,7 +63,7 @@ class MarkerSet:
 
     def copy(self, xyz=None, t=None) -> "MarkerSet":
         return MarkerSet(self.t.copy() if t is None else t, self.xyz.copy() if xyz is None else xyz,
-                         list(self.labels), self.source)
+                         list(self.labels), self.source, self.vertical_from)
 
     def rotated(self, R) -> "MarkerSet":
         return self.copy(xyz=np.einsum("ij,nkj->nki", np.asarray(R, dtype=float), self.xyz))
@@ -74,10 +76,12 @@ def infer_vertical(xyz: np.ndarray, upper: list[int], lower: list[int], frames: 
     return "xyz"[i], float(np.sign(d[i]))
 
 
-def to_z_up(ms: MarkerSet, vertical: str | None, upper=None, lower=None) -> MarkerSet:
+def to_z_up(ms: MarkerSet, vertical: str | None, upper=None, lower=None, vertical_from: str = "") -> MarkerSet:
     """Rotate a capture into a Z-up frame: ``vertical`` in {"x", "y", "z"}, or None to infer it
-    from the static club (``upper``: grip markers, ``lower``: head markers)."""
+    from the static club (``upper``: grip markers, ``lower``: head markers). ``vertical_from`` says
+    where a given vertical came from (kept for the pipeline's plausibility check)."""
     if vertical is None:
+        vertical_from = "inferred from the still club"
         if not upper or not lower:
             raise ConfigError("give the vertical axis or the grip and head markers to infer it", ms.source, "vertical")
         axis, sign = infer_vertical(ms.xyz, [ms.index(n) for n in upper], [ms.index(n) for n in lower])
@@ -86,8 +90,21 @@ def to_z_up(ms: MarkerSet, vertical: str | None, upper=None, lower=None) -> Mark
                               f"-{axis} up? name it with vertical", ms.source, "vertical")
         vertical = axis
     if vertical not in _TO_Z_UP:
-        raise ConfigError(f"vertical must be x, y or z, got {vertical!r}", ms.source, "vertical")
-    return ms.rotated(_TO_Z_UP[vertical])
+        raise ConfigError(f"vertical must be x, y or z, got {brief(vertical)}", ms.source, "vertical")
+    out = ms.rotated(_TO_Z_UP[vertical])
+    out.vertical_from = f"vertical = {vertical}, {vertical_from}" if vertical_from else f"vertical = {vertical}"
+    return out
+
+
+#: fewest frames of a capture (a swing at the slowest lab rate, 50 Hz, lasts more than 1 s)
+MIN_FRAMES = 50
+
+
+def _check_frames(n: int, source: str) -> None:
+    if n < MIN_FRAMES:
+        raise ConfigError(f"has {n} frames; a recorded swing needs at least {MIN_FRAMES}", source, "frames")
+    if n > MAX_SAMPLES:
+        raise ConfigError(f"has {n} frames, more than the {MAX_SAMPLES} accepted", source, "frames")
 
 
 def read_c3d(path, vertical: str | None = "z", upper=None, lower=None) -> MarkerSet:
@@ -97,22 +114,29 @@ def read_c3d(path, vertical: str | None = "z", upper=None, lower=None) -> Marker
     except ImportError:  # pragma: no cover
         raise ConfigError("reading C3D needs the 'mocap' extra: pip install golf_env[mocap]", str(path)) from None
     path = Path(path)
-    if not path.is_file():
-        raise ConfigError("file not found", str(path))
-    c = ezc3d.c3d(str(path))
-    point = c["parameters"]["POINT"]
-    labels = [str(x).strip() for x in point["LABELS"]["value"]]
+    size_check(path, "a C3D capture", MAX_C3D_BYTES)
+    try:
+        c = ezc3d.c3d(str(path))
+        point = c["parameters"]["POINT"]
+        labels = [str(x).strip() for x in point["LABELS"]["value"]]
+        n_frames = int(c["header"]["points"]["last_frame"]) - int(c["header"]["points"]["first_frame"]) + 1
+    except Exception as exc:  # noqa: BLE001 - ezc3d raises OSError, RuntimeError, ... on a bad file
+        raise ConfigError(f"not a readable C3D file ({type(exc).__name__}: {exc})", str(path)) from None
+    _check_frames(n_frames, str(path))
     units = str(point["UNITS"]["value"][0]).strip().lower() if "UNITS" in point else "m"
     if units not in UNIT_SCALE:
-        raise ConfigError(f"unsupported POINT:UNITS {units!r}; expected one of {sorted(UNIT_SCALE)}", str(path),
+        raise ConfigError(f"unsupported POINT:UNITS {brief(units)}; expected one of {sorted(UNIT_SCALE)}", str(path),
                           "POINT:UNITS")
     rate = float(point["RATE"]["value"][0])
+    if not (np.isfinite(rate) and 10.0 <= rate <= 100_000.0):
+        raise ConfigError(f"expected a frame rate of 10 Hz to 100 kHz, got {rate:g}", str(path), "POINT:RATE")
     pts = np.asarray(c["data"]["points"], dtype=float)[:3].transpose(2, 1, 0) * UNIT_SCALE[units]  # (n, k, 3)
     res = c["data"]["meta_points"]["residuals"]
     if res.size:
         pts[np.asarray(res[0]).T < 0] = np.nan
     t = np.arange(pts.shape[0]) / rate
-    return to_z_up(MarkerSet(t, pts, labels, str(path)), vertical, upper, lower)
+    _check_frames(t.size, str(path))
+    return to_z_up(MarkerSet(t, pts, labels, str(path)), vertical, upper, lower, "as given (--vertical)")
 
 
 def write_c3d(path, ms: MarkerSet, units: str = "mm") -> None:
@@ -136,23 +160,21 @@ def read_marker_csv(path, vertical: str | None = None, upper=None, lower=None) -
     """Read a marker CSV (see the module docstring)."""
     path = Path(path)
     src = str(path)
-    if not path.is_file():
-        raise ConfigError("file not found", src)
     meta = {}
     rows = []
-    with path.open(newline="") as fh:
-        for line in fh:
-            if line.startswith("#"):
-                key, _, val = line[1:].partition(":")
-                meta[key.strip().lower()] = val.strip().lower()
-            else:
-                rows.append(line)
+    for line in read_text(path, "a marker CSV").splitlines():
+        if line.startswith("#"):
+            key, _, val = line[1:].partition(":")
+            meta[key.strip().lower()] = val.strip().lower()
+        elif line.strip():
+            rows.append(line)
     table = list(csv.reader(rows))
     if not table:
         raise ConfigError("no header", src)
+    _check_frames(len(table) - 1, src)
     header = [h.strip() for h in table[0]]
     if header[0] != "t":
-        raise ConfigError(f"the first column must be 't' (s), got {header[0]!r}", src, "header")
+        raise ConfigError(f"the first column must be 't' (s), got {brief(header[0])}", src, "header")
     names = []
     for i in range(1, len(header), 3):
         trip = header[i: i + 3]
@@ -162,7 +184,7 @@ def read_marker_csv(path, vertical: str | None = None, upper=None, lower=None) -
         names.append(base)
     units = meta.get("units", "m")
     if units not in UNIT_SCALE:
-        raise ConfigError(f"unsupported units {units!r}; expected one of {sorted(UNIT_SCALE)}", src, "units")
+        raise ConfigError(f"unsupported units {brief(units)}; expected one of {sorted(UNIT_SCALE)}", src, "units")
     data = np.full((len(table) - 1, len(header)), np.nan)
     for r, row in enumerate(table[1:]):
         if len(row) != len(header):
@@ -178,8 +200,12 @@ def read_marker_csv(path, vertical: str | None = None, upper=None, lower=None) -
     if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
         raise ConfigError("time must be finite and increase strictly", src, "t")
     xyz = data[:, 1:].reshape(len(t), len(names), 3) * UNIT_SCALE[units]
-    vertical = meta.get("vertical", vertical)
-    return to_z_up(MarkerSet(t, xyz, names, src), vertical, upper, lower)
+    said = meta.get("vertical")
+    if said is not None and vertical is not None and said != vertical:
+        raise ConfigError(f"the file's '# vertical: {said}' line contradicts the vertical {vertical} named on the command "
+                          "line; remove one of them", src, "vertical")
+    where = "from the file's '# vertical:' line" if said is not None else "as given (--vertical)"
+    return to_z_up(MarkerSet(t, xyz, names, src), said or vertical, upper, lower, where)
 
 
 def write_marker_csv(path, ms: MarkerSet, units: str = "m", vertical: str = "z") -> None:
@@ -203,4 +229,4 @@ def read_markers(path, **kw) -> MarkerSet:
         return read_c3d(path, **kw)
     if suffix == ".csv":
         return read_marker_csv(path, **kw)
-    raise ConfigError(f"unknown marker file type {suffix!r}: expected .c3d or .csv", str(path))
+    raise ConfigError(f"unknown marker file type {brief(suffix)}: expected .c3d or .csv", str(path))

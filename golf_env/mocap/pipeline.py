@@ -15,7 +15,7 @@ import numpy as np
 
 from golf_env.constants import BALL_RADIUS, IMPACT_WINDOW
 from golf_env.errors import ConfigError
-from golf_env.impact import face_metrics, find_impact
+from golf_env.impact import MAX_SPEED, face_metrics, find_impact
 from golf_env.mocap import cleaning
 from golf_env.mocap.club_frame import CAL_MARKERS, calibrate_club_markers, club_frames, face_track
 from golf_env.mocap.markers import MarkerSet
@@ -44,9 +44,12 @@ class RecoveredSwing:
         g = x[:, 0] + ball_radius
         near = np.all(np.abs(x[:, 1:]) < IMPACT_WINDOW, axis=1)
         idx = np.nonzero((g[:-1] < 0) & (g[1:] >= 0) & near[:-1])[0]
+        if self.strike_frame is not None:
+            idx = idx[idx <= self.strike_frame]
         if not idx.size:
-            raise ConfigError("the measured face centre never reaches the ball", "mocap", "head markers")
-        i = int(idx[-1]) if self.strike_frame is None else int(idx[idx <= self.strike_frame][-1])
+            raise ConfigError("the measured face centre never passes the ball toward the target: is the capture cut "
+                              "before impact?", self.grip.source, "head markers")
+        i = int(idx[-1])
         u = -g[i] / (g[i + 1] - g[i])
         t_star = self.t[i] + u * (self.t[i + 1] - self.t[i])
         lo = max(0, i - max(5, int(round(0.014 / (self.t[1] - self.t[0])))))
@@ -54,7 +57,60 @@ class RecoveredSwing:
         v = np.array([np.polynomial.polynomial.polyder(np.polynomial.polynomial.polyfit(tt, x[lo: i + 1, k], 3))[0]
                       for k in range(3)])
         n = self.face_normal[i] + u * (self.face_normal[i + 1] - self.face_normal[i])
-        return {"time_s": float(t_star), **face_metrics(n, v)}
+        out = {"time_s": float(t_star), **face_metrics(n, v)}
+        speed = out["club_speed_mps"]
+        if not MIN_STRIKE_SPEED <= speed <= MAX_SPEED:
+            raise ConfigError(f"the measured head passes the ball at {speed:.3g} m/s, outside the {MIN_STRIKE_SPEED:g}-"
+                              f"{MAX_SPEED:g} m/s of a ball strike: is the capture cut before impact, or are its units "
+                              "wrong?", self.grip.source, "head markers")
+        return out
+
+
+#: the slowest head pass of the ball plane taken as a strike (m/s; the simulator's streaming detector's too)
+MIN_STRIKE_SPEED = 5.0
+#: a rigid marker cluster's mean marker spacing (m) ...
+CLUSTER_SPACING = (0.005, 0.5)
+#: ... and the grip-to-head cluster distance at address, as a fraction of the club's length
+CLUB_SPAN = (0.4, 1.3)
+
+
+def _units_hint(value: float, typical: float) -> str:
+    """' (the data look K times too large/small)' for the power of ten K nearest value / typical."""
+    k = 10.0 ** round(float(np.log10(value / typical)))
+    if k == 1.0:
+        return ""
+    return f" (the data look {k:g} times too large)" if k > 1 else f" (the data look {1 / k:g} times too small)"
+
+
+def check_capture(ms: MarkerSet, grip_markers, head_markers, still: slice, club) -> None:
+    """Plausibility of a capture's units and vertical axis at the still address (ConfigError naming
+    the file and the likely cause): each cluster's markers :data:`CLUSTER_SPACING` apart, the grip
+    and head clusters :data:`CLUB_SPAN` club lengths apart, and the club hanging from grip to head
+    (the grip above the head by at least a third of their distance: a club at address is inclined by
+    its lie, ~60 deg, and the declared or inferred vertical is wrong if it looks level or upside down)."""
+    src = ms.source
+    pos = {}
+    for name, cluster in (("grip", grip_markers), ("head", head_markers)):
+        x = ms.get(cluster)[still]
+        d = np.nanmean([np.linalg.norm(x[:, a] - x[:, b], axis=1) for a, b in ((0, 1), (0, 2), (1, 2))])
+        lo, hi = CLUSTER_SPACING
+        if not lo <= d <= hi:
+            raise ConfigError(f"the {name} markers {', '.join(cluster)} are {d:.3g} m apart at address; a rigid cluster's "
+                              f"are {lo * 1e3:g} mm to {hi:g} m apart: are the file's units right"
+                              f"{_units_hint(d, 0.1)}?", src, "units")
+        pos[name] = np.nanmean(x, axis=(0, 1))
+    span = float(np.linalg.norm(pos["grip"] - pos["head"]))
+    L = club.shaft.length
+    lo, hi = CLUB_SPAN
+    if not lo * L <= span <= hi * L:
+        raise ConfigError(f"the grip and head clusters are {span:.3g} m apart at address, where the {L:.3g} m club puts "
+                          f"them {lo * L:.2g}-{hi * L:.2g} m apart: are the file's units right"
+                          f"{_units_hint(span, 0.8 * L)}?", src, "units")
+    rise = float(pos["grip"][2] - pos["head"][2])
+    if rise < span / 3.0:
+        raise ConfigError(f"with {ms.vertical_from or 'this vertical'}, the grip sits {rise:+.2f} m above the head at "
+                          f"address, {span:.2f} m from it: a club at address hangs from grip to head, so the lab's "
+                          "vertical axis is another one (name it with --vertical x|y|z)", src, "vertical")
 
 
 def detect_strike(ms: MarkerSet, head_markers, drop: float = 0.15) -> int | None:
@@ -99,6 +155,13 @@ def recover_swing(capture: MarkerSet, club, grip_markers, head_markers, calibrat
     (``benchmarks/mocap_recovery.py``). ``f_hi_head``: the head markers' (measured head only).
     ``start``/``address_lead``: where the grip motion starts (``cleaning.trim_waggle``).
     """
+    for name, cluster in (("grip_markers", grip_markers), ("head_markers", head_markers)):
+        if len(cluster) != 3 or len(set(cluster)) != 3:
+            raise ConfigError(f"a rigid cluster needs exactly three distinct markers, got {list(cluster)}",
+                              capture.source, name)
+    if set(grip_markers) & set(head_markers):
+        raise ConfigError(f"marker(s) {sorted(set(grip_markers) & set(head_markers))} are named in both clusters",
+                          capture.source, "head_markers")
     log = {}
     ms = capture
     for cluster in (grip_markers, head_markers):
@@ -113,6 +176,7 @@ def recover_swing(capture: MarkerSet, club, grip_markers, head_markers, calibrat
     sub = cleaning.velocity_filter(sub, list(grip_markers), f_hi=f_hi, cluster=True)
     sub = cleaning.velocity_filter(sub, list(head_markers), f_hi=f_hi_head, split_frame=strike, cluster=True)
     still, _, _ = cleaning.static_phase(sub, list(grip_markers))
+    check_capture(sub, grip_markers, head_markers, still, club)
     if calibration is None:
         missing = [m for m in CAL_MARKERS if m not in capture.labels]
         if missing:
@@ -146,13 +210,16 @@ def compare(rec: RecoveredSwing, club, dt: float = 1e-3) -> dict:
     meas = rec.measured_impact()
     res = simulate(club, rec.grip, dt=dt)
     sim = find_impact(res)
+    if not sim.impact:
+        raise ConfigError(f"the simulated club {club.name} does not strike the ball on the recovered grip motion "
+                          f"({sim.reason}); no comparison", rec.grip.source, "club")
+    sim.check_physical(f"{rec.grip.source}: club {club.name} on the recovered grip motion")
     out = {"measured": meas, "simulated": sim.to_dict()}
-    if sim.impact:
-        t0 = sim["time_s"]
-        sel = (rec.t > t0 - 0.05) & (rec.t <= t0)
-        sim_fc = np.stack([np.interp(rec.t[sel], res.t, res.face_center[0][:, k]) for k in range(3)], axis=1)
-        out["rms_head_trajectory_last_50ms_m"] = float(np.sqrt(np.mean(np.sum((sim_fc - rec.face_center[sel]) ** 2,
-                                                                           axis=1))))
-        out["difference"] = {k: sim[k] - meas[k] for k in ("club_speed_mps", "face_angle_deg", "club_path_deg",
-                                                           "attack_angle_deg", "dynamic_loft_deg")}
+    t0 = sim["time_s"]
+    sel = (rec.t > t0 - 0.05) & (rec.t <= t0)
+    sim_fc = np.stack([np.interp(rec.t[sel], res.t, res.face_center[0][:, k]) for k in range(3)], axis=1)
+    out["rms_head_trajectory_last_50ms_m"] = float(np.sqrt(np.mean(np.sum((sim_fc - rec.face_center[sel]) ** 2,
+                                                                       axis=1))))
+    out["difference"] = {k: sim[k] - meas[k] for k in ("club_speed_mps", "face_angle_deg", "club_path_deg",
+                                                       "attack_angle_deg", "dynamic_loft_deg")}
     return out

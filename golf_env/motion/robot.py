@@ -37,6 +37,7 @@ import numpy as np
 from golf_env.club.head import address_rotation
 from golf_env.constants import BALL_RADIUS, GRAVITY
 from golf_env.dynamics.basis import gauss
+from golf_env.errors import ConfigError
 from golf_env.geometry import MIRROR, cross3, mirror_matrix, rotation_about, rx, rz
 from golf_env.dynamics.drive import transform_pack, unpack_frames
 from golf_env.motion.base import BatchMotion, FrameKinematics, GripMotion
@@ -133,7 +134,8 @@ class PendulumDrive:
         g = Y[:, 1] - theta_imp
         idx = np.nonzero((g[:-1] < 0) & (g[1:] >= 0))[0]
         if not idx.size:
-            raise RuntimeError("passive-wrist drive: the club never reached the ball within 1 s; raise the hub torque")
+            raise ConfigError("the passive-wrist drive's club never reaches the ball within 1 s (raise the hub torque)",
+                              "passive-wrist drive", "hub_torque")
         i = int(idx[0])
         # impact time: root of the cubic Hermite of the club angle on [t_i, t_i+1]
         T = float(t[i] + cubic_hermite_root(g[i], Y[i, 3] * step, g[i + 1], Y[i + 1, 3] * step) * step)
@@ -316,11 +318,11 @@ class ProgrammedDrive:
         vals = paths.club(grid) - theta_imp
         idx = np.nonzero((vals[:-1] < 0) & (vals[1:] >= 0))[0]
         if not idx.size:
-            raise RuntimeError("programmed drive: the club angle never reaches the ball")
+            raise ConfigError("the club angle never reaches the ball", "programmed drive", "club_deg")
         T = brentq(g, grid[idx[0]], grid[idx[0] + 1], xtol=1e-12)
         if T + follow_through > t[-1]:
-            raise RuntimeError(f"programmed drive: keyframes end {t[-1] - T:.3f} s after impact, "
-                               f"{follow_through:.3f} s of follow-through are needed")
+            raise ConfigError(f"keyframes end {t[-1] - T:.3f} s after impact, {follow_through:.3f} s of follow-through "
+                              "are needed", "programmed drive", "t_s")
         return paths, T
 
 

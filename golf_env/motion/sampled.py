@@ -11,6 +11,7 @@ converted to rotations at the file edge, never differentiated.
 from __future__ import annotations
 
 import csv
+import io
 import math
 from pathlib import Path
 
@@ -18,7 +19,8 @@ import numpy as np
 from scipy.interpolate import CubicHermiteSpline, PPoly, make_interp_spline
 from scipy.spatial.transform import Rotation
 
-from golf_env.errors import ConfigError
+from golf_env.errors import ConfigError, brief
+from golf_env.files import MAX_SAMPLES, read_text
 from golf_env.motion.base import FrameKinematics, GripMotion
 from golf_env.motion.euler import from_euler313, to_euler313
 
@@ -49,6 +51,15 @@ class SampledGripMotion(GripMotion):
         position = np.asarray(position, dtype=float)
         R = np.asarray(R, dtype=float)
         _check_samples(t, {"position": position, "R": R}, source)
+        if position.shape != (t.size, 3) or R.shape != (t.size, 3, 3):
+            raise ConfigError(f"expected position (n, 3) and R (n, 3, 3) for {t.size} samples, got {position.shape} "
+                              f"and {R.shape}", source, "R")
+        err = np.abs(np.einsum("nji,njk->nik", R, R) - np.eye(3)).max(axis=(1, 2))
+        det = np.linalg.det(R)
+        if np.any(err > 1e-6) or np.any(det <= 0):
+            i = int(np.argmax((err > 1e-6) | (det <= 0)))
+            raise ConfigError(f"sample {i} is not a rotation matrix (|R^T R - I| = {err[i]:.2g}, det = {det[i]:.3g})",
+                              source, "R")
         if len(t) < 6:
             raise ConfigError(f"needs at least 6 samples for a quintic spline, got {len(t)}", source, "t")
         self.source = source
@@ -103,20 +114,23 @@ class SampledGripMotion(GripMotion):
         """Read a grip CSV (header ``t,x,y,z,psi,theta,phi`` + optional derivative columns)."""
         path = Path(path)
         src = str(path)
-        if not path.is_file():
-            raise ConfigError("file not found", src)
-        with path.open(newline="") as fh:
-            rows = list(csv.reader(fh))
-        if not rows:
-            raise ConfigError("empty file", src)
+        text = read_text(path, "a grip CSV")
+        rows = [r for r in csv.reader(io.StringIO(text, newline="")) if r]
+        if len(rows) - 1 > MAX_SAMPLES:
+            raise ConfigError(f"has {len(rows) - 1} rows, more than the {MAX_SAMPLES} accepted", src, "t")
         header = [h.strip() for h in rows[0]]
+        twice = sorted({h for h in header if header.count(h) > 1})
+        if twice:
+            raise ConfigError(f"column(s) {twice} appear more than once", src, "header")
         missing = [c for c in POSE_COLUMNS if c not in header]
         if missing:
             raise ConfigError(f"missing column(s) {missing}; expected header {','.join(POSE_COLUMNS)} "
                               f"(+ optional {','.join(DERIV_COLUMNS)})", src, "header")
         unknown = [c for c in header if c not in POSE_COLUMNS + DERIV_COLUMNS]
         if unknown:
-            raise ConfigError(f"unknown column(s) {unknown}", src, "header")
+            raise ConfigError(f"unknown column(s) {[brief(c, 30) for c in unknown[:5]]}", src, "header")
+        if len(rows) < 7:
+            raise ConfigError(f"has {len(rows) - 1} data rows; a swing needs at least 6 samples", src, "t")
         data = np.empty((len(rows) - 1, len(header)))
         for i, row in enumerate(rows[1:]):
             if len(row) != len(header):
@@ -125,16 +139,17 @@ class SampledGripMotion(GripMotion):
                 try:
                     data[i, j] = float(cell)
                 except ValueError:
-                    raise ConfigError(f"row {i + 2}: '{cell}' is not a number", src, header[j]) from None
+                    raise ConfigError(f"row {i + 2}: {brief(cell, 30)} is not a number", src, header[j]) from None
         col = {h: data[:, j] for j, h in enumerate(header)}
         for h in header:
             bad = ~np.isfinite(col[h])
             if np.any(bad):
                 r = int(np.argmax(bad)) + 2
-                raise ConfigError(f"non-finite value (NaN or inf) at row {r} (t = {col['t'][r - 2]!r})", src, h)
+                raise ConfigError(f"non-finite value (NaN or inf) at row {r} (t = {brief(col['t'][r - 2])})", src, h)
         _check_samples(col["t"], {}, src)
         R = from_euler313(col["psi"], col["theta"], col["phi"])
         pos = np.stack([col["x"], col["y"], col["z"]], axis=1)
+        check_plausible(col["t"], pos, R, src)
 
         def group(names):
             if all(n in col for n in names):
@@ -276,6 +291,40 @@ def write_grip_csv(path, kin: FrameKinematics, derivatives: bool = True) -> None
     np.savetxt(path, np.hstack(cols), delimiter=",", header=",".join(header), comments="", fmt="%.10g")
 
 
+#: a grip CSV describes one swing: at most this long (s) ...
+MAX_DURATION = 30.0
+#: ... with the butt point slower than this (m/s; hands reach ~8 m/s, the butt of a tour drive ~10) ...
+MAX_GRIP_SPEED = 40.0
+#: ... and the club frame turning slower than this (rad/s; a tour drive peaks near 50)
+MAX_GRIP_RATE = 200.0
+
+
+def check_plausible(t, position, R, source: str) -> None:
+    """Refuse samples that cannot be a golf swing in seconds, metres and radians (a ConfigError that
+    names the likely unit mistake): a duration beyond :data:`MAX_DURATION`, a butt speed beyond
+    :data:`MAX_GRIP_SPEED` or a rotation rate beyond :data:`MAX_GRIP_RATE` between samples."""
+    span = float(t[-1] - t[0])
+    if span > MAX_DURATION:
+        hint = " the times look like milliseconds" if span / 1000.0 <= MAX_DURATION else ""
+        raise ConfigError(f"the samples span {span:.4g} s; a swing lasts seconds (at most {MAX_DURATION:g} s "
+                          f"accepted):{hint or ' are the times in seconds?'}", source, "t")
+    dt = np.diff(t)
+    speed = np.linalg.norm(np.diff(position, axis=0), axis=1) / dt
+    if speed.max() > MAX_GRIP_SPEED:
+        i = int(np.argmax(speed))
+        raise ConfigError(f"the grip moves at {speed[i]:.4g} m/s between t = {t[i]:.4g} and {t[i + 1]:.4g} s, faster "
+                          f"than the {MAX_GRIP_SPEED:g} m/s of any swing: are the positions in metres (not mm or cm)?",
+                          source, "x,y,z")
+    rel = np.einsum("nji,njk->nik", R[:-1], R[1:])  # R_i^T R_{i+1}
+    angle = np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0))
+    rate = angle / dt
+    if rate.max() > MAX_GRIP_RATE:
+        i = int(np.argmax(rate))
+        raise ConfigError(f"the club turns at {rate[i]:.4g} rad/s between t = {t[i]:.4g} and {t[i + 1]:.4g} s, faster "
+                          f"than the {MAX_GRIP_RATE:g} rad/s of any swing: are the Euler angles in radians (not "
+                          "degrees), and sampled often enough?", source, "psi,theta,phi")
+
+
 def _check_samples(t, arrays: dict, source: str) -> None:
     if t.ndim != 1 or t.size < 2:
         raise ConfigError("needs a 1-D array of at least two times", source, "t")
@@ -285,8 +334,8 @@ def _check_samples(t, arrays: dict, source: str) -> None:
     dt = np.diff(t)
     if np.any(dt <= 0):
         i = int(np.argmax(dt <= 0))
-        raise ConfigError(f"time must increase strictly: t[{i}] = {t[i]!r} s is followed by t[{i + 1}] = "
-                          f"{t[i + 1]!r} s (CSV rows {i + 2} and {i + 3})", source, "t")
+        raise ConfigError(f"time must increase strictly: t[{i}] = {brief(t[i])} s is followed by t[{i + 1}] = "
+                          f"{brief(t[i + 1])} s (CSV rows {i + 2} and {i + 3})", source, "t")
     for name, a in arrays.items():
         if a.shape[0] != t.size or not np.all(np.isfinite(a)):
             raise ConfigError(f"expected {t.size} finite samples", source, name)

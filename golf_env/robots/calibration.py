@@ -3,7 +3,9 @@
 A root solve on the drive scale (a dynamically similar pendulum, torques x k^2 and times / k, or
 the servo program's time scale) makes the *flexible* club's face-centre speed at impact equal the
 target; then the robot is moved so the ball meets the face centre and the arc is shifted to the
-profile's attack angle (rounds until the strike is within 0.5 mm and the attack within 0.05 deg).
+profile's attack angle (rounds until the strike is within 0.5 mm and the attack within 0.05 deg; a
+strike left beyond the profile's ``strike_tolerance_m`` after five rounds, or a drive that does not
+reach the ball, is a ConfigError naming the profile).
 Every simulation uses the caller's model options and step. Results are kept in a bounded cache per
 (profile, club, swing length, model options, step).
 """
@@ -20,6 +22,7 @@ from scipy.optimize import brentq
 
 from golf_env.dynamics.model import ClubModel, ModelOptions
 from golf_env.dynamics.physics import DEFAULT_DT
+from golf_env.errors import ConfigError
 from golf_env.geometry import face_frame
 from golf_env.impact import find_impact
 from golf_env.motion.robot import TIMING_STEP, RobotBatch
@@ -158,10 +161,18 @@ def calibrate(profile, club, use_cache: bool = True, full_swing: bool = False, o
 
     def measure(k):
         if k not in seen:
-            robot = profile.robot(club, k, placement, attack_in, full_swing=full_swing)
+            try:
+                robot = profile.robot(club, k, placement, attack_in, full_swing=full_swing)
+            except ConfigError as exc:
+                raise ConfigError(f"with the drive scaled by {k:.3g} toward {profile.target_speed_mph:.1f} mph the robot "
+                                  f"does not reach the ball with {club.name} ({exc}): this robot cannot swing this "
+                                  "club at that speed", profile.path or profile.name, "target.club_speed_mph") from None
             rep = find_impact(simulate(model=model, motion=robot, dt=dt))
             if not rep.impact:
-                raise RuntimeError(f"{profile.name}: no impact during calibration ({rep.reason})")
+                raise ConfigError(f"with the drive scaled by {k:.3g} toward {profile.target_speed_mph:.1f} mph, the "
+                                  f"face centre of {club.name} does not reach the ball ({rep.reason}): this robot "
+                                  "cannot swing this club at that speed", profile.path or profile.name,
+                                  "target.club_speed_mph")
             seen[k] = (rep, robot)
         state["rep"], state["robot"] = seen[k]
         return state["rep"]
@@ -186,6 +197,11 @@ def calibrate(profile, club, use_cache: bool = True, full_swing: bool = False, o
         placement = placement + (d_toe * toe + d_high * up)
         attack_in += d_att
     rep = state["rep"]
+    offset = float(np.hypot(rep["impact_toe_offset_m"], rep["impact_high_offset_m"]))
+    if offset > profile.strike_tolerance:
+        raise ConfigError(f"after {it} rounds the calibrated swing strikes {offset * 1e3:.1f} mm from the face centre of "
+                          f"{club.name}, beyond the profile's {profile.strike_tolerance * 1e3:g} mm",
+                          profile.path or profile.name, "target.strike_tolerance_m")
     cal = Calibration(profile=profile.name, club=club.name, scale=float(k), placement=tuple(placement.tolist()),
                       attack_input_deg=float(attack_in), club_speed_mps=rep["club_speed_mps"],
                       target_speed_mps=profile.target_speed, attack_deg=rep["attack_angle_deg"],

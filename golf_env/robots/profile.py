@@ -13,7 +13,7 @@ Schema (documented with examples in ``robot_profiles/README.md``)::
     target: {club_speed_mph: 109.0, strike_tolerance_m: 0.010}
     repeatability: {speed_sd_pct: 0.5, timing_sd_ms: 1.0, setup_sd_mm: [1.0, 1.0, 1.0], aim_sd_deg: 0.1}
 
-Files are read with ``yaml.safe_load`` and validated: errors name the file and the field.
+Files are read with ``golf_env.files.read_yaml`` (no aliases, bounded) and validated: errors name the file and the field.
 
 Calibration (``golf_env.robots.calibration``) sets the drive for a club so the *flexible* club's
 face-centre speed at impact equals the target, struck on the face centre at the profile's attack
@@ -29,14 +29,13 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
-import yaml
-
 from golf_env.club.catalog import get_club
-from golf_env.club.properties import check_mapping, number_field
+from golf_env.club.properties import check_mapping, number_field, text_field
 from golf_env.constants import MPH
 from golf_env.dynamics.model import ModelOptions
 from golf_env.dynamics.physics import DEFAULT_DT
-from golf_env.errors import ConfigError
+from golf_env.errors import ConfigError, brief
+from golf_env.files import read_yaml
 from golf_env.motion.robot import TIMING_STEP, PendulumDrive, ProgrammedDrive, RobotBatch, SwingRobot
 from golf_env.robots.calibration import Calibration, calibrate, speed_sensitivities
 STYLES = ("passive-wrist", "programmed")
@@ -47,6 +46,25 @@ _PASSIVE_FIELDS = {  # YAML name -> (PendulumDrive field, factor to SI)
     "wrist_torque_max_Nm": ("wrist_torque_max", 1.0), "brake_time_s": ("brake_time", 1.0),
     "brake_ratio": ("brake_ratio", 1.0), "release_torque_Nm": ("release_torque", 1.0),
 }
+#: physical ranges of the profile fields (inclusive), checked on every profile file
+RANGES = {"robot.passive_wrist.arm_top_deg": (-270.0, -20.0), "robot.passive_wrist.wrist_cock_deg": (-180.0, 0.0),
+          "robot.passive_wrist.brake_ratio": (0.0, 1.5), "robot.passive_wrist.release_torque_Nm": (0.0, 1000.0),
+          "robot.passive_wrist.hub_torque_Nm": (0.0, 5000.0), "robot.passive_wrist.arm_mass_kg": (0.0, 100.0),
+          "robot.passive_wrist.arm_inertia_kgm2": (0.0, 50.0), "robot.passive_wrist.release_time_s": (0.0, 1.0),
+          "robot.passive_wrist.brake_time_s": (0.0, 1.0), "robot.passive_wrist.wrist_torque_max_Nm": (0.0, 1000.0),
+          "setup.path_deg": (-20.0, 20.0), "setup.attack_deg": (-15.0, 15.0), "setup.face_roll_deg": (-30.0, 30.0),
+          "target.strike_tolerance_m": (1e-4, 0.02)}
+
+
+def _ranged(d: dict, name: str, source: str, prefix: str, default=None) -> float:
+    """number_field, then inside RANGES[prefix.name] (a ConfigError naming the field and the range)."""
+    v = number_field(d, name, source, prefix, default)
+    lo, hi = RANGES[f"{prefix}.{name}"]
+    if not lo <= v <= hi:
+        raise ConfigError(f"must be between {lo:g} and {hi:g}, got {v:g}", source, f"{prefix}.{name}")
+    return v
+
+
 _POSITIVE = {"hub_torque_Nm", "arm_mass_kg", "arm_inertia_kgm2", "release_time_s", "wrist_torque_max_Nm",
              "brake_time_s"}
 
@@ -96,6 +114,7 @@ class RobotProfile:
     description: str = ""
     source: str = ""
     raw: dict = field(default_factory=dict, repr=False, compare=False)
+    path: str = field(default="", compare=False)  # the file it was read from (error messages)
 
     @property
     def target_speed_mph(self) -> float:
@@ -172,13 +191,7 @@ def load_profile(name_or_path) -> RobotProfile:
         if not p.is_file():
             raise ConfigError(f"unknown robot profile '{key}'; shipped profiles: {', '.join(list_profiles())}",
                               "profile")
-    if not p.is_file():
-        raise ConfigError("file not found", str(p))
-    try:
-        data = yaml.safe_load(p.read_text())
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"not valid YAML: {exc}", str(p)) from None
-    return profile_from_dict(data, str(p))
+    return profile_from_dict(read_yaml(p, "a robot profile"), str(p))
 
 
 def profile_from_dict(d: dict, source: str = "<dict>") -> RobotProfile:
@@ -191,7 +204,7 @@ def profile_from_dict(d: dict, source: str = "<dict>") -> RobotProfile:
     check_mapping(robot, {"style", "arm_length_m", "passive_wrist", "programmed"}, source, "robot", "robot fields")
     style = robot.get("style")
     if style not in STYLES:
-        raise ConfigError(f"unknown drive style {style!r}; expected one of {', '.join(STYLES)}", source, "robot.style")
+        raise ConfigError(f"unknown drive style {brief(style)}; expected one of {', '.join(STYLES)}", source, "robot.style")
     arm = number_field(robot, "arm_length_m", source, "robot", 0.62)
     if not 0.2 <= arm <= 1.5:
         raise ConfigError(f"must be a positive link length between 0.2 and 1.5 m, got {arm}", source,
@@ -202,7 +215,7 @@ def profile_from_dict(d: dict, source: str = "<dict>") -> RobotProfile:
         kw = {}
         for yname, (fname, factor) in _PASSIVE_FIELDS.items():
             if yname in pw:
-                v = number_field(pw, yname, source, "robot.passive_wrist")
+                v = _ranged(pw, yname, source, "robot.passive_wrist")
                 if yname in _POSITIVE and v <= 0:
                     raise ConfigError(f"must be positive, got {v}", source, f"robot.passive_wrist.{yname}")
                 kw[fname] = v * factor
@@ -239,7 +252,7 @@ def profile_from_dict(d: dict, source: str = "<dict>") -> RobotProfile:
     check_mapping(setup, {"handedness", "path_deg", "attack_deg", "face_roll_deg"}, source, "setup", "set-up fields")
     hand = setup.get("handedness", "right")
     if hand not in ("right", "left"):
-        raise ConfigError(f"expected 'right' or 'left', got {hand!r}", source, "setup.handedness")
+        raise ConfigError(f"expected 'right' or 'left', got {brief(hand)}", source, "setup.handedness")
     target = d["target"]
     check_mapping(target, {"club_speed_mph", "club_speed_mps", "strike_tolerance_m"}, source, "target", "target fields")
     if "club_speed_mph" in target:
@@ -269,12 +282,12 @@ def profile_from_dict(d: dict, source: str = "<dict>") -> RobotProfile:
             raise ConfigError("standard deviations must be finite and >= 0", source, "repeatability.setup_sd_mm")
         rkw["setup_sd_mm"] = tuple(float(x) for x in sd)
     return RobotProfile(
-        name=str(d.get("name", Path(source).stem)), style=style, drive=drive, arm_length=arm, target_speed=speed,
-        handedness=hand, path_deg=number_field(setup, "path_deg", source, "setup", 0.0),
-        attack_deg=number_field(setup, "attack_deg", source, "setup", 0.0),
-        face_roll_deg=number_field(setup, "face_roll_deg", source, "setup", 0.0),
-        strike_tolerance=number_field(target, "strike_tolerance_m", source, "target", 0.010),
-        repeatability=Repeatability(**rkw), description=str(d.get("description", "")),
-        source=str(d.get("source", "")), raw=copy.deepcopy(d))
+        name=text_field(d.get("name", Path(source).stem), source, "name"), style=style, drive=drive, arm_length=arm, target_speed=speed,
+        handedness=hand, path_deg=_ranged(setup, "path_deg", source, "setup", 0.0),
+        attack_deg=_ranged(setup, "attack_deg", source, "setup", 0.0),
+        face_roll_deg=_ranged(setup, "face_roll_deg", source, "setup", 0.0),
+        strike_tolerance=_ranged(target, "strike_tolerance_m", source, "target", 0.010),
+        repeatability=Repeatability(**rkw), description=text_field(d.get("description", ""), source, "description", long=True),
+        source=text_field(d.get("source", ""), source, "source", long=True), raw=copy.deepcopy(d), path=source)
 
 

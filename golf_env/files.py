@@ -1,0 +1,221 @@
+"""Input files read within bounds, result folders written atomically (DESIGN section 7).
+
+Reading: every input file is read through :func:`read_text` or :func:`read_yaml`, which refuse a
+file larger than its limit, a file that is not UTF-8 text (a binary or UTF-16 file), and, for YAML,
+anchors and aliases (a 1 KB file of nested aliases expands to gigabytes) and nesting deeper than
+:data:`MAX_YAML_DEPTH`. The limits on arrays sized from input (samples, frames, integration steps)
+are documented here and checked by the readers and the simulator before they allocate.
+
+Writing: a command's result folder is a :class:`ResultFolder`. It is checked before any work (not a
+file, not a previous result unless ``overwrite``, and writable: its temporary sibling is created at
+once), the files go into the hidden temporary sibling ``.NAME.partial-PID-XXXX``, and only a complete
+result is moved into place (a rename). A failed or killed run leaves the target as it was: absent, or
+the previous complete result.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+import yaml
+
+from golf_env.errors import ConfigError
+
+#: largest YAML file read (bytes): a club or profile file is a few kB
+MAX_YAML_BYTES = 1 << 20
+#: largest text file read (bytes): a grip or marker CSV of a long, fast capture
+MAX_TEXT_BYTES = 256 << 20
+#: largest binary capture (C3D) read (bytes)
+MAX_C3D_BYTES = 1 << 30
+#: deepest nesting of YAML collections accepted
+MAX_YAML_DEPTH = 20
+#: most samples (rows) of a grip CSV and frames of a marker capture
+MAX_SAMPLES = 500_000
+#: most RK4 steps of one simulated swing (a 0.33 s downswing at 0.1 ms takes 3,300)
+MAX_STEPS = 1_000_000
+
+
+class _Refused(yaml.YAMLError):
+    pass
+
+
+class _BoundedLoader(yaml.SafeLoader):
+    """PyYAML's safe loader without anchors, aliases or deep nesting."""
+
+    def __init__(self, stream):
+        super().__init__(stream)
+        self._depth = 0
+
+    def compose_node(self, parent, index):
+        event = self.peek_event()
+        if isinstance(event, yaml.NodeEvent) and (isinstance(event, yaml.AliasEvent) or event.anchor is not None):
+            mark = event.start_mark
+            raise _Refused(f"line {mark.line + 1}: YAML anchors and aliases (&name, *name) are not accepted; "
+                           "write the values out")
+        self._depth += 1
+        try:
+            if self._depth > MAX_YAML_DEPTH:
+                raise _Refused(f"line {event.start_mark.line + 1}: nested deeper than {MAX_YAML_DEPTH} levels")
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+
+def _human(n: int) -> str:
+    return f"{n / (1 << 20):.1f} MiB" if n >= 1 << 20 else f"{n / 1024:.1f} KiB"
+
+
+def size_check(path, what: str, limit: int) -> int:
+    """The size of the file ``path`` in bytes (ConfigError: missing, not a file, larger than ``limit``)."""
+    p = Path(path)
+    src = str(p)
+    if not p.exists():
+        raise ConfigError("file not found", src)
+    if not p.is_file():
+        raise ConfigError(f"is not a file (expected {what})", src)
+    size = p.stat().st_size
+    if size > limit:
+        raise ConfigError(f"is {_human(size)}, larger than the {_human(limit)} accepted for {what}", src)
+    if size == 0:
+        raise ConfigError(f"is empty (expected {what})", src)
+    return size
+
+
+def read_bytes(path, what: str, limit: int) -> bytes:
+    """The bytes of ``path`` (ConfigError: missing, not a file, empty, larger than ``limit``, unreadable)."""
+    p = Path(path)
+    size_check(p, what, limit)
+    src = str(p)
+    try:
+        return p.read_bytes()
+    except OSError as exc:
+        raise ConfigError(f"cannot be read: {exc.strerror}", src) from None
+
+
+def read_text(path, what: str, limit: int = MAX_TEXT_BYTES) -> str:
+    """The UTF-8 text of ``path`` (a byte-order mark is dropped); a binary file is refused."""
+    raw = read_bytes(path, what, limit)
+    if not raw.strip():
+        raise ConfigError(f"is empty (expected {what})", str(path))
+    if b"\x00" in raw:
+        raise ConfigError(f"is not a text file (NUL bytes; expected {what} as UTF-8 text)", str(path))
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"is not UTF-8 text (byte 0x{raw[exc.start]:02x} at offset {exc.start}; expected {what})",
+                          str(path)) from None
+
+
+def read_yaml(path, what: str) -> dict:
+    """A YAML mapping from ``path``, read within bounds (see the module docstring)."""
+    text = read_text(path, what, MAX_YAML_BYTES)
+    try:
+        data = yaml.load(text, Loader=_BoundedLoader)  # noqa: S506 - a SafeLoader subclass
+    except yaml.YAMLError as exc:
+        detail = " ".join(str(exc).split())
+        raise ConfigError(f"not valid YAML: {detail}", str(path)) from None
+    if not isinstance(data, dict):
+        raise ConfigError(f"expected a YAML mapping of fields ({what}), got {type(data).__name__}", str(path))
+    return data
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+class ResultFolder:
+    """A result folder written atomically (see the module docstring).
+
+    ``out = ResultFolder(path, overwrite)`` checks the target and creates its temporary sibling;
+    ``with out as tmp:`` writes the files into ``tmp`` and, when the block completes, moves them into
+    place; :meth:`discard` (also called when the block raises) removes the temporary folder and the
+    parent folders this object created.
+    """
+
+    def __init__(self, path, overwrite: bool = False, field: str = "--out"):
+        self.path = Path(path)
+        src = str(self.path)
+        if self.path.exists() and not self.path.is_dir():
+            raise ConfigError("exists and is not a folder; name a folder for the results", src, field)
+        if self.path.is_dir() and any(self.path.iterdir()) and not overwrite:
+            raise ConfigError("already holds a result; pass --overwrite to replace it, or name another folder",
+                              src, field)
+        self._created = []
+        parent = self.path.absolute().parent
+        missing = []
+        while not parent.exists():
+            missing.append(parent)
+            parent = parent.parent
+        if not parent.is_dir():
+            raise ConfigError(f"cannot be created: {parent} is not a folder", src, field)
+        try:
+            for d in reversed(missing):
+                d.mkdir()
+                self._created.append(d)
+            self._clean_stale()
+            self.tmp = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.partial-{os.getpid()}-",
+                                             dir=self.path.absolute().parent))
+        except OSError as exc:
+            self._remove_created()
+            raise ConfigError(f"cannot be written: {exc.strerror}", src, field) from None
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(self.tmp, 0o777 & ~umask)
+
+    def _clean_stale(self) -> None:
+        """Remove temporary folders of earlier runs into this target that were killed."""
+        for p in self.path.absolute().parent.glob(f".{self.path.name}.partial-*"):
+            try:
+                pid = int(p.name.rsplit(".partial-", 1)[1].split("-")[0])
+            except ValueError:
+                continue
+            if not _pid_alive(pid):
+                shutil.rmtree(p, ignore_errors=True)
+
+    def _remove_created(self) -> None:
+        for d in reversed(self._created):
+            try:
+                d.rmdir()
+            except OSError:
+                break
+        self._created = []
+
+    def discard(self) -> None:
+        """Remove the temporary folder (and the parents this object created); the target is untouched."""
+        shutil.rmtree(self.tmp, ignore_errors=True)
+        self._remove_created()
+
+    def commit(self) -> Path:
+        """Move the complete result into place (replacing a previous one) and return its path."""
+        old = None
+        if self.path.is_dir():
+            if any(self.path.iterdir()):
+                old = self.path.with_name(f".{self.path.name}.old-{os.getpid()}")
+                shutil.rmtree(old, ignore_errors=True)
+                os.rename(self.path, old)
+            else:
+                self.path.rmdir()
+        os.rename(self.tmp, self.path)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+        self._created = []
+        return self.path
+
+    def __enter__(self) -> Path:
+        return self.tmp
+
+    def __exit__(self, exc_type, exc, tb) -> bool:
+        if exc_type is None:
+            self.commit()
+        else:
+            self.discard()
+        return False

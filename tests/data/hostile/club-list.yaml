@@ -1,0 +1,2 @@
+- shaft
+- head

@@ -1,0 +1,91 @@
+"""Results are written atomically (DESIGN section 7): a failed or killed run never leaves a folder that
+looks like a complete result; the target holds nothing, or the previous complete result."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from golf_env import cli
+from golf_env.simulate import SwingResult
+
+ROOT = Path(__file__).resolve().parents[1]
+CAPTURE = ["mocap", str(ROOT / "examples/data/synthetic_swing.c3d"), "--grip-markers", "GRIP1,GRIP2,GRIP3",
+           "--head-markers", "HEAD1,HEAD2,HEAD3", "--calibration", str(ROOT / "examples/data/synthetic_calibration.c3d")]
+
+
+def _partials(out: Path):
+    return sorted(p.name for p in out.parent.glob(f".{out.name}.*"))
+
+
+def test_a_write_failing_midway_leaves_the_target_as_it_was(tmp_path, monkeypatch, capsys):
+    out = tmp_path / "res"
+
+    def broken(self, path):
+        Path(path).write_text("t,face_x\n0.0,")  # half a file, then the disk is full
+        raise OSError(28, "No space left on device", str(path))
+
+    monkeypatch.setattr(SwingResult, "save_csv", broken)
+    assert cli.main(["simulate", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "No space left on device" in err[0] and "swing.csv" in err[0]
+    assert not out.exists() and _partials(out) == []
+    monkeypatch.undo()
+    assert cli.main(["simulate", "--out", str(out)]) == 0  # a complete result ...
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    monkeypatch.setattr(SwingResult, "save_csv", broken)
+    assert cli.main(["simulate", "--out", str(out), "--overwrite"]) == 2  # ... survives a failed replacement
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before and _partials(out) == []
+
+
+def test_an_existing_result_is_replaced_only_with_overwrite(tmp_path, capsys):
+    out = tmp_path / "res"
+    assert cli.main(["simulate", "--out", str(out)]) == 0
+    first = json.loads((out / "impact.json").read_text())
+    assert cli.main(["simulate", "--out", str(out), "--motion", "iron-byron"]) == 2
+    assert "--overwrite" in capsys.readouterr().err
+    assert json.loads((out / "impact.json").read_text()) == first
+    assert cli.main(["simulate", "--out", str(out), "--motion", "iron-byron", "--overwrite"]) == 0
+    second = json.loads((out / "impact.json").read_text())
+    assert second["club_speed_mps"] != first["club_speed_mps"] and _partials(out) == []
+
+
+def _kill_mid_write(argv, out: Path):
+    """Start the command, SIGKILL it as soon as its temporary folder holds a file; True if it was
+    killed while writing (False if it finished first)."""
+    proc = subprocess.Popen([sys.executable, "-m", "golf_env.cli", *argv, "--out", str(out), "--overwrite"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 300
+    while proc.poll() is None and time.monotonic() < deadline:
+        tmp = [p for p in out.parent.glob(f".{out.name}.partial-*") if p.is_dir()]
+        if tmp and any(True for _ in os.scandir(tmp[0])):
+            proc.send_signal(signal.SIGKILL)
+            proc.wait()
+            return True
+        time.sleep(0.0005)
+    proc.wait()
+    return False
+
+
+@pytest.mark.parametrize("argv,files", [(["simulate"], {"impact.json", "swing.npz", "swing.csv"}),
+                                        (CAPTURE, {"grip.csv", "measured_head.csv", "comparison.json"})],
+                         ids=["simulate", "mocap"])
+def test_a_run_killed_while_writing_leaves_nothing_or_the_previous_result(tmp_path, argv, files):
+    fresh = tmp_path / "fresh"
+    killed = _kill_mid_write(argv, fresh)
+    assert killed, "the command finished before it could be killed mid-write"
+    assert not fresh.exists()  # nothing that looks like a result
+    used = tmp_path / "used"
+    assert cli.main([*argv, "--out", str(used)]) == 0
+    before = {p.name: p.read_bytes() for p in used.iterdir()}
+    assert set(before) == files
+    assert _kill_mid_write(argv, used)
+    assert {p.name: p.read_bytes() for p in used.iterdir()} == before  # the previous complete result
+    assert _partials(used) != []  # the killed run's temporary folder (hidden, never the target) ...
+    assert cli.main([*argv, "--out", str(used), "--overwrite"]) == 0
+    assert _partials(used) == []  # ... is removed by the next run into the same target
