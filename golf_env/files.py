@@ -142,8 +142,14 @@ class ResultFolder:
     """
 
     def __init__(self, path, overwrite: bool = False, field: str = "--out"):
+        if not str(path).strip():
+            raise ConfigError("expected the name of a folder for the results, got an empty name", "command line",
+                              field)
         self.path = Path(path)
         src = str(self.path)
+        if self.path.name in ("", ".", ".."):
+            raise ConfigError("expected the name of a new or result folder, not the current or parent folder", src,
+                              field)
         if self.path.exists() and not self.path.is_dir():
             raise ConfigError("exists and is not a folder; name a folder for the results", src, field)
         if self.path.is_dir() and any(self.path.iterdir()) and not overwrite:

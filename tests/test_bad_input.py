@@ -141,3 +141,37 @@ def test_cli_reports_bad_input_without_traceback(tmp_path):
     rows[3][1] = "nan"
     r = run_cli("simulate", "--motion", str(grip_csv(tmp_path, rows)), "--out", str(tmp_path / "o"))
     assert r.returncode == 2 and "non-finite" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_sampled_motion_refuses_matrices_that_are_not_rotations():
+    t = np.linspace(0.0, 0.3, 20)
+    R = np.repeat(np.eye(3)[None], 20, axis=0)
+    R[7] = np.diag([1.0, 1.0, -1.0])  # a reflection
+    with pytest.raises(ConfigError, match=r"field 'R'.*sample 7 is not a rotation"):
+        SampledGripMotion(t, np.zeros((20, 3)), R)
+    R[7] = 1.01 * np.eye(3)  # not orthonormal
+    with pytest.raises(ConfigError, match=r"sample 7 is not a rotation"):
+        SampledGripMotion(t, np.zeros((20, 3)), R)
+
+
+def test_swing_result_does_not_extrapolate_past_its_end():
+    r = simulate()
+    r.at(float(r.t[-1]))
+    with pytest.raises(ValueError, match="outside the simulated interval"):
+        r.at(float(r.t[-1]) + 0.01)
+    with pytest.raises(ValueError, match="outside the simulated interval"):
+        r.at(float(r.t[0]) - 0.01)
+
+
+def test_more_modes_than_the_model_has_is_refused_not_clipped():
+    from golf_env.dynamics.model import ClubModel, ModelOptions
+
+    with pytest.raises(ConfigError, match=r"n_modes = 30.*12 Ritz functions"):
+        ClubModel.build(get_club(), ModelOptions(n_modes=30))
+
+
+def test_a_diverging_swing_names_the_club_and_the_motion():
+    from golf_env.dynamics.model import ModelOptions
+
+    with pytest.raises(SimulationError, match=r"club driver-S on motion default-swing.*step 0.001 s"):
+        simulate("driver-S", "default", options=ModelOptions(n_modes=12))  # the 12th mode is beyond RK4 at 1 ms

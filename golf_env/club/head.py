@@ -17,6 +17,7 @@ from golf_env.errors import ConfigError, brief
 from golf_env.geometry import MIRROR, mirror_matrix
 
 #: physical ranges of golf heads (checked on club files)
+MIN_MASS = 0.05
 MAX_MASS = 2.0
 MAX_OFFSET = 0.15
 MAX_INERTIA = 0.01
@@ -120,11 +121,11 @@ class HeadSpec:
         return spec
 
     def check_plausible(self, source: str = "<HeadSpec>", prefix: str = "head") -> None:
-        """The physical ranges of golf heads, checked on every club file: mass at most
+        """The physical ranges of golf heads, checked on every club file: mass from :data:`MIN_MASS` to
         :data:`MAX_MASS`, CG and face centre within :data:`MAX_OFFSET` of the tip, principal moments
         at most :data:`MAX_INERTIA` (a driver's is ~5e-4 kg m^2)."""
-        if self.mass > MAX_MASS:
-            raise ConfigError(f"is {self.mass:g} kg; a golf head weighs at most {MAX_MASS:g} kg (mass in kg?)",
+        if not MIN_MASS <= self.mass <= MAX_MASS:
+            raise ConfigError(f"is {self.mass:g} kg; a golf head weighs {MIN_MASS:g} to {MAX_MASS:g} kg (mass in kg?)",
                               source, f"{prefix}.mass")
         for name in ("cg", "face_center"):
             d = float(np.linalg.norm(getattr(self, name)))

@@ -199,6 +199,11 @@ def read_marker_csv(path, vertical: str | None = None, upper=None, lower=None) -
     t = data[:, 0]
     if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
         raise ConfigError("time must be finite and increase strictly", src, "t")
+    rate = 1.0 / float(np.median(np.diff(t)))
+    if not 10.0 <= rate <= 100_000.0:
+        hint = " the times look like milliseconds" if 10.0 <= rate * 1000 <= 100_000.0 else " are the times in seconds?"
+        raise ConfigError(f"the frames are {1 / rate:.4g} s apart ({rate:.4g} Hz); a capture samples at 10 Hz to 100 kHz:"
+                          f"{hint}", src, "t")
     xyz = data[:, 1:].reshape(len(t), len(names), 3) * UNIT_SCALE[units]
     said = meta.get("vertical")
     if said is not None and vertical is not None and said != vertical:

@@ -70,8 +70,10 @@ class RecoveredSwing:
 MIN_STRIKE_SPEED = 5.0
 #: a rigid marker cluster's mean marker spacing (m) ...
 CLUSTER_SPACING = (0.005, 0.5)
-#: ... and the grip-to-head cluster distance at address, as a fraction of the club's length
+#: ... and the grip-to-head cluster distance, as a fraction of the club's length
 CLUB_SPAN = (0.4, 1.3)
+#: the least rise of the line from the head cluster to the grip cluster at address (deg)
+MIN_ADDRESS_RISE_DEG = 40.0
 
 
 def _units_hint(value: float, typical: float) -> str:
@@ -82,35 +84,44 @@ def _units_hint(value: float, typical: float) -> str:
     return f" (the data look {k:g} times too large)" if k > 1 else f" (the data look {1 / k:g} times too small)"
 
 
-def check_capture(ms: MarkerSet, grip_markers, head_markers, still: slice, club) -> None:
-    """Plausibility of a capture's units and vertical axis at the still address (ConfigError naming
-    the file and the likely cause): each cluster's markers :data:`CLUSTER_SPACING` apart, the grip
-    and head clusters :data:`CLUB_SPAN` club lengths apart, and the club hanging from grip to head
-    (the grip above the head by at least a third of their distance: a club at address is inclined by
-    its lie, ~60 deg, and the declared or inferred vertical is wrong if it looks level or upside down)."""
+def check_units(ms: MarkerSet, grip_markers, head_markers, club) -> None:
+    """Plausibility of a capture's units over all its frames (ConfigError naming the file and the
+    likely factor): each rigid cluster's markers :data:`CLUSTER_SPACING` apart and the grip and head
+    clusters :data:`CLUB_SPAN` club lengths apart (medians over the frames)."""
     src = ms.source
-    pos = {}
+    centre = {}
     for name, cluster in (("grip", grip_markers), ("head", head_markers)):
-        x = ms.get(cluster)[still]
-        d = np.nanmean([np.linalg.norm(x[:, a] - x[:, b], axis=1) for a, b in ((0, 1), (0, 2), (1, 2))])
+        x = ms.get(cluster)
+        d = float(np.nanmedian(np.concatenate([np.linalg.norm(x[:, a] - x[:, b], axis=1)
+                                               for a, b in ((0, 1), (0, 2), (1, 2))])))
         lo, hi = CLUSTER_SPACING
         if not lo <= d <= hi:
-            raise ConfigError(f"the {name} markers {', '.join(cluster)} are {d:.3g} m apart at address; a rigid cluster's "
-                              f"are {lo * 1e3:g} mm to {hi:g} m apart: are the file's units right"
-                              f"{_units_hint(d, 0.1)}?", src, "units")
-        pos[name] = np.nanmean(x, axis=(0, 1))
-    span = float(np.linalg.norm(pos["grip"] - pos["head"]))
+            raise ConfigError(f"the {name} markers {', '.join(cluster)} are {d:.3g} m apart; a rigid cluster's are "
+                              f"{lo * 1e3:g} mm to {hi:g} m apart: are the file's units right{_units_hint(d, 0.1)}?",
+                              src, "units")
+        centre[name] = np.nanmean(x, axis=1)
+    span = float(np.nanmedian(np.linalg.norm(centre["grip"] - centre["head"], axis=1)))
     L = club.shaft.length
     lo, hi = CLUB_SPAN
     if not lo * L <= span <= hi * L:
-        raise ConfigError(f"the grip and head clusters are {span:.3g} m apart at address, where the {L:.3g} m club puts "
-                          f"them {lo * L:.2g}-{hi * L:.2g} m apart: are the file's units right"
-                          f"{_units_hint(span, 0.8 * L)}?", src, "units")
-    rise = float(pos["grip"][2] - pos["head"][2])
-    if rise < span / 3.0:
-        raise ConfigError(f"with {ms.vertical_from or 'this vertical'}, the grip sits {rise:+.2f} m above the head at "
-                          f"address, {span:.2f} m from it: a club at address hangs from grip to head, so the lab's "
-                          "vertical axis is another one (name it with --vertical x|y|z)", src, "vertical")
+        raise ConfigError(f"the grip and head clusters are {span:.3g} m apart, where the {L:.3g} m club puts them "
+                          f"{lo * L:.2g}-{hi * L:.2g} m apart: are the file's units right{_units_hint(span, 0.8 * L)}?",
+                          src, "units")
+
+
+def check_vertical(ms: MarkerSet, grip_markers, head_markers, still: slice) -> None:
+    """The club at the still address hangs from grip to head along the capture's (declared or
+    inferred) vertical: from the head cluster to the grip cluster, the vertical is the largest
+    component and rises at least :data:`MIN_ADDRESS_RISE_DEG` (a club at address is inclined by about
+    its lie, 55-65 deg; along a horizontal axis it would rise at most ~35 deg). A ConfigError names
+    the file, where the vertical came from, and the axis the data suggest."""
+    d = np.nanmean(ms.get(grip_markers)[still], axis=(0, 1)) - np.nanmean(ms.get(head_markers)[still], axis=(0, 1))
+    span = float(np.linalg.norm(d))
+    rise = float(np.degrees(np.arcsin(np.clip(d[2] / span, -1.0, 1.0))))
+    if rise < MIN_ADDRESS_RISE_DEG or abs(d[2]) < max(abs(d[0]), abs(d[1])):
+        raise ConfigError(f"with {ms.vertical_from or 'this vertical'}, the club at address rises {rise:+.0f} deg from head "
+                          f"to grip; a club at address hangs from grip to head at about its lie (55-65 deg), so the "
+                          "lab's vertical axis is another one (name it with --vertical x|y|z)", ms.source, "vertical")
 
 
 def detect_strike(ms: MarkerSet, head_markers, drop: float = 0.15) -> int | None:
@@ -162,6 +173,7 @@ def recover_swing(capture: MarkerSet, club, grip_markers, head_markers, calibrat
     if set(grip_markers) & set(head_markers):
         raise ConfigError(f"marker(s) {sorted(set(grip_markers) & set(head_markers))} are named in both clusters",
                           capture.source, "head_markers")
+    check_units(capture, grip_markers, head_markers, club)
     log = {}
     ms = capture
     for cluster in (grip_markers, head_markers):
@@ -176,7 +188,7 @@ def recover_swing(capture: MarkerSet, club, grip_markers, head_markers, calibrat
     sub = cleaning.velocity_filter(sub, list(grip_markers), f_hi=f_hi, cluster=True)
     sub = cleaning.velocity_filter(sub, list(head_markers), f_hi=f_hi_head, split_frame=strike, cluster=True)
     still, _, _ = cleaning.static_phase(sub, list(grip_markers))
-    check_capture(sub, grip_markers, head_markers, still, club)
+    check_vertical(sub, grip_markers, head_markers, still)
     if calibration is None:
         missing = [m for m in CAL_MARKERS if m not in capture.labels]
         if missing:

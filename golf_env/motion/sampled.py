@@ -128,7 +128,7 @@ class SampledGripMotion(GripMotion):
                               f"(+ optional {','.join(DERIV_COLUMNS)})", src, "header")
         unknown = [c for c in header if c not in POSE_COLUMNS + DERIV_COLUMNS]
         if unknown:
-            raise ConfigError(f"unknown column(s) {[brief(c, 30) for c in unknown[:5]]}", src, "header")
+            raise ConfigError(f"unknown column(s) {', '.join(brief(c, 30) for c in unknown[:5])}", src, "header")
         if len(rows) < 7:
             raise ConfigError(f"has {len(rows) - 1} data rows; a swing needs at least 6 samples", src, "t")
         data = np.empty((len(rows) - 1, len(header)))
@@ -291,7 +291,8 @@ def write_grip_csv(path, kin: FrameKinematics, derivatives: bool = True) -> None
     np.savetxt(path, np.hstack(cols), delimiter=",", header=",".join(header), comments="", fmt="%.10g")
 
 
-#: a grip CSV describes one swing: at most this long (s) ...
+#: a grip CSV describes one swing: at least and at most this long (s) ...
+MIN_DURATION = 0.1
 MAX_DURATION = 30.0
 #: ... with the butt point slower than this (m/s; hands reach ~8 m/s, the butt of a tour drive ~10) ...
 MAX_GRIP_SPEED = 40.0
@@ -301,9 +302,12 @@ MAX_GRIP_RATE = 200.0
 
 def check_plausible(t, position, R, source: str) -> None:
     """Refuse samples that cannot be a golf swing in seconds, metres and radians (a ConfigError that
-    names the likely unit mistake): a duration beyond :data:`MAX_DURATION`, a butt speed beyond
+    names the likely unit mistake): a duration outside [:data:`MIN_DURATION`, :data:`MAX_DURATION`], a butt speed beyond
     :data:`MAX_GRIP_SPEED` or a rotation rate beyond :data:`MAX_GRIP_RATE` between samples."""
     span = float(t[-1] - t[0])
+    if span < MIN_DURATION:
+        raise ConfigError(f"the samples span {span:.4g} s; a swing lasts at least {MIN_DURATION:g} s: are the times in "
+                          "seconds?", source, "t")
     if span > MAX_DURATION:
         hint = " the times look like milliseconds" if span / 1000.0 <= MAX_DURATION else ""
         raise ConfigError(f"the samples span {span:.4g} s; a swing lasts seconds (at most {MAX_DURATION:g} s "

@@ -255,6 +255,8 @@ def profile_from_dict(d: dict, source: str = "<dict>") -> RobotProfile:
         raise ConfigError(f"expected 'right' or 'left', got {brief(hand)}", source, "setup.handedness")
     target = d["target"]
     check_mapping(target, {"club_speed_mph", "club_speed_mps", "strike_tolerance_m"}, source, "target", "target fields")
+    if "club_speed_mph" in target and "club_speed_mps" in target:
+        raise ConfigError("give the club speed once, in mph or in m/s, not both", source, "target.club_speed_mps")
     if "club_speed_mph" in target:
         speed = number_field(target, "club_speed_mph", source, "target") * MPH
     elif "club_speed_mps" in target:

@@ -64,6 +64,7 @@ def clubs():
     club("damping-above-one", "shaft", "damping_ratio", 1.5)
     club("head-mass-huge", "head", "mass", 1e6)
     club("head-mass-negative", "head", "mass", -0.2)
+    club("head-mass-zero", "head", "mass", 0.0)
     club("cg-far", "head", "cg", [3.0, 0.0, 0.0])
     club("face-center-far", "head", "face_center", [0.0, -3.0, 0.0])
     club("inertia-not-positive", "head", "inertia", [[1e-4, 0, 0], [0, -2e-4, 0], [0, 0, 3e-4]])
@@ -110,6 +111,7 @@ def grips():
     grip("ragged-row", rows=rows[:10] + [rows[10][:4]] + rows[11:])
     grip("time-backwards", rows=rows[:20] + [rows[21], rows[20]] + rows[22:])
     grip("times-in-ms", rows=scaled(["t"], 1e3))
+    grip("times-divided-by-1000", rows=scaled(["t"], 1e-3))
     grip("times-1e4-too-long", rows=scaled(["t"], 1e4))
     grip("positions-in-mm", rows=scaled(["x", "y", "z"], 1e3))
     grip("angles-in-degrees", rows=scaled(["psi", "theta", "phi"], 180.0 / np.pi))
@@ -136,6 +138,7 @@ def profiles():
     prof("zero-speed", setter("target", "club_speed_mph", value=0.0))
     prof("1000mph", setter("target", "club_speed_mph", value=1000.0))
     prof("path-90deg", setter("setup", "path_deg", value=90.0))
+    prof("speed-twice", setter("target", "club_speed_mps", value=10.0))
     prof("brake-ratio-negative", setter("robot", "passive_wrist", "brake_ratio", value=-0.5))
     prof("strike-tolerance-negative", setter("target", "strike_tolerance_m", value=-0.01))
     prof("style-unknown", setter("robot", "style", value="telekinetic"))
@@ -167,7 +170,14 @@ def captures():
     cap("two-rows", meta, body[:3])
     cap("units-unknown", ["# units: inch", "# vertical: y"], body[:200])
     cap("vertical-wrong", ["# units: mm", "# vertical: z"], body)
-    cap("mm-labelled-cm", ["# units: cm", "# vertical: y"], body)
+    cap("mm-labelled-cm", ["# units: cm", "# vertical: y"], body[:300])
+    cap("mm-labelled-m", ["# units: m", "# vertical: y"], body[:300])
+
+    def ms_times(row):
+        cells = row.split(",")
+        return ",".join([f"{float(cells[0]) * 1e3:.3f}"] + cells[1:])
+
+    cap("times-in-ms", meta, body[:1] + [ms_times(r) for r in body[1:300]])
     cap("cut-before-impact", meta, body[: int(0.6 * len(body))])
     (HERE / "markers-binary.csv").write_bytes(bytes(np.random.default_rng(5).integers(0, 256, 4096, dtype=np.uint8)))
 
