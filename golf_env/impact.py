@@ -200,12 +200,13 @@ def _interval(ts, t0, step, n, imax):
     return min(max(i - n, -1), 1) + 1
 
 
-def _polish_py(live, Yc, tb, t0, step, n, imax, t_root, kin0, g, ball_radius, fm, cm, P2, J3, R_CH, n_H, left, t_top,
-               out, state, iterations):
+def _polish_py(live, Yc, tb, t0, step, n, imax, t_root, kin0, g, ball_radius, fm, cm, P2, J3, H3, R_CH, n_H, left,
+               t_top, out, state, iterations):
     """Newton polish and metrics of every live member: Yc (B, 4, 3m) the states [q, qd, qdd] at the
     nodes n-1 .. n+2 around the crossing (node n), tb (B, 4) their times, t0, step (B,) the node grid,
     imax (B,) its last interval, t_root (B,) start times, kin0 (B, 24) the exact club frame at t_root;
-    fm / cm the face-centre / CG point maps (tuples); P2 (2, m) tip deflection, J3 (3, m) tip rotation.
+    fm / cm the face-centre / CG point maps (tuples); P2 (2, m) tip deflection, J3 (3, m) and H3 (3, m, m)
+    the tip rotation vector phi = J3 q + 1/2 q^T H3 q.
     out (B, len(METRICS)) metrics; state (B, 12) [face r, face v, cg v, t*, ...] for the window check.
     The club frame between t_root and the polished time is kin0 to first order in the difference."""
     B = Yc.shape[0]
@@ -237,7 +238,10 @@ def _polish_py(live, Yc, tb, t0, step, n, imax, t_root, kin0, g, ball_radius, fm
         tip = np.zeros(2)
         for j in range(m):
             for a in range(3):
-                phi[a] += J3[a, j] * y[j]
+                hq = 0.0
+                for i in range(m):
+                    hq += H3[a, j, i] * y[i]
+                phi[a] += (J3[a, j] + 0.5 * hq) * y[j]
             for a in range(2):
                 tip[a] += P2[a, j] * y[j]
         # head rotation R_WH = R_WC exp(phi~) R_CH, face normal n = R_WH n_H
@@ -434,11 +438,11 @@ def impact_table(res, ball_radius: float = BALL_RADIUS, window: float = WINDOW) 
     head = model.club.head
     fm = model.point_map(head.face_center).arrays()
     cm = model.point_map(head.cg).arrays()
-    P2, J3 = model.tip_maps()
+    P2, J3, H3 = model.tip_maps()
     out = np.full((B, len(METRICS)), np.nan)
     state = np.zeros((B, 12))
     grid = (tb, np.ascontiguousarray(t[:, 0]), np.ascontiguousarray(t[:, 1] - t[:, 0]), cross, n_valid - 2)
-    args = (float(model.options.gravity), float(ball_radius), fm, cm, P2, J3, np.ascontiguousarray(head.R_CH),
+    args = (float(model.options.gravity), float(ball_radius), fm, cm, P2, J3, H3, np.ascontiguousarray(head.R_CH),
             np.ascontiguousarray(head.face_normal), head.handedness == "left", t[rows, top].copy(), out, state)
     # Newton from the Hermite root with the exact grip motion there, then again from the first iterate
     # (~1e-9 s away) with the exact motion there; the last correction (~1e-17 s) expands it to first order

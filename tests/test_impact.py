@@ -119,3 +119,30 @@ def test_impact_metrics_converge_with_modes_and_time_resolution(default_report):
         assert rep[k] == pytest.approx(ref[k], abs=0.02), k
     assert rep["club_speed_mps"] == pytest.approx(ref["club_speed_mps"], abs=0.02)
     assert rep["lead_deflection_m"] == pytest.approx(ref["lead_deflection_m"], abs=5e-4)
+
+
+class Reversed(GripMotion):
+    """A motion played backwards in time: the head passes the ball moving away from the target."""
+
+    def __init__(self, base):
+        self.base, self.t_start, self.t_end = base, base.t_start, base.t_end
+        self.t_impact_hint, self.handedness, self.name = None, base.handedness, f"{base.name}-reversed"
+
+    def kinematics(self, t):
+        k = self.base.kinematics(self.t_start + self.t_end - np.atleast_1d(np.asarray(t, dtype=float)))
+        return type(k)(t=np.atleast_1d(np.asarray(t, dtype=float)), position=k.position, R=k.R, velocity=-k.velocity,
+                       acceleration=k.acceleration, omega=-k.omega, alpha=k.alpha)
+
+
+def test_a_face_crossing_the_ball_plane_away_from_the_target_is_no_impact():
+    """The default swing backwards sweeps the face through the ball's plane, near the ball and fast,
+    but moving away from the target: that is no strike (the same swing forwards is)."""
+    r = simulate(motion=Reversed(DefaultSwing()), full_history=True)
+    x, v = r.face_center
+    g = x[:, 0] + BALL_RADIUS
+    near = np.all(np.abs(x[:, 1:]) < 0.1, axis=1)
+    back = np.nonzero((g[:-1] >= 0) & (g[1:] < 0) & near[:-1])[0]
+    assert back.size >= 1 and np.all(v[back, 0] < -20.0)  # it does cross, fast, toward -X
+    rep = find_impact(r)
+    assert not rep.impact and "NO IMPACT" in rep.table()
+    assert find_impact(simulate(motion=DefaultSwing())).impact

@@ -102,6 +102,10 @@ def test_diverging_member_is_masked_while_the_others_go_on(default_model):
     """A member driven by a wildly accelerating grip diverges: it is flagged, its neighbours in the same
     chunk are integrated exactly as alone."""
     motion = DefaultSwing(default_model.club)
+    calm = ClubPhysics(default_model, 3, DEFAULT_DT)  # the same chunk without the diverging member
+    calm_kin = stage_kinematics(motion, 3)[1]
+    calm.reset(calm_kin)
+    calm.step(calm_kin)
     N, kin = stage_kinematics(motion, 3)
     kin.acceleration[1, 100:] *= 1e6  # member 1: 10^6 times the butt's acceleration from 50 ms on
     phys = ClubPhysics(default_model, 3, DEFAULT_DT)
@@ -110,7 +114,8 @@ def test_diverging_member_is_masked_while_the_others_go_on(default_model):
     assert list(phys.status) == [RUNNING, DIVERGED, RUNNING]
     alone = simulate(model=default_model, motion=motion, full_history=True)
     for b in (0, 2):
-        assert np.array_equal(phys.q[b], alone.q[-1])
+        assert np.array_equal(phys.q[b], calm.q[b])  # untouched by the neighbour, bit for bit
+        assert np.allclose(phys.q[b], alone.q[-1], rtol=1e-12, atol=1e-15)  # and the single swing (summation order)
     assert np.all(np.isfinite(phys.face_center()))
     # a masked member stays as it diverged; a reset brings it back
     q1 = phys.q[1].copy()

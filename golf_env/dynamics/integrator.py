@@ -138,10 +138,11 @@ def point_W(q, v, o, st, dn, kf, kb, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, o
     at q[o + j st], v[o + j st]; drive dn[o + k st]; the club frame packed in kf[kb] (``drive.FRAME``);
     out has 9 places (6:9 scratch).
 
-    C-frame position (second order, ``ClubModel.point_in_C``): x = L + 1/2 q^T H q + d . U (axial
-    stretch), plus P q and the small rotation exp(phi~) c with phi = J q; relative velocity V qd.
+    C-frame position (second order, ``ClubModel.point_in_C``): x = L + 1/2 q^T H[0] q + d . U (axial
+    stretch), plus P q and the small rotation exp(phi~) c with phi_a = (J q)_a + 1/2 q^T H[1 + a] q;
+    relative velocity V qd.
     """
-    m = pm_H.shape[0]
+    m = pm_H.shape[1]
     phi0 = 0.0
     phi1 = 0.0
     phi2 = 0.0
@@ -164,10 +165,20 @@ def point_W(q, v, o, st, dn, kf, kb, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, o
         r0 += pm_V[0, j] * qdj
         r1 += pm_V[1, j] * qdj
         r2 += pm_V[2, j] * qdj
-        hq = 0.0
+        h0 = 0.0
+        h1 = 0.0
+        h2 = 0.0
+        h3 = 0.0
         for i in range(m):
-            hq += pm_H[j, i] * q[o + i * st]
-        fore += qj * hq
+            qi = q[o + i * st]
+            h0 += pm_H[0, j, i] * qi
+            h1 += pm_H[1, j, i] * qi
+            h2 += pm_H[2, j, i] * qi
+            h3 += pm_H[3, j, i] * qi
+        fore += qj * h0
+        phi0 += 0.5 * qj * h1
+        phi1 += 0.5 * qj * h2
+        phi2 += 0.5 * qj * h3
     ax = 0.0
     for k in range(12):
         ax += dn[o + k * st] * pm_U[k]
@@ -198,7 +209,7 @@ def points_W(y, dcur, kcur, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, out):
     """A head point in W for every member at its current node: y (B, 2m), dcur (B, 15), kcur
     (B, 24) as the kernel leaves them; out (B, 6) = [r, v]."""
     B = y.shape[0]
-    m = pm_H.shape[0]
+    m = pm_H.shape[1]
     face = np.empty(9)
     for b in range(B):
         point_W(y[b], y[b, m:], 0, 1, dcur[b], kcur, b, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, face)

@@ -11,7 +11,16 @@ Relative to C, a shaft section at ``s`` (clamp <= s <= L) moves by ``v(s)`` alon
 
 The section rotation vector (first order) is ``phi = (theta, -w', v')`` in C. Raw coordinates are
 ``q = [a, b, c]``. The rigid head hangs on the tip section: its CG sits at
-``p_tip + exp(phi~) c_C``.
+``p_tip + exp(phi~) c_C``, with the tip's rotation vector to second order (``theta'`` being the
+torsional curvature and the section's x axis the tangent):
+
+    phi_x = theta + 1/2 int (v' w'' - w' v'') ds,   phi_y = -w' + 1/2 theta v',   phi_z = v' + 1/2 theta w'
+
+i.e. ``phi = J q + 1/2 q^T H_phi q``. The head's loads do work through its second-order part: the
+stiffness gains ``(c x F) . H_phi`` (through the CG's position) and ``(I alpha + omega~ I omega) . H_phi``
+(its rotational inertia), the moment x slope coupling that twists a bent shaft. For an isotropic
+section the elastic energy ``1/2 EI (v''^2 + w''^2) + 1/2 GJ theta'^2`` is exact to third order in
+these coordinates, so no cubic elastic terms are needed.
 
 Equations of motion (d'Alembert / Lagrange, all loads of the moving frame)
 --------------------------------------------------------------------------
@@ -84,6 +93,11 @@ class ModelOptions:
         Include the geometric (tension) stiffness. Switch off only to demonstrate its necessity.
     rotary_inertia : bool
         Include section rotary inertia (Rayleigh beam). False gives an Euler-Bernoulli beam.
+    second_order_rotation : bool
+        The tip section's rotation to second order in the deflections (the kinematic twist
+        ``1/2 int (v' w'' - w' v'') ds`` and the slope corrections ``1/2 theta v'``, ``1/2 theta w'``), in
+        the head's kinematics, its outputs and the stiffness of the head's loads (the moment x slope
+        twist coupling). False gives the first-order rotation ``(theta, -w', v')`` of earlier versions.
     gravity : float
         Gravitational acceleration (m/s^2) along -Z_W; 0 switches gravity off.
     """
@@ -94,6 +108,7 @@ class ModelOptions:
     n_quad: int = 40
     geometric_stiffening: bool = True
     rotary_inertia: bool = True
+    second_order_rotation: bool = True
     gravity: float = GRAVITY
 
 
@@ -164,14 +179,23 @@ class ClubModel:
 
     # ---- output maps (modal coordinates -> C-frame kinematics) ---------------------------------
     def tip_maps(self):
-        """Modal maps (P2 (2, m), J3 (3, m)) of the tip translation (toe-down, lead) and rotation vector."""
+        """Modal maps (P2 (2, m), J3 (3, m), H3 (3, m, m)) of the tip translation (toe-down, lead) and
+        rotation vector ``phi = J3 q + 1/2 q^T H3 q``."""
         return self.derived("tip_maps", lambda: (np.ascontiguousarray(self.raw["P_tip"][1:] @ self.Phi),
-                                                 np.ascontiguousarray(self.raw["J_tip"] @ self.Phi)))
+                                                 np.ascontiguousarray(self.raw["J_tip"] @ self.Phi),
+                                                 np.ascontiguousarray(self._modal_H_phi())))
+
+    def _modal_H_phi(self):
+        return np.einsum("ia,kij,jb->kab", self.Phi, self.raw["H_phi"], self.Phi)
+
+    def tip_rotation_vector(self, qr):
+        """Rotation vector phi (..., 3) of the tip section in C, second order, for raw coordinates qr."""
+        return qr @ self.raw["J_tip"].T + 0.5 * np.einsum("...i,kij,...j->...k", qr, self.raw["H_phi"], qr)
 
     def tip_displacement(self, q):
-        """Tip translation (v, w) and rotation vector phi (3) in C, for modal q (..., m)."""
+        """Tip translation (v, w) and rotation vector phi (3, second order) in C, for modal q (..., m)."""
         r = q @ self.Phi.T
-        return r @ self.raw["P_tip"][1:].T, r @ self.raw["J_tip"].T
+        return r @ self.raw["P_tip"][1:].T, self.tip_rotation_vector(r)
 
     def point_in_C(self, q, offset_H, drive=None):
         """C-frame position of a head point (offset from the tip, in H), second order in q.
@@ -180,7 +204,7 @@ class ClubModel:
         """
         raw = self.raw
         qr = q @ self.Phi.T
-        phi = qr @ raw["J_tip"].T
+        phi = self.tip_rotation_vector(qr)
         uv = qr @ raw["P_tip"].T  # (0, v, w)
         fore = 0.5 * np.einsum("...i,ij,...j->...", qr, raw["H_fore"], qr)
         c = raw["R_CH"] @ np.asarray(offset_H, dtype=float)
@@ -207,7 +231,8 @@ class ClubModel:
         raw, Phi = self.raw, self.Phi
         c = raw["R_CH"] @ np.asarray(offset_H, dtype=float)
         V = (raw["P_tip"] - skew(c) @ raw["J_tip"]) @ Phi
-        arrays = (c, raw["P_tip"] @ Phi, raw["J_tip"] @ Phi, Phi.T @ raw["H_fore"] @ Phi, raw["U_axial"], V)
+        H = np.concatenate([(Phi.T @ raw["H_fore"] @ Phi)[None], self._modal_H_phi()], axis=0)
+        arrays = (c, raw["P_tip"] @ Phi, raw["J_tip"] @ Phi, H, raw["U_axial"], V)
         return PointMap(*(np.ascontiguousarray(a, dtype=float) for a in arrays), L=float(raw["L"]))
 
     def strain_energy(self, q):
@@ -230,10 +255,12 @@ class ClubModel:
 @dataclass(frozen=True)
 class PointMap:
     """A head point as modal maps (m = modes): its C-frame position is, to second order,
-    ``(L + 1/2 q^T H q + d . U, 0, 0) + P q + exp(phi~) c`` with ``phi = J q``, and its velocity
-    relative to C is ``V q'`` (as ``ClubModel.point_in_C`` / ``point_velocity_in_C``).
+    ``(L + 1/2 q^T H[0] q + d . U, 0, 0) + P q + exp(phi~) c`` with the tip rotation
+    ``phi_a = (J q)_a + 1/2 q^T H[1 + a] q``, and its velocity relative to C is ``V q'`` (as
+    ``ClubModel.point_in_C`` / ``point_velocity_in_C``).
 
-    c (3,) offset in C; P, J, V (3, m); H (m, m); U (12,) axial stretch per drive coefficient; L (m).
+    c (3,) offset in C; P, J, V (3, m); H (4, m, m) foreshortening and rotation Hessians; U (12,) axial
+    stretch per drive coefficient; L (m).
     """
 
     c: np.ndarray
@@ -308,6 +335,20 @@ def assemble_raw(shaft: ShaftSpec, head: HeadSpec, opt: ModelOptions) -> dict:
     H_fore = np.zeros((n, n))
     H_fore[ia, ia] = -D2
     H_fore[ib, ib] = -D2
+    # tip rotation vector to second order, phi_a = (J_tip q)_a + 1/2 q^T H_phi[a] q: with theta' the torsional
+    # curvature and the section's x axis along the tangent (v', w'), the rotation vector is
+    #   phi_x = theta + 1/2 int (v' w'' - w' v'') ds,  phi_y = -w' + 1/2 theta v',  phi_z = v' + 1/2 theta w'
+    H_phi = np.zeros((3, n, n))
+    if opt.second_order_rotation:
+        S = np.einsum("q,qi,qj->ij", wq, dpsi, ddpsi)
+        S = S - S.T  # int (psi_i' psi_j'' - psi_i'' psi_j') ds
+        H_phi[0][ia, ib] = 0.5 * S
+        H_phi[0][ib, ia] = 0.5 * S.T
+        tw = 0.5 * np.outer(tors(sL)[0], bend(sL, 1)[0])  # 1/2 chi(L) psi'(L)^T
+        H_phi[1][ic, ia] = tw
+        H_phi[1][ia, ic] = tw.T
+        H_phi[2][ic, ib] = tw
+        H_phi[2][ib, ic] = tw.T
 
     # --- head element
     R_CH = head.R_CH
@@ -323,6 +364,7 @@ def assemble_raw(shaft: ShaftSpec, head: HeadSpec, opt: ModelOptions) -> dict:
         e = _EYE[i]
         Hphi = 0.5 * (np.outer(e, cC) + np.outer(cC, e)) - cC[i] * _EYE
         Hh[i] += J_tip.T @ Hphi @ J_tip
+        Hh[i] += np.einsum("a,anm->nm", np.cross(_EYE, cC)[:, i], H_phi)  # (1/2 q^T H_phi q) x c
 
     # stack all elements (shaft points + head)
     P_all = np.concatenate([P, Ph[None]], axis=0)
@@ -396,6 +438,12 @@ def assemble_raw(shaft: ShaftSpec, head: HeadSpec, opt: ModelOptions) -> dict:
 
     load_shaft = unit_load(p0)  # (12, nq, 3)
     load_head = unit_load(p0h)  # (12, 3)
+    # I alpha + omega~ I omega of the head per coefficient (minus its inertial moment, C frame)
+    moment_head = np.zeros((N_DRIVE, 3))
+    for k in range(3):
+        moment_head[3 + k] = IC @ _EYE[k]
+    for p, T in enumerate(_pair_terms(lambda i, j: _SK[i] @ IC @ _EYE[j])):
+        moment_head[6 + p] = T
     # tension N_k(s_q) = -int_s^L mu load_x ds - m_h load_head_x  (evaluated at Gauss points)
     Ns = _tension_at(s, shaft.mass_per_length, load_shaft[..., 0], L) - mh * load_head[:, 0][:, None]
     Kg = np.zeros((N_DRIVE, n, n))
@@ -405,6 +453,7 @@ def assemble_raw(shaft: ShaftSpec, head: HeadSpec, opt: ModelOptions) -> dict:
             Kg[k][ia, ia] += Dk
             Kg[k][ib, ib] += Dk
             Kg[k] += mh * np.einsum("i,inm->nm", load_head[k], Hh)
+            Kg[k] += np.einsum("a,anm->nm", moment_head[k], H_phi)  # the head's inertial moment x phi_2
         Kd += Kg
     # quasi-static axial stretch at the tip: int N / EA
     U_axial = np.einsum("q,kq->k", wq / shaft.EA(s), Ns)
@@ -422,7 +471,7 @@ def assemble_raw(shaft: ShaftSpec, head: HeadSpec, opt: ModelOptions) -> dict:
     p0_cl = np.zeros((s_cl.size, 3))
     p0_cl[:, 0] = s_cl
 
-    return dict(M=M, Ke=Ke, K=Kd, F=Fd, G=Gd, Kg=Kg, P_tip=P_tip, J_tip=J_tip, H_fore=H_fore, R_CH=R_CH,
+    return dict(M=M, Ke=Ke, K=Kd, F=Fd, G=Gd, Kg=Kg, P_tip=P_tip, J_tip=J_tip, H_fore=H_fore, H_phi=H_phi, R_CH=R_CH,
                 cC=cC, IC=IC, L=L, n=n, nb=nb, nt=nt, s=s, wq=wq, tension=Ns, U_axial=U_axial,
                 P_el=P_all, J_el=J_all, m_el=m_all, I_el=I_all, p0_el=p0_all, m_clamp=m_cl, I_clamp=I_cl,
                 p0_clamp=p0_cl)

@@ -24,6 +24,14 @@ def dump(name, data):
     (HERE / name).write_text(yaml.safe_dump(data, sort_keys=False))
 
 
+def alias_bomb() -> str:
+    """1 KB of YAML whose nested aliases expand to 9^10 (3.5e9) strings ("billion laughs")."""
+    lines = ["a: &a [x, x, x, x, x, x, x, x, x]"]
+    for prev, c in zip("abcdefghi", "bcdefghij"):
+        lines.append(f"{c}: &{c} [" + ", ".join([f"*{prev}"] * 9) + "]")
+    return "\n".join(lines) + "\nname: *j\n"
+
+
 def clubs():
     base = get_club("driver-S").to_dict()
 
@@ -42,11 +50,7 @@ def clubs():
     (HERE / "club-empty.yaml").write_text("")
     (HERE / "club-list.yaml").write_text("- shaft\n- head\n")
     (HERE / "club-syntax.yaml").write_text("name: broken\nshaft: [1.143, 0.18\nhead: {mass: 0.2\n")
-    bomb = ["a: &a [x, x, x, x, x, x, x, x, x]"]
-    for i, c in enumerate("bcdefghij"):
-        p = "abcdefghij"[i]
-        bomb.append(f"{c}: &{c} [*{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}]")
-    (HERE / "club-alias-bomb.yaml").write_text("\n".join(bomb) + "\nname: *j\n")
+    (HERE / "club-alias-bomb.yaml").write_text(alias_bomb())
     (HERE / "club-deep.yaml").write_text("name: " + "[" * 200 + "]" * 200 + "\n")
     club("length-negative", "shaft", "length", -1.143)
     club("length-huge", "shaft", "length", 1e300)
@@ -144,11 +148,7 @@ def profiles():
     prof("style-unknown", setter("robot", "style", value="telekinetic"))
     prof("name-mapping", setter("name", value={"first": "iron"}))
     prof("keyframes-short", setter("robot", "programmed", "t_s", value=[0.0, 0.1]), src=prog)
-    bomb = ["a: &a [x, x, x, x, x, x, x, x, x]"]
-    for i, c in enumerate("bcdefghij"):
-        p = "abcdefghij"[i]
-        bomb.append(f"{c}: &{c} [*{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}, *{p}]")
-    (HERE / "profile-alias-bomb.yaml").write_text("\n".join(bomb) + "\nname: *j\n")
+    (HERE / "profile-alias-bomb.yaml").write_text(alias_bomb())
     (HERE / "profile-binary.yaml").write_bytes(bytes(np.random.default_rng(3).integers(0, 256, 1500, dtype=np.uint8)))
 
 
