@@ -16,6 +16,7 @@ EXPECT = {
     "make_synthetic_capture.py": "synthetic_swing.c3d",
     "mocap_pipeline.py": "measured",
     "club_physics_stepping.py": "each club struck",
+    "validation_static.py": "exact rod",
 }
 
 
