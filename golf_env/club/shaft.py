@@ -72,6 +72,15 @@ class ShaftSpec:
         """Length of the flexible part, L - clamp (m)."""
         return self.length - self.clamp
 
+    def bending_stiffness(self, s):
+        """(D_vv, D_ww, D_vw) at s (arrays like s, N m^2): the bending energy per length is
+        ``1/2 [v'' w''] [[D_vv, D_vw], [D_vw, D_ww]] [v'' w'']^T``, with the principal stiffness EI_z at
+        ``spine_angle_deg`` from y_C toward z_C and EI_y across it."""
+        EIy, EIz = self.EI_y(s), self.EI_z(s)
+        b = np.radians(self.spine_angle_deg)
+        cb, sb = np.cos(b), np.sin(b)
+        return EIz * cb**2 + EIy * sb**2, EIz * sb**2 + EIy * cb**2, (EIz - EIy) * sb * cb
+
     def mass(self) -> float:
         """Total shaft mass (kg)."""
         s, w = np.polynomial.legendre.leggauss(64)

@@ -377,13 +377,7 @@ def assemble_raw(shaft: ShaftSpec, head: HeadSpec, opt: ModelOptions) -> dict:
 
     # elastic stiffness
     Ke = np.zeros((n, n))
-    EIy, EIz = shaft.EI_y(s), shaft.EI_z(s)
-    beta = np.radians(shaft.spine_angle_deg)
-    cb, sb = np.cos(beta), np.sin(beta)
-    # curvature (v'', w''): D = R diag(EIz, EIy) R^T, principal EIz axis at angle beta from y_C to z_C
-    Dvv = EIz * cb**2 + EIy * sb**2
-    Dww = EIz * sb**2 + EIy * cb**2
-    Dvw = (EIz - EIy) * sb * cb
+    Dvv, Dww, Dvw = shaft.bending_stiffness(s)  # curvature (v'', w'') stiffness, principal axes at the spine angle
     Ke[ia, ia] = np.einsum("q,qi,qj->ij", wq * Dvv, ddpsi, ddpsi)
     Ke[ib, ib] = np.einsum("q,qi,qj->ij", wq * Dww, ddpsi, ddpsi)
     Ke[ia, ib] = np.einsum("q,qi,qj->ij", wq * Dvw, ddpsi, ddpsi)

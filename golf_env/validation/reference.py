@@ -39,12 +39,8 @@ def _exudyn():
 def section_stiffness(shaft, s: float) -> np.ndarray:
     """Exudyn's 6x6 section stiffness at s: EA, GA (stiff), GJ and the bending block in the section
     frame (curvatures about y and z), with the spine's principal axes."""
-    EIy, EIz, GJ, EA = (float(f(s)) for f in (shaft.EI_y, shaft.EI_z, shaft.GJ, shaft.EA))
-    b = np.radians(shaft.spine_angle_deg)
-    cb, sb = np.cos(b), np.sin(b)
-    Dvv = EIz * cb**2 + EIy * sb**2
-    Dww = EIz * sb**2 + EIy * cb**2
-    Dvw = (EIz - EIy) * sb * cb
+    GJ, EA = float(shaft.GJ(s)), float(shaft.EA(s))
+    Dvv, Dww, Dvw = (float(x) for x in shaft.bending_stiffness(s))
     K = np.zeros((6, 6))
     K[0, 0] = EA
     K[1, 1] = K[2, 2] = SHEAR_FACTOR * EA

@@ -42,13 +42,10 @@ class RodSolution:
 
 
 def _section_stiffness(shaft, s):
-    EIy, EIz, GJ = float(shaft.EI_y(s)), float(shaft.EI_z(s)), float(shaft.GJ(s))
-    b = np.radians(shaft.spine_angle_deg)
-    cb, sb = np.cos(b), np.sin(b)
-    Dvv = EIz * cb**2 + EIy * sb**2
-    Dww = EIz * sb**2 + EIy * cb**2
-    Dvw = (EIz - EIy) * sb * cb
-    return np.array([[GJ, 0.0, 0.0], [0.0, Dww, -Dvw], [0.0, -Dvw, Dvv]])
+    """The section stiffness D (3, 3) mapping the section-frame curvature (twist, about y, about z) to
+    the moment: the body curvature about y is -w'' and about z is v'' (small strains)."""
+    Dvv, Dww, Dvw = (float(x) for x in shaft.bending_stiffness(s))
+    return np.array([[float(shaft.GJ(s)), 0.0, 0.0], [0.0, Dww, -Dvw], [0.0, -Dvw, Dvv]])
 
 
 def solve_static(club, load_per_mass, rtol: float = 1e-11, steps: int = 8) -> RodSolution:
@@ -56,7 +53,6 @@ def solve_static(club, load_per_mass, rtol: float = 1e-11, steps: int = 8) -> Ro
     reached by load continuation in ``steps`` (each shooting solve starts from the previous one)."""
     shaft, head = club.shaft, club.head
     g_full = np.asarray(load_per_mass, dtype=float)
-    sc, L = shaft.clamp, shaft.length
     c = head.R_CH @ head.cg
     x = None
     for frac in np.linspace(1.0 / steps, 1.0, steps):
