@@ -72,3 +72,30 @@ def test_both_models_run_the_same_virtual_frequency_test(club):
     ref = build_clamped(club, 32, tip_mass=0.205, clamp=5 * INCH).frequencies_hz(8)
     bend = np.unique(np.round(ref, 4))[:2]
     assert bend == pytest.approx(_reduced_frequency_test(club, 5 * INCH, 0.205), rel=5e-3)
+
+
+def test_the_default_swing_on_both_models():
+    """The default downswing (driver-S, no damping in either model, both starting undeformed at rest):
+    the reduced model's face angle is within 0.05 deg of the beam elements' (measured 0.018 deg with
+    16 elements, 0.024 with 32) and its dynamic loft within 0.15 deg (0.08 / 0.10); the first-order tip
+    rotation of earlier versions missed the face angle by 0.64 deg. Speed is 0.11 m/s low and path
+    0.12 deg off (the second-order dynamics still to add), asserted at 0.15 m/s and 0.2 deg."""
+    from dataclasses import replace
+
+    from golf_env.impact import find_impact
+    from golf_env.motion import DefaultSwing
+    from golf_env.simulate import simulate
+    from golf_env.validation.reference import simulate_reference
+
+    club = get_club("driver-S")
+    club = ClubSpec(club.name, replace(club.shaft, damping_ratio=0.0), club.head)
+    ref = simulate_reference(club, DefaultSwing(), 16, 1e-4, t_end=0.29).impact(club)
+    red = find_impact(simulate(club, DefaultSwing(), initial_state="rest"))
+    first = find_impact(simulate(club, DefaultSwing(), initial_state="rest",
+                                 options=ModelOptions(second_order_rotation=False)))
+    assert red["time_s"] == pytest.approx(ref["time_s"], abs=5e-4)
+    assert red["face_angle_deg"] == pytest.approx(ref["face_angle_deg"], abs=0.05)
+    assert red["dynamic_loft_deg"] == pytest.approx(ref["dynamic_loft_deg"], abs=0.15)
+    assert red["club_speed_mps"] == pytest.approx(ref["club_speed_mps"], abs=0.15)
+    assert red["club_path_deg"] == pytest.approx(ref["club_path_deg"], abs=0.2)
+    assert abs(first["face_angle_deg"] - ref["face_angle_deg"]) > 0.5

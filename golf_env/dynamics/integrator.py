@@ -140,7 +140,9 @@ def point_W(q, v, o, st, dn, kf, kb, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, o
 
     C-frame position (second order, ``ClubModel.point_in_C``): x = L + 1/2 q^T H[0] q + d . U (axial
     stretch), plus P q and the small rotation exp(phi~) c with phi_a = (J q)_a + 1/2 q^T H[1 + a] q;
-    relative velocity V qd.
+    relative velocity its time derivative to second order (the axial stretch held):
+    V qd + (q^T H[0] qd) e_x + phi2' x c + 1/2 (phi' x (phi x c) + phi x (phi' x c)), with
+    phi2'_a = q^T H[1 + a] qd and phi' = J qd + phi2'.
     """
     m = pm_H.shape[1]
     phi0 = 0.0
@@ -153,6 +155,13 @@ def point_W(q, v, o, st, dn, kf, kb, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, o
     r1 = 0.0
     r2 = 0.0
     fore = 0.0
+    fore_d = 0.0
+    w0 = 0.0  # phi'
+    w1 = 0.0
+    w2 = 0.0
+    s0 = 0.0  # phi2' (its second-order part)
+    s1 = 0.0
+    s2 = 0.0
     for j in range(m):
         qj = q[o + j * st]
         qdj = v[o + j * st]
@@ -165,6 +174,9 @@ def point_W(q, v, o, st, dn, kf, kb, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, o
         r0 += pm_V[0, j] * qdj
         r1 += pm_V[1, j] * qdj
         r2 += pm_V[2, j] * qdj
+        w0 += pm_J[0, j] * qdj
+        w1 += pm_J[1, j] * qdj
+        w2 += pm_J[2, j] * qdj
         h0 = 0.0
         h1 = 0.0
         h2 = 0.0
@@ -179,6 +191,10 @@ def point_W(q, v, o, st, dn, kf, kb, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, o
         phi0 += 0.5 * qj * h1
         phi1 += 0.5 * qj * h2
         phi2 += 0.5 * qj * h3
+        fore_d += qdj * h0
+        s0 += qdj * h1
+        s1 += qdj * h2
+        s2 += qdj * h3
     ax = 0.0
     for k in range(12):
         ax += dn[o + k * st] * pm_U[k]
@@ -192,6 +208,16 @@ def point_W(q, v, o, st, dn, kf, kb, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, o
     p0 = (pm_L + 0.5 * fore) + ax + u0 + (c0 + pc0 + 0.5 * ppc0)
     p1 = u1 + (c1 + pc1 + 0.5 * ppc1)
     p2 = u2 + (c2 + pc2 + 0.5 * ppc2)
+    # second-order part of the relative velocity
+    w0 += s0
+    w1 += s1
+    w2 += s2
+    wc0 = w1 * c2 - w2 * c1  # phi' x c
+    wc1 = w2 * c0 - w0 * c2
+    wc2 = w0 * c1 - w1 * c0
+    r0 += fore_d + (s1 * c2 - s2 * c1) + 0.5 * ((w1 * pc2 - w2 * pc1) + (phi1 * wc2 - phi2 * wc1))
+    r1 += (s2 * c0 - s0 * c2) + 0.5 * ((w2 * pc0 - w0 * pc2) + (phi2 * wc0 - phi0 * wc2))
+    r2 += (s0 * c1 - s1 * c0) + 0.5 * ((w0 * pc1 - w1 * pc0) + (phi0 * wc1 - phi1 * wc0))
     for a in range(3):
         R0, R1, R2 = kf[kb, 3 + 3 * a], kf[kb, 4 + 3 * a], kf[kb, 5 + 3 * a]
         rp = R0 * p0 + R1 * p1 + R2 * p2

@@ -1,6 +1,8 @@
 """A high-fidelity reference of the club: geometrically exact 3-D beam finite elements (Exudyn's
 ``ObjectBeamGeometricallyExact``, Simo-Reissner) with the shaft's varying properties, the rigid head
-with its full inertia tensor, and the clamp. It shares only the club spec with ``golf_env.dynamics``.
+with its full inertia tensor, and the clamp, clamped (modes, statics) or driven by a grip motion
+(:func:`simulate_reference`). It shares only the club spec and the motion interface with
+``golf_env.dynamics``.
 
 Needs the ``validation`` extra (``pip install golf_env[validation]``, Exudyn >= 1.9).
 
@@ -10,8 +12,16 @@ shear stiffness is made high (``SHEAR_FACTOR`` x EA) so the element behaves as t
 the reduced model. The stiffness matrix of the section is, in Exudyn's order
 ``[EA, GA_y, GA_z, GJ, (bending about y, z)]`` with the bending block ``[[D_ww, -D_vw], [-D_vw, D_vv]]``
 of the club spec's ``EI_y``, ``EI_z`` and spine angle. The head is a rigid body at its CG (axes of C
-at rest, inertia ``R_CH I R_CH^T``) fixed to the tip node by a rigid joint. The clamp node is fixed
-(this module: modes and statics; the driven swing is built on the same model).
+at rest, inertia ``R_CH I R_CH^T``) fixed to the tip node by a rigid joint.
+
+Driven swing (:func:`simulate_reference`): the model is built in W at the motion's first pose; a
+fully constrained generic joint moves the clamp node along the grip motion (the butt's path plus
+``R s_c x_C``, and ``R_WC``), with index-3 generalized-alpha (Exudyn ignores the joint's offset
+function with index-2 constraints). The joint's rotation offset is intrinsic XYZ Tait-Bryan angles
+relative to a reference frame whose first axis is the motion's mean rotation axis, so the middle
+angle stays near zero (a swing turns about one axis). Gravity acts on every element and the head.
+The club starts undeformed and at rest at t_start (as the reduced model's ``initial_state="rest"``),
+which is the state of a motion that starts at rest.
 """
 
 from __future__ import annotations
@@ -47,6 +57,19 @@ def section_stiffness(shaft, s: float) -> np.ndarray:
     K[3, 3] = GJ
     K[4:, 4:] = [[Dww, -Dvw], [-Dvw, Dvv]]
     return K
+
+
+def _section(shaft, s: float):
+    """Exudyn's BeamSection at s: stiffness, mass per length and section inertia (floored, see
+    MIN_GYRATION)."""
+    exu, _ = _exudyn()
+    sec = exu.BeamSection()
+    sec.stiffnessMatrix = section_stiffness(shaft, s)
+    rhoJ, rhoI, mu = (float(f(s)) for f in (shaft.polar_inertia, shaft.rotary_inertia, shaft.mass_per_length))
+    floor = mu * MIN_GYRATION**2  # a section without rotary inertia leaves the node rotations massless
+    sec.inertia = np.diag([max(rhoJ, 2 * floor), max(rhoI, floor), max(rhoI, floor)])
+    sec.massPerLength = mu
+    return sec
 
 
 @dataclass
@@ -106,16 +129,9 @@ def build_clamped(club, n_elements: int = 16, load_per_mass=None, tip_mass: floa
     nodes = [mbs.AddNode(eu.NodeRigidBodyRotVecLG(referenceCoordinates=[float(s), 0.0, 0.0, 0.0, 0.0, 0.0]))
              for s in s_nodes]
     for i in range(n_elements):
-        sm = 0.5 * (s_nodes[i] + s_nodes[i + 1])
-        sec = exu.BeamSection()
-        sec.stiffnessMatrix = section_stiffness(shaft, sm)
-        rhoJ, rhoI, mu = (float(f(sm)) for f in (shaft.polar_inertia, shaft.rotary_inertia, shaft.mass_per_length))
-        floor = mu * MIN_GYRATION**2  # a section without rotary inertia leaves the node rotations massless
-        sec.inertia = np.diag([max(rhoJ, 2 * floor), max(rhoI, floor), max(rhoI, floor)])
-        sec.massPerLength = mu
         beam = mbs.AddObject(eu.ObjectBeamGeometricallyExact(nodeNumbers=[nodes[i], nodes[i + 1]],
                                                              length=float(s_nodes[i + 1] - s_nodes[i]),
-                                                             sectionData=sec))
+                                                             sectionData=_section(shaft, 0.5 * (s_nodes[i] + s_nodes[i + 1]))))
         if load_per_mass is not None:
             mbs.AddLoad(eu.LoadMassProportional(markerNumber=mbs.AddMarker(eu.MarkerBodyMass(bodyNumber=beam)),
                                                 loadVector=list(map(float, load_per_mass))))
@@ -148,3 +164,132 @@ def build_clamped(club, n_elements: int = 16, load_per_mass=None, tip_mass: floa
                                             loadVector=list(map(float, load_per_mass))))
     mbs.Assemble()
     return ReferenceClub(SC=SC, mbs=mbs, nodes=nodes, head_node=head_node, n_elements=n_elements, club=club)
+
+
+@dataclass
+class ReferenceSwing:
+    """Head of the reference over a swing: times (n,), face centre position and velocity (n, 3) in W,
+    the head's rotation R_W,body (n, 3, 3) (body axes = C at rest), and the wall-clock time (s)."""
+
+    t: np.ndarray
+    face_center: np.ndarray
+    face_velocity: np.ndarray
+    R_body: np.ndarray
+    wall_s: float
+    n_elements: int
+    dt: float
+
+    def impact(self, club, ball_radius: float | None = None) -> dict:
+        """The face metrics at the first crossing of x = -R_b toward the target (linear in the step;
+        the metric definitions of ``golf_env.impact``), with the crossing time."""
+        from golf_env.constants import BALL_RADIUS
+        from golf_env.impact import face_metrics
+
+        rb = BALL_RADIUS if ball_radius is None else ball_radius
+        x, v = self.face_center, self.face_velocity
+        g = x[:, 0] + rb
+        idx = np.nonzero((g[:-1] < 0) & (g[1:] >= 0) & (v[:-1, 0] > 0))[0]
+        if not idx.size:
+            raise RuntimeError("reference: the face never crosses the ball's plane toward the target")
+        i = int(idx[0])
+        u = -g[i] / (g[i + 1] - g[i])
+        nH = club.head.R_CH @ club.head.face_normal
+        n = (1 - u) * (self.R_body[i] @ nH) + u * (self.R_body[i + 1] @ nH)
+        vv = (1 - u) * v[i] + u * v[i + 1]
+        t = (1 - u) * self.t[i] + u * self.t[i + 1]
+        return {"time_s": float(t), **face_metrics(n / np.linalg.norm(n), vv)}
+
+
+def _axis_frame(motion, t0: float, t1: float, R0) -> np.ndarray:
+    """A rotation P (columns: the motion's mean rotation axis in C at t0, and two axes across it)."""
+    tt = np.linspace(t0, t1, 400)
+    n = R0.T @ np.trapezoid(motion.kinematics(tt).omega, tt, axis=0)
+    n = n / np.linalg.norm(n) if np.linalg.norm(n) > 1e-9 else np.array([1.0, 0.0, 0.0])
+    a = np.cross(n, [1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.cross(n, [0.0, 1.0, 0.0])
+    a /= np.linalg.norm(a)
+    return np.column_stack([n, a, np.cross(n, a)])
+
+
+def simulate_reference(club, motion, n_elements: int = 16, dt: float = 1e-4, t_end: float | None = None,
+                       gravity: float | None = None, spectral_radius: float = 0.9) -> ReferenceSwing:
+    """The club driven at the grip by ``motion`` from its t_start to ``t_end`` (default its end):
+    geometrically exact beam elements with index-3 generalized-alpha at step ``dt`` (see the module
+    docstring). Returns the head's track (:class:`ReferenceSwing`)."""
+    import time
+
+    from scipy.spatial.transform import Rotation
+
+    from golf_env.constants import GRAVITY
+
+    exu, eu = _exudyn()
+    g = GRAVITY if gravity is None else float(gravity)
+    shaft, head = club.shaft, club.head
+    sc, L = shaft.clamp, shaft.length
+    t0 = motion.t_start
+    T = (motion.t_end if t_end is None else t_end) - t0
+    k0 = motion.kinematics(np.array([t0]))
+    R0, r0 = k0.R[0], k0.position[0]
+    P = _axis_frame(motion, t0, t0 + T, R0)
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    rv0 = list(Rotation.from_matrix(R0).as_rotvec())
+    s_nodes = np.linspace(sc, L, n_elements + 1)
+    nodes = [mbs.AddNode(eu.NodeRigidBodyRotVecLG(referenceCoordinates=list(r0 + R0 @ [s, 0.0, 0.0]) + rv0))
+             for s in s_nodes]
+    for i in range(n_elements):
+        beam = mbs.AddObject(eu.ObjectBeamGeometricallyExact(nodeNumbers=[nodes[i], nodes[i + 1]],
+                                                             length=float(s_nodes[i + 1] - s_nodes[i]),
+                                                             sectionData=_section(shaft, 0.5 * (s_nodes[i] + s_nodes[i + 1]))))
+        mbs.AddLoad(eu.LoadMassProportional(markerNumber=mbs.AddMarker(eu.MarkerBodyMass(bodyNumber=beam)),
+                                            loadVector=[0.0, 0.0, -g]))
+    c = head.R_CH @ head.cg
+    IC = head.R_CH @ head.inertia @ head.R_CH.T
+    d = mbs.CreateRigidBody(inertia=eu.RigidBodyInertia(mass=float(head.mass), inertiaTensor=IC),
+                            nodeType=exu.NodeType.RotationEulerParameters,
+                            referencePosition=list(r0 + R0 @ (np.array([L, 0.0, 0.0]) + c)),
+                            referenceRotationMatrix=R0, gravity=[0.0, 0.0, -g], returnDict=True)
+    body = d["bodyNumber"]
+    mbs.AddObject(eu.GenericJoint(markerNumbers=[mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=nodes[-1])),
+                                                 mbs.AddMarker(eu.MarkerBodyRigid(bodyNumber=body,
+                                                                                  localPosition=list(-c)))]))
+    ground = mbs.AddNode(eu.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
+    R_ref = R0 @ P
+    last = {"a": np.zeros(3)}
+
+    def offset(mbs_, t, item, pars):
+        k = motion.kinematics(np.array([t0 + t]))
+        p = k.position[0] + k.R[0] @ np.array([sc, 0.0, 0.0])
+        a = np.asarray(eu.RotationMatrix2RotXYZ(R_ref.T @ k.R[0] @ P))
+        a = last["a"] + (a - last["a"] + np.pi) % (2 * np.pi) - np.pi  # continuous angles
+        last["a"] = a
+        return list(p) + list(a)
+
+    mbs.AddObject(eu.GenericJoint(markerNumbers=[mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=ground,
+                                                                                  localHT=exu.HT(rotation=R_ref))),
+                                                 mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=nodes[0],
+                                                                                  localHT=exu.HT(rotation=P)))],
+                                  offsetUserFunction=offset))
+    fc = list(head.R_CH @ (head.face_center - head.cg))
+    OV = exu.OutputVariableType
+    sensors = [mbs.AddSensor(eu.SensorBody(bodyNumber=body, localPosition=fc, outputVariableType=ov,
+                                           storeInternal=True)) for ov in (OV.Position, OV.Velocity)]
+    sensors.append(mbs.AddSensor(eu.SensorBody(bodyNumber=body, outputVariableType=OV.RotationMatrix,
+                                               storeInternal=True)))
+    mbs.Assemble()
+    ss = exu.SimulationSettings()
+    ti = ss.timeIntegration
+    ti.numberOfSteps = int(round(T / dt))
+    ti.endTime = T
+    ti.generalizedAlpha.useIndex2Constraints = False
+    ti.generalizedAlpha.useNewmark = False
+    ti.generalizedAlpha.spectralRadius = spectral_radius
+    ti.verboseMode = 0
+    ti.newton.relativeTolerance = 1e-6  # 1e-8 stalls on round-off of a 4e6 N axial stiffness
+    ss.solutionSettings.writeSolutionToFile = False
+    ss.solutionSettings.sensorsWritePeriod = dt
+    start = time.perf_counter()
+    mbs.SolveDynamic(ss)
+    wall = time.perf_counter() - start
+    pos, vel, rot = (np.asarray(mbs.GetSensorStoredData(s)) for s in sensors)
+    return ReferenceSwing(t=pos[:, 0] + t0, face_center=pos[:, 1:4], face_velocity=vel[:, 1:4],
+                          R_body=rot[:, 1:10].reshape(-1, 3, 3), wall_s=wall, n_elements=n_elements, dt=dt)

@@ -1,0 +1,52 @@
+"""The reduced model against the geometrically exact beam-element reference on the default swing of
+every catalogue club (no damping in either; both start undeformed at rest): impact metrics, wall
+time of each model (the reduced: simulate + impact report on a built model, median of 50) and their
+ratio, with the reference at two meshes.
+
+    python benchmarks/bench_validation.py [--elements 16 32] [--dt 1e-4]
+"""
+
+import argparse
+import time
+from dataclasses import replace
+
+from golf_env.club import ClubSpec
+from golf_env.club.catalog import list_clubs
+from golf_env.dynamics.model import ClubModel
+from golf_env.impact import find_impact
+from golf_env.motion import DefaultSwing
+from golf_env.simulate import simulate
+from golf_env.validation.reference import simulate_reference
+
+KEYS = ("club_speed_mps", "face_angle_deg", "dynamic_loft_deg", "club_path_deg", "attack_angle_deg")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--elements", type=int, nargs="+", default=[16, 32])
+    ap.add_argument("--dt", type=float, default=1e-4)
+    args = ap.parse_args()
+    swing = DefaultSwing()
+    simulate()  # warm-up (numba)
+    print(f"default swing, reference dt = {args.dt:g} s; reduced model 9 modes, 1 ms; differences reduced - reference")
+    print(f"{'club':<9} {'elements':>8} " + " ".join(f"{k:>17}" for k in KEYS) + "   ref s  reduced ms   ratio")
+    for c in list_clubs():
+        club = ClubSpec(c.name, replace(c.shaft, damping_ratio=0.0), c.head)
+        model = ClubModel.build(club)  # built once, as for any batch of swings (a few ms)
+        times = []
+        for _ in range(50):
+            t = time.perf_counter()
+            red = find_impact(simulate(model=model, motion=swing, initial_state="rest"))
+            times.append(time.perf_counter() - t)
+        t_red = sorted(times)[len(times) // 2]
+        for ne in args.elements:
+            ref_swing = simulate_reference(club, swing, ne, args.dt, t_end=red["time_s"] + 0.01)
+            ref = ref_swing.impact(club)
+            diffs = " ".join(f"{red[k] - ref[k]:+17.4f}" for k in KEYS)
+            print(f"{c.name:<9} {ne:>8} {diffs}   {ref_swing.wall_s:5.1f}  {1e3 * t_red:10.2f}  "
+                  f"{ref_swing.wall_s / t_red:6.0f}x")
+        print(f"{'':<9} {'ref':>8} " + " ".join(f"{ref[k]:17.4f}" for k in KEYS))
+
+
+if __name__ == "__main__":
+    main()
