@@ -5,6 +5,7 @@
     golf-env clubs
     golf-env profiles [--club NAME_OR_YAML]
     golf-env mocap SWING.c3d --grip-markers A,B,C --head-markers D,E,F [--calibration TRIAL.c3d] --out DIR
+    golf-env validate [--clubs driver-S,driver-X] [--motions default,iron-byron] [--elements 16] --out DIR
 
 One error path (DESIGN section 7): every failure prints one line ``golf-env: error: FILE: field 'F':
 what was expected`` on stderr and exits with status 2, with no traceback unless ``--debug``. Output
@@ -178,6 +179,38 @@ def _cmd_mocap(args) -> int:
     return 0
 
 
+def _cmd_validate(args) -> int:
+    import json
+
+    from golf_env.club.catalog import load_club
+    from golf_env.robots import get_motion
+
+    from golf_env.validation.compare import compare_swing, table
+    from golf_env.validation.reference import available
+
+    if not available():
+        raise ConfigError("the beam-element reference needs the 'validation' extra: pip install golf_env[validation]",
+                          "command line", "validate")
+    with ResultFolder(args.out, args.overwrite) as out:
+        results = []
+        for club_name in args.clubs.split(","):
+            club = load_club(club_name.strip())
+            for motion_name in args.motions.split(","):
+                motion = get_motion(motion_name.strip(), club)
+                r = compare_swing(club, motion, n_elements=args.elements, dt=args.dt)
+                results.append(r)
+                m = r["metrics"]
+                print(f"{club.name:<9} {motion.name:<14} speed {m['club_speed_mps']['difference']:+.3f} m/s  face "
+                      f"{m['face_angle_deg']['difference']:+.3f}  loft {m['dynamic_loft_deg']['difference']:+.3f}  path "
+                      f"{m['club_path_deg']['difference']:+.3f}  attack {m['attack_angle_deg']['difference']:+.3f} deg"
+                      f"   {r['reference']['wall_s']:.1f} s vs {1e3 * r['reduced']['wall_s']:.2f} ms "
+                      f"({r['speed_ratio']:.0f}x)")
+        (out / "comparison.json").write_text(json.dumps(results, indent=2) + "\n")
+        (out / "table.md").write_text(table(results))
+    print(f"wrote {os.path.join(args.out, 'comparison.json')}, {os.path.join(args.out, 'table.md')}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     from golf_env.simulate import DEFAULT_DT
 
@@ -237,6 +270,20 @@ def build_parser() -> argparse.ArgumentParser:
     mc.add_argument("--out", default="out/mocap", help="output folder (default: out/mocap)")
     mc.add_argument("--overwrite", action="store_true", help=overwrite)
     mc.set_defaults(func=_cmd_mocap)
+    va = sub.add_parser("validate", help="the reduced model against geometrically exact beam elements (Exudyn)",
+                        description="Run each club on each motion with the reduced model and with the beam-element "
+                                    "reference (both undamped, from rest), after the same virtual frequency test; "
+                                    "write comparison.json and table.md (the paper's Table 1 layout) to --out.")
+    va.add_argument("--clubs", default="driver-S", help="comma-separated catalogue names or club YAMLs (default driver-S)")
+    va.add_argument("--motions", default="default",
+                    help="comma-separated motions that start at rest: 'default' or robot profiles (default: default)")
+    va.add_argument("--elements", type=number(4, 64, "elements", integer=True), default=16,
+                    help="beam elements of the reference (default 16)")
+    va.add_argument("--dt", type=number(0.0, 1e-3, "s", lo_open=True), default=1e-4,
+                    help="time step of the reference in s (default 1e-4)")
+    va.add_argument("--out", default="out/validate", help="output folder (default: out/validate)")
+    va.add_argument("--overwrite", action="store_true", help=overwrite)
+    va.set_defaults(func=_cmd_validate)
     return p
 
 

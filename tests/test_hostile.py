@@ -133,6 +133,10 @@ CASES = [
     ("tip-mass-negative", ["frequency", "--tip-mass-g", "-5"], ["--tip-mass-g", "-5"]),
     ("tip-mass-nan", ["frequency", "--tip-mass-g", "nan"], ["--tip-mass-g", "nan"]),
     ("tip-mass-huge", ["frequency", "--tip-mass-g", "1e9"], ["--tip-mass-g", "1e9"]),
+    ("validate-elements-zero", ["validate", "--elements", "0", "--out", "{OUT}"], ["--elements", "integer"]),
+    ("validate-unknown-club", ["validate", "--clubs", "driver-S,driver-Q", "--out", "{OUT}"], ["driver-Q", "catalogue"]),
+    ("validate-moving-start", ["validate", "--motions", "{H}/grip-positions-in-mm.csv", "--out", "{OUT}"],
+     ["grip-positions-in-mm.csv", "metres"]),
     ("unknown-option", SIM + ["--speed", "fast"], ["unrecognized arguments", "--speed"]),
     ("unknown-command", ["swing"], ["invalid choice", "swing"]),
     # output folders: checked before any work

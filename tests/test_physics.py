@@ -144,8 +144,8 @@ def test_physics_never_emits_nan_for_bad_input(default_model):
 
 def test_compiled_head_point_is_the_models_second_order_point(default_model):
     """The integrator's compiled head point (face centre, CG, any offset) equals the model's numpy
-    definition (second-order position with the axial stretch, first-order relative velocity) over a
-    whole swing."""
+    definition (second-order position with the axial stretch and its second-order relative velocity)
+    over a whole swing."""
     from golf_env.dynamics.outputs import head_point
     from golf_env.geometry import cross3
 

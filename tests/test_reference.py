@@ -99,3 +99,19 @@ def test_the_default_swing_on_both_models():
     assert red["club_speed_mps"] == pytest.approx(ref["club_speed_mps"], abs=0.15)
     assert red["club_path_deg"] == pytest.approx(ref["club_path_deg"], abs=0.2)
     assert abs(first["face_angle_deg"] - ref["face_angle_deg"]) > 0.5
+
+
+def test_validate_command_writes_the_table_and_json(tmp_path):
+    """The short CI case of ``golf-env validate``: one club, the default swing, 8 elements at 2e-4 s."""
+    import json
+
+    from golf_env.cli import main
+
+    out = tmp_path / "v"
+    assert main(["validate", "--elements", "8", "--dt", "2e-4", "--out", str(out)]) == 0
+    rows = json.loads((out / "comparison.json").read_text())
+    m = rows[0]["metrics"]
+    assert abs(m["face_angle_deg"]["difference"]) < 0.1 and abs(m["club_speed_mps"]["difference"]) < 0.2
+    assert rows[0]["speed_ratio"] > 100  # 8 coarse elements; 16 at 1e-4 s give ~3,500x
+    assert max(abs(x) for x in rows[0]["frequency_test"]["relative_difference"]) < 5e-3
+    assert "| face_angle_deg |" in (out / "table.md").read_text()

@@ -217,10 +217,19 @@ class ClubModel:
         return p, phi
 
     def point_velocity_in_C(self, q, qd, offset_H):
-        """Relative velocity (d/dt in C) of a head point, first order in q (..., 3)."""
+        """Relative velocity (d/dt in C) of a head point (..., 3): the time derivative of
+        ``point_in_C`` to second order in (q, qd), the axial stretch held:
+        ``P qd + (q^T H_fore qd) e_x + phi' x c + 1/2 (phi' x (phi x c) + phi x (phi' x c))`` with
+        ``phi'_a = (J qd)_a + q^T H_phi[a] qd``."""
         raw = self.raw
-        Ph = raw["P_tip"] - skew(raw["R_CH"] @ np.asarray(offset_H, dtype=float)) @ raw["J_tip"]
-        return (qd @ self.Phi.T) @ Ph.T
+        c = raw["R_CH"] @ np.asarray(offset_H, dtype=float)
+        qr, qdr = q @ self.Phi.T, qd @ self.Phi.T
+        phi = self.tip_rotation_vector(qr)
+        phid = qdr @ raw["J_tip"].T + np.einsum("...i,kij,...j->...k", qr, raw["H_phi"], qdr)
+        v = qdr @ raw["P_tip"].T + cross3(phid, c)
+        v[..., 0] += np.einsum("...i,ij,...j->...", qr, raw["H_fore"], qdr)
+        pc = cross3(phi, c)
+        return v + 0.5 * (cross3(phid, pc) + cross3(phi, cross3(phid, c)))
 
     def point_map(self, offset_H) -> "PointMap":
         """Modal maps of a head point (offset from the tip, in H) for compiled evaluation (``PointMap``)."""

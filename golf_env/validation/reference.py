@@ -37,6 +37,15 @@ SHEAR_FACTOR = 1.0
 MIN_GYRATION = 1e-3
 
 
+def available() -> bool:
+    """Whether Exudyn (the ``validation`` extra) can be imported."""
+    try:
+        _exudyn()
+    except ImportError:
+        return False
+    return True
+
+
 def _exudyn():
     try:
         import exudyn as exu
