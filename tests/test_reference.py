@@ -115,3 +115,76 @@ def test_validate_command_writes_the_table_and_json(tmp_path):
     assert rows[0]["speed_ratio"] > 100  # 8 coarse elements; 16 at 1e-4 s give ~3,500x
     assert max(abs(x) for x in rows[0]["frequency_test"]["relative_difference"]) < 5e-3
     assert "| face_angle_deg |" in (out / "table.md").read_text()
+
+
+class SpinUp:
+    """The club frame turned about Z_W from rest to Omega over T (a smooth ramp), then steadily."""
+
+    def __init__(self, Omega, T, duration):
+        self.Omega, self.T, self.t_start, self.t_end = Omega, T, 0.0, duration
+        self.name, self.handedness, self.t_impact_hint = "spin-up", None, None
+
+    def kinematics(self, t):
+        from golf_env.dynamics.drive import FrameKinematics
+
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        W, T = self.Omega, self.T
+        ramp = t < T
+        th = np.where(ramp, 0.5 * W * (t - T / np.pi * np.sin(np.pi * t / T)), 0.5 * W * T + W * (t - T))
+        om = np.where(ramp, 0.5 * W * (1 - np.cos(np.pi * t / T)), W)
+        al = np.where(ramp, 0.5 * W * np.pi / T * np.sin(np.pi * t / T), 0.0)
+        c, s = np.cos(th), np.sin(th)
+        R = np.zeros((t.size, 3, 3))
+        R[:, 0, 0], R[:, 0, 1], R[:, 1, 0], R[:, 1, 1], R[:, 2, 2] = c, -s, s, c, 1.0
+        z = np.zeros((t.size, 3))
+        return FrameKinematics(t=t, position=z, R=R, velocity=z, acceleration=z,
+                               omega=np.stack([0 * t, 0 * t, om], axis=1), alpha=np.stack([0 * t, 0 * t, al], axis=1))
+
+
+class TiltedSpinUp(SpinUp):
+    """The same spin-up with the club frame turned 36.9 deg about its axis (x_C stays across the spin
+    axis): the drive's Tait-Bryan offsets then start away from the frame Exudyn's solver failed on."""
+
+    Q = np.array([[1.0, 0.0, 0.0], [0.0, 0.8, -0.6], [0.0, 0.6, 0.8]])
+
+    def kinematics(self, t):
+        k = super().kinematics(t)
+        return type(k)(t=k.t, position=k.position, R=k.R @ self.Q, velocity=k.velocity, acceleration=k.acceleration,
+                       omega=k.omega, alpha=k.alpha)
+
+
+def _ring_frequency(t, z):
+    zc = z - z.mean()
+    up = t[1:][(zc[:-1] < 0) & (zc[1:] >= 0)]
+    return (len(up) - 1) / (up[-1] - up[0])
+
+
+def test_rotating_cantilever_stiffening_on_the_reference():
+    """A uniform cantilever (first frequency 5.59 Hz) spun up smoothly about an axis through its clamp,
+    across the beam, to 30 rad/s, with gravity along the spin axis: started undeformed, it rings about
+    its sag in the out-of-plane (flapwise) mode, which the centrifugal tension stiffens to 7.63 Hz
+    (Southwell). The beam elements' ring frequency agrees with the reduced model's linearised rotating
+    frequency (``verification.rotating_frequencies``, checked against the Hamza-Cherif tables in
+    tests/test_rotating_base.py) within 1 % (measured 0.09 % still, 0.14 % spinning), and the mean sag
+    (shrunk to 54 % by the spin) within 3 % (the ringing biases the mean: 1.5 %, 2.6 %)."""
+    from golf_env.dynamics.verification import build, rotating_frequencies
+    from golf_env.validation.reference import simulate_reference
+
+    club = ClubSpec("uniform", beam(length=1.0, EI=100.0, mu=1.0, GJ=50.0, rhoJ=1e-3, rhoI=5e-4, EA=1e6), tip_body())
+    model = build(club.shaft, n_bend=8, n_torsion=2, gravity=9.81)
+    sag = {}
+    for W in (0.0, 30.0):
+        motion = TiltedSpinUp(W, T=0.6, duration=1.6)
+        ref = simulate_reference(club, motion, 8, 1e-3, head=False, gravity=9.81, spectral_radius=0.6)
+        tail = ref.t > 0.8
+        f_ref = _ring_frequency(ref.t[tail], ref.face_center[tail, 2])
+        k = motion.kinematics(np.array([1.2]))
+        d = k.drive(9.81)[0]
+        v, w = model.tip_displacement(model.quasi_static(d))[0]
+        z_red = (k.R[0] @ np.array([1.0, v, w]))[2]
+        f_red = rotating_frequencies(model, d)[:3] / (2 * np.pi)
+        flap = f_red[0] if W == 0 else f_red[1]  # spinning: the in-plane mode softens below the flapwise one
+        assert f_ref == pytest.approx(flap, rel=1e-2), (W, f_ref, f_red)
+        sag[W] = float(np.mean(ref.face_center[tail, 2]))
+        assert sag[W] == pytest.approx(z_red, rel=3e-2)
+    assert sag[30.0] / sag[0.0] < 0.6  # the spin really stiffens it

@@ -220,10 +220,11 @@ def _axis_frame(motion, t0: float, t1: float, R0) -> np.ndarray:
 
 
 def simulate_reference(club, motion, n_elements: int = 16, dt: float = 1e-4, t_end: float | None = None,
-                       gravity: float | None = None, spectral_radius: float = 0.9) -> ReferenceSwing:
+                       gravity: float | None = None, spectral_radius: float = 0.9, head: bool = True) -> ReferenceSwing:
     """The club driven at the grip by ``motion`` from its t_start to ``t_end`` (default its end):
     geometrically exact beam elements with index-3 generalized-alpha at step ``dt`` (see the module
-    docstring). Returns the head's track (:class:`ReferenceSwing`)."""
+    docstring). Returns the head's track (:class:`ReferenceSwing`); with ``head=False`` the shaft is
+    bare and the track is the tip node's (position, velocity, section rotation)."""
     import time
 
     from scipy.spatial.transform import Rotation
@@ -232,7 +233,7 @@ def simulate_reference(club, motion, n_elements: int = 16, dt: float = 1e-4, t_e
 
     exu, eu = _exudyn()
     g = GRAVITY if gravity is None else float(gravity)
-    shaft, head = club.shaft, club.head
+    shaft = club.shaft
     sc, L = shaft.clamp, shaft.length
     t0 = motion.t_start
     T = (motion.t_end if t_end is None else t_end) - t0
@@ -251,16 +252,27 @@ def simulate_reference(club, motion, n_elements: int = 16, dt: float = 1e-4, t_e
                                                              sectionData=_section(shaft, 0.5 * (s_nodes[i] + s_nodes[i + 1]))))
         mbs.AddLoad(eu.LoadMassProportional(markerNumber=mbs.AddMarker(eu.MarkerBodyMass(bodyNumber=beam)),
                                             loadVector=[0.0, 0.0, -g]))
-    c = head.R_CH @ head.cg
-    IC = head.R_CH @ head.inertia @ head.R_CH.T
-    d = mbs.CreateRigidBody(inertia=eu.RigidBodyInertia(mass=float(head.mass), inertiaTensor=IC),
-                            nodeType=exu.NodeType.RotationEulerParameters,
-                            referencePosition=list(r0 + R0 @ (np.array([L, 0.0, 0.0]) + c)),
-                            referenceRotationMatrix=R0, gravity=[0.0, 0.0, -g], returnDict=True)
-    body = d["bodyNumber"]
-    mbs.AddObject(eu.GenericJoint(markerNumbers=[mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=nodes[-1])),
-                                                 mbs.AddMarker(eu.MarkerBodyRigid(bodyNumber=body,
-                                                                                  localPosition=list(-c)))]))
+    OV = exu.OutputVariableType
+    if head:
+        spec = club.head
+        c = spec.R_CH @ spec.cg
+        IC = spec.R_CH @ spec.inertia @ spec.R_CH.T
+        d = mbs.CreateRigidBody(inertia=eu.RigidBodyInertia(mass=float(spec.mass), inertiaTensor=IC),
+                                nodeType=exu.NodeType.RotationEulerParameters,
+                                referencePosition=list(r0 + R0 @ (np.array([L, 0.0, 0.0]) + c)),
+                                referenceRotationMatrix=R0, gravity=[0.0, 0.0, -g], returnDict=True)
+        body = d["bodyNumber"]
+        mbs.AddObject(eu.GenericJoint(markerNumbers=[mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=nodes[-1])),
+                                                     mbs.AddMarker(eu.MarkerBodyRigid(bodyNumber=body,
+                                                                                      localPosition=list(-c)))]))
+        fc = list(spec.R_CH @ (spec.face_center - spec.cg))
+        sensors = [mbs.AddSensor(eu.SensorBody(bodyNumber=body, localPosition=fc, outputVariableType=ov,
+                                               storeInternal=True)) for ov in (OV.Position, OV.Velocity)]
+        sensors.append(mbs.AddSensor(eu.SensorBody(bodyNumber=body, outputVariableType=OV.RotationMatrix,
+                                                   storeInternal=True)))
+    else:
+        sensors = [mbs.AddSensor(eu.SensorNode(nodeNumber=nodes[-1], outputVariableType=ov, storeInternal=True))
+                   for ov in (OV.Position, OV.Velocity, OV.RotationMatrix)]
     ground = mbs.AddNode(eu.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
     R_ref = R0 @ P
     last = {"a": np.zeros(3)}
@@ -278,12 +290,6 @@ def simulate_reference(club, motion, n_elements: int = 16, dt: float = 1e-4, t_e
                                                  mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=nodes[0],
                                                                                   localHT=exu.HT(rotation=P)))],
                                   offsetUserFunction=offset))
-    fc = list(head.R_CH @ (head.face_center - head.cg))
-    OV = exu.OutputVariableType
-    sensors = [mbs.AddSensor(eu.SensorBody(bodyNumber=body, localPosition=fc, outputVariableType=ov,
-                                           storeInternal=True)) for ov in (OV.Position, OV.Velocity)]
-    sensors.append(mbs.AddSensor(eu.SensorBody(bodyNumber=body, outputVariableType=OV.RotationMatrix,
-                                               storeInternal=True)))
     mbs.Assemble()
     ss = exu.SimulationSettings()
     ti = ss.timeIntegration
