@@ -81,6 +81,43 @@ def _section(shaft, s: float):
     return sec
 
 
+def _add_shaft(mbs, shaft, clamp: float, n_elements: int, R0, r0, load=None) -> list:
+    """Nodes and beam elements of the flexible shaft from ``clamp`` to the tip, laid out along x_C of
+    the pose (R0, r0) in W, each element with the section at its midpoint and, if given, the
+    mass-proportional ``load`` (3,) in W. Returns the node numbers, clamp first."""
+    from scipy.spatial.transform import Rotation
+
+    _, eu = _exudyn()
+    rv0 = list(Rotation.from_matrix(R0).as_rotvec())
+    s_nodes = np.linspace(clamp, shaft.length, n_elements + 1)
+    nodes = [mbs.AddNode(eu.NodeRigidBodyRotVecLG(referenceCoordinates=list(r0 + R0 @ [s, 0.0, 0.0]) + rv0))
+             for s in s_nodes]
+    for i in range(n_elements):
+        beam = mbs.AddObject(eu.ObjectBeamGeometricallyExact(nodeNumbers=[nodes[i], nodes[i + 1]],
+                                                             length=float(s_nodes[i + 1] - s_nodes[i]),
+                                                             sectionData=_section(shaft, 0.5 * (s_nodes[i] + s_nodes[i + 1]))))
+        if load is not None:
+            mbs.AddLoad(eu.LoadMassProportional(markerNumber=mbs.AddMarker(eu.MarkerBodyMass(bodyNumber=beam)),
+                                                loadVector=list(map(float, load))))
+    return nodes
+
+
+def _add_head(mbs, head, tip_node: int, L: float, R0, r0, load=None) -> int:
+    """The head as a rigid body at its CG (body axes = C of the pose (R0, r0), inertia R_CH I R_CH^T)
+    on a rigid joint to the tip node, with the mass-proportional ``load`` (3,) in W. Returns the body."""
+    exu, eu = _exudyn()
+    c = head.R_CH @ head.cg
+    IC = head.R_CH @ head.inertia @ head.R_CH.T
+    d = mbs.CreateRigidBody(inertia=eu.RigidBodyInertia(mass=float(head.mass), inertiaTensor=IC),
+                            nodeType=exu.NodeType.RotationEulerParameters,
+                            referencePosition=list(r0 + R0 @ (np.array([L, 0.0, 0.0]) + c)), referenceRotationMatrix=R0,
+                            gravity=[0.0, 0.0, 0.0] if load is None else list(map(float, load)), returnDict=True)
+    body = d["bodyNumber"]
+    mbs.AddObject(eu.GenericJoint(markerNumbers=[mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=tip_node)),
+                                                 mbs.AddMarker(eu.MarkerBodyRigid(bodyNumber=body, localPosition=list(-c)))]))
+    return body
+
+
 @dataclass
 class ReferenceClub:
     """The Exudyn system of one club, clamped at ``s_c`` (build with :func:`build_clamped`)."""
@@ -88,7 +125,6 @@ class ReferenceClub:
     SC: object
     mbs: object
     nodes: list
-    head_node: int
     n_elements: int
     club: object
 
@@ -129,50 +165,28 @@ def build_clamped(club, n_elements: int = 16, load_per_mass=None, tip_mass: floa
     ``tip_mass`` (kg) a point mass at the tip replaces the head (the frequency analyser's tip weight;
     0 leaves the shaft bare)."""
     exu, eu = _exudyn()
-    shaft, head = club.shaft, club.head
+    shaft = club.shaft
     sc = shaft.clamp if clamp is None else float(clamp)
     L = shaft.length
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
-    s_nodes = np.linspace(sc, L, n_elements + 1)
-    nodes = [mbs.AddNode(eu.NodeRigidBodyRotVecLG(referenceCoordinates=[float(s), 0.0, 0.0, 0.0, 0.0, 0.0]))
-             for s in s_nodes]
-    for i in range(n_elements):
-        beam = mbs.AddObject(eu.ObjectBeamGeometricallyExact(nodeNumbers=[nodes[i], nodes[i + 1]],
-                                                             length=float(s_nodes[i + 1] - s_nodes[i]),
-                                                             sectionData=_section(shaft, 0.5 * (s_nodes[i] + s_nodes[i + 1]))))
-        if load_per_mass is not None:
-            mbs.AddLoad(eu.LoadMassProportional(markerNumber=mbs.AddMarker(eu.MarkerBodyMass(bodyNumber=beam)),
-                                                loadVector=list(map(float, load_per_mass))))
+    nodes = _add_shaft(mbs, shaft, sc, n_elements, np.eye(3), np.zeros(3), load_per_mass)
     ground = mbs.AddNode(eu.NodePointGround(referenceCoordinates=[float(sc), 0.0, 0.0]))  # at the clamp node
     mbs.AddObject(eu.GenericJoint(markerNumbers=[mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=ground)),
                                                  mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=nodes[0]))]))
     tip = nodes[-1]
-    head_body = None
-    if tip_mass == 0.0:  # a bare shaft
-        head_node = tip
-    elif tip_mass is not None:
-        head_body = mbs.AddObject(eu.MassPoint(mass=float(tip_mass),
-                                               nodeNumber=mbs.AddNode(eu.NodePoint(referenceCoordinates=[L, 0, 0]))))
+    if tip_mass is None:
+        _add_head(mbs, club.head, tip, L, np.eye(3), np.zeros(3), load_per_mass)
+    elif tip_mass > 0.0:  # a point tip weight (0: a bare shaft)
+        weight = mbs.AddObject(eu.MassPoint(mass=float(tip_mass),
+                                            nodeNumber=mbs.AddNode(eu.NodePoint(referenceCoordinates=[L, 0, 0]))))
         mbs.AddObject(eu.SphericalJoint(markerNumbers=[mbs.AddMarker(eu.MarkerNodePosition(nodeNumber=tip)),
-                                                       mbs.AddMarker(eu.MarkerBodyPosition(bodyNumber=head_body))]))
-        head_node = tip
-    else:
-        c = head.R_CH @ head.cg
-        IC = head.R_CH @ head.inertia @ head.R_CH.T
-        inertia = eu.RigidBodyInertia(mass=float(head.mass), inertiaTensor=IC)
-        d = mbs.CreateRigidBody(inertia=inertia, nodeType=exu.NodeType.RotationEulerParameters,
-                                referencePosition=[L + c[0], c[1], c[2]], returnDict=True)
-        head_body, head_node = d["bodyNumber"], d["nodeNumber"]
-        mbs.AddObject(eu.GenericJoint(markerNumbers=[mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=tip)),
-                                                     mbs.AddMarker(eu.MarkerBodyRigid(bodyNumber=head_body,
-                                                                                      localPosition=list(-c)))]))
-        tip_mass = head.mass
-    if load_per_mass is not None and tip_mass:
-        mbs.AddLoad(eu.LoadMassProportional(markerNumber=mbs.AddMarker(eu.MarkerBodyMass(bodyNumber=head_body)),
-                                            loadVector=list(map(float, load_per_mass))))
+                                                       mbs.AddMarker(eu.MarkerBodyPosition(bodyNumber=weight))]))
+        if load_per_mass is not None:
+            mbs.AddLoad(eu.LoadMassProportional(markerNumber=mbs.AddMarker(eu.MarkerBodyMass(bodyNumber=weight)),
+                                                loadVector=list(map(float, load_per_mass))))
     mbs.Assemble()
-    return ReferenceClub(SC=SC, mbs=mbs, nodes=nodes, head_node=head_node, n_elements=n_elements, club=club)
+    return ReferenceClub(SC=SC, mbs=mbs, nodes=nodes, n_elements=n_elements, club=club)
 
 
 @dataclass
@@ -227,8 +241,6 @@ def simulate_reference(club, motion, n_elements: int = 16, dt: float = 1e-4, t_e
     bare and the track is the tip node's (position, velocity, section rotation)."""
     import time
 
-    from scipy.spatial.transform import Rotation
-
     from golf_env.constants import GRAVITY
 
     exu, eu = _exudyn()
@@ -242,29 +254,11 @@ def simulate_reference(club, motion, n_elements: int = 16, dt: float = 1e-4, t_e
     P = _axis_frame(motion, t0, t0 + T, R0)
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
-    rv0 = list(Rotation.from_matrix(R0).as_rotvec())
-    s_nodes = np.linspace(sc, L, n_elements + 1)
-    nodes = [mbs.AddNode(eu.NodeRigidBodyRotVecLG(referenceCoordinates=list(r0 + R0 @ [s, 0.0, 0.0]) + rv0))
-             for s in s_nodes]
-    for i in range(n_elements):
-        beam = mbs.AddObject(eu.ObjectBeamGeometricallyExact(nodeNumbers=[nodes[i], nodes[i + 1]],
-                                                             length=float(s_nodes[i + 1] - s_nodes[i]),
-                                                             sectionData=_section(shaft, 0.5 * (s_nodes[i] + s_nodes[i + 1]))))
-        mbs.AddLoad(eu.LoadMassProportional(markerNumber=mbs.AddMarker(eu.MarkerBodyMass(bodyNumber=beam)),
-                                            loadVector=[0.0, 0.0, -g]))
+    nodes = _add_shaft(mbs, shaft, sc, n_elements, R0, r0, [0.0, 0.0, -g])
     OV = exu.OutputVariableType
     if head:
         spec = club.head
-        c = spec.R_CH @ spec.cg
-        IC = spec.R_CH @ spec.inertia @ spec.R_CH.T
-        d = mbs.CreateRigidBody(inertia=eu.RigidBodyInertia(mass=float(spec.mass), inertiaTensor=IC),
-                                nodeType=exu.NodeType.RotationEulerParameters,
-                                referencePosition=list(r0 + R0 @ (np.array([L, 0.0, 0.0]) + c)),
-                                referenceRotationMatrix=R0, gravity=[0.0, 0.0, -g], returnDict=True)
-        body = d["bodyNumber"]
-        mbs.AddObject(eu.GenericJoint(markerNumbers=[mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=nodes[-1])),
-                                                     mbs.AddMarker(eu.MarkerBodyRigid(bodyNumber=body,
-                                                                                      localPosition=list(-c)))]))
+        body = _add_head(mbs, spec, nodes[-1], L, R0, r0, [0.0, 0.0, -g])
         fc = list(spec.R_CH @ (spec.face_center - spec.cg))
         sensors = [mbs.AddSensor(eu.SensorBody(bodyNumber=body, localPosition=fc, outputVariableType=ov,
                                                storeInternal=True)) for ov in (OV.Position, OV.Velocity)]
