@@ -19,7 +19,7 @@ from golf_env.club.spec import ClubSpec
 from golf_env.constants import INCH
 from golf_env.dynamics.model import ClubModel, ModelOptions
 
-__all__ = ["FrequencyResult", "shaft_frequency", "INCH"]
+__all__ = ["FrequencyResult", "shaft_frequency", "bending_frequencies_hz", "INCH"]
 
 
 @dataclass(frozen=True)
@@ -36,9 +36,10 @@ class FrequencyResult:
         return self.cpm / 60.0
 
 
-def shaft_frequency(shaft: ShaftSpec, clamp_length: float = 5 * INCH, tip_mass: float = 0.205,
-                    n_bend: int = 8) -> FrequencyResult:
-    """Cycles per minute of the shaft in a frequency analyser (butt clamp, point tip weight)."""
+def bending_frequencies_hz(shaft: ShaftSpec, clamp_length: float = 5 * INCH, tip_mass: float = 0.205,
+                           n_bend: int = 8) -> np.ndarray:
+    """Natural frequencies (Hz, ascending, both planes) of the bending modes of the shaft in a frequency
+    analyser: clamped over ``clamp_length`` (m), a point ``tip_mass`` (kg) at the tip, no gravity."""
     test_shaft = replace(shaft, clamp=clamp_length, damping_ratio=0.0)
     test_shaft.validate("<frequency test>", "shaft")
     weight = HeadSpec(mass=tip_mass, cg=np.zeros(3), inertia=np.zeros((3, 3)), face_center=np.zeros(3),
@@ -46,8 +47,13 @@ def shaft_frequency(shaft: ShaftSpec, clamp_length: float = 5 * INCH, tip_mass: 
     model = ClubModel.build(ClubSpec("frequency-test", test_shaft, weight),
                             ModelOptions(n_bend=n_bend, n_torsion=2, n_modes=None, gravity=0.0))
     # bending modes: those with no torsion participation
-    nb = n_bend
     Phi = model.Phi
-    bend = np.sum(Phi[: 2 * nb] ** 2, axis=0) > 1e3 * np.sum(Phi[2 * nb:] ** 2, axis=0)
-    f = model.natural_frequencies_hz[bend]
+    bend = np.sum(Phi[: 2 * n_bend] ** 2, axis=0) > 1e3 * np.sum(Phi[2 * n_bend:] ** 2, axis=0)
+    return model.natural_frequencies_hz[bend]
+
+
+def shaft_frequency(shaft: ShaftSpec, clamp_length: float = 5 * INCH, tip_mass: float = 0.205,
+                    n_bend: int = 8) -> FrequencyResult:
+    """Cycles per minute of the shaft in a frequency analyser (butt clamp, point tip weight)."""
+    f = bending_frequencies_hz(shaft, clamp_length, tip_mass, n_bend)
     return FrequencyResult(cpm=60 * f[0], cpm_stiff_plane=60 * f[1], clamp_length=clamp_length, tip_mass=tip_mass)

@@ -8,9 +8,9 @@ from scipy.spatial.transform import Rotation
 
 from golf_env.club import ClubSpec
 from golf_env.club.catalog import get_club, list_clubs
-from golf_env.dynamics.model import ClubModel, ModelOptions
-from golf_env.dynamics.verification import beam, mode_families, tip_body
-from golf_env.frequency import INCH
+from golf_env.dynamics.model import ModelOptions
+from golf_env.dynamics.verification import beam, tip_body
+from golf_env.frequency import INCH, bending_frequencies_hz
 from golf_env.validation.static_rod import solve_static
 
 pytest.importorskip("exudyn")
@@ -52,26 +52,14 @@ def test_reference_and_exact_static_rod_agree(g):
     assert np.linalg.norm(ref.node_position(-1) - rod.tip) < 5e-4
 
 
-def _reduced_frequency_test(club, clamp, tip_mass):
-    from dataclasses import replace
-
-    from golf_env.club import HeadSpec
-
-    weight = HeadSpec(mass=tip_mass, cg=np.zeros(3), inertia=np.zeros((3, 3)), face_center=np.zeros(3),
-                      loft_deg=0.0, lie_deg=45.0)
-    test = ClubSpec("frequency-test", replace(club.shaft, clamp=clamp, damping_ratio=0.0), weight)
-    m = ClubModel.build(test, ModelOptions(n_bend=8, n_torsion=2, n_modes=None, gravity=0.0))
-    bend, _ = mode_families(m)
-    return np.unique(np.round(bend / (2 * np.pi), 4))[:2]
-
-
 @pytest.mark.parametrize("club", list_clubs(), ids=lambda c: c.name)
 def test_both_models_run_the_same_virtual_frequency_test(club):
     """5 in butt clamp, 205 g tip weight: the first two bending frequencies of the reference (32
     elements) and the reduced model agree within 0.5 % (they model the same club)."""
     ref = build_clamped(club, 32, tip_mass=0.205, clamp=5 * INCH).frequencies_hz(8)
     bend = np.unique(np.round(ref, 4))[:2]
-    assert bend == pytest.approx(_reduced_frequency_test(club, 5 * INCH, 0.205), rel=5e-3)
+    reduced = np.unique(np.round(bending_frequencies_hz(club.shaft, 5 * INCH, 0.205), 4))[:2]
+    assert bend == pytest.approx(reduced, rel=5e-3)
 
 
 def test_the_default_swing_on_both_models():

@@ -15,10 +15,11 @@ from dataclasses import replace
 
 import numpy as np
 
-from golf_env.club import ClubSpec, HeadSpec
+from golf_env.club import ClubSpec
 from golf_env.constants import INCH
-from golf_env.dynamics.model import ClubModel, ModelOptions
+from golf_env.dynamics.model import ClubModel
 from golf_env.errors import ConfigError
+from golf_env.frequency import bending_frequencies_hz
 from golf_env.impact import find_impact
 from golf_env.simulate import simulate
 
@@ -36,15 +37,10 @@ def undamped(club) -> ClubSpec:
 
 def frequency_test(club, n_elements: int = 32) -> dict:
     """First two bending frequencies (Hz) of the 5 in / 205 g frequency test on both models."""
-    from golf_env.dynamics.verification import mode_families
     from golf_env.validation.reference import build_clamped
 
     clamp, tip = 5 * INCH, 0.205
-    weight = HeadSpec(mass=tip, cg=np.zeros(3), inertia=np.zeros((3, 3)), face_center=np.zeros(3), loft_deg=0.0,
-                      lie_deg=45.0)
-    test = ClubSpec("frequency-test", replace(club.shaft, clamp=clamp, damping_ratio=0.0), weight)
-    bend, _ = mode_families(ClubModel.build(test, ModelOptions(n_bend=8, n_torsion=2, n_modes=None, gravity=0.0)))
-    reduced = np.unique(np.round(bend / (2 * np.pi), 4))[:2]
+    reduced = np.unique(np.round(bending_frequencies_hz(club.shaft, clamp, tip), 4))[:2]
     ref = np.unique(np.round(build_clamped(club, n_elements, tip_mass=tip, clamp=clamp).frequencies_hz(8), 4))[:2]
     return {"reduced_hz": reduced.tolist(), "reference_hz": ref.tolist(),
             "relative_difference": (ref / reduced - 1).tolist()}
