@@ -129,8 +129,6 @@ class SampledGripMotion(GripMotion):
         unknown = [c for c in header if c not in POSE_COLUMNS + DERIV_COLUMNS]
         if unknown:
             raise ConfigError(f"unknown column(s) {', '.join(brief(c, 30) for c in unknown[:5])}", src, "header")
-        if len(rows) < 7:
-            raise ConfigError(f"has {len(rows) - 1} data rows; a swing needs at least 6 samples", src, "t")
         data = np.empty((len(rows) - 1, len(header)))
         for i, row in enumerate(rows[1:]):
             if len(row) != len(header):
