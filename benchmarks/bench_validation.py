@@ -8,14 +8,13 @@ ratio, with the reference at two meshes.
 
 import argparse
 import time
-from dataclasses import replace
 
-from golf_env.club import ClubSpec
 from golf_env.club.catalog import list_clubs
 from golf_env.dynamics.model import ClubModel
 from golf_env.impact import find_impact
 from golf_env.motion import DefaultSwing
 from golf_env.simulate import simulate
+from golf_env.validation.compare import undamped
 from golf_env.validation.reference import simulate_reference
 
 KEYS = ("club_speed_mps", "face_angle_deg", "dynamic_loft_deg", "club_path_deg", "attack_angle_deg")
@@ -31,7 +30,7 @@ def main():
     print(f"default swing, reference dt = {args.dt:g} s; reduced model 9 modes, 1 ms; differences reduced - reference")
     print(f"{'club':<9} {'elements':>8} " + " ".join(f"{k:>17}" for k in KEYS) + "   ref s  reduced ms   ratio")
     for c in list_clubs():
-        club = ClubSpec(c.name, replace(c.shaft, damping_ratio=0.0), c.head)
+        club = undamped(c)
         model = ClubModel.build(club)  # built once, as for any batch of swings (a few ms)
         times = []
         for _ in range(50):

@@ -15,20 +15,19 @@ by 0.19 m/s (its 7 deg of droop and 3.7 deg of bend loft: third order, or the he
 second-order terms, which this experiment leaves out).
 """
 import sys, numpy as np
-from dataclasses import replace
 from scipy.integrate import solve_ivp
-from golf_env.club import ClubSpec
 from golf_env.club.catalog import get_club
 from golf_env.dynamics.model import ClubModel, ModelOptions, _EYE
 from golf_env.dynamics.outputs import head_point
 from golf_env.motion import DefaultSwing
+from golf_env.validation.compare import undamped
 from golf_env.constants import BALL_RADIUS
 from golf_env.geometry import skew
 name = sys.argv[1] if len(sys.argv) > 1 else "driver-S"
 #: 0: the linear model; 1: plus the head's second-order terms; 2: plus the shaft's too
 level = int(sys.argv[2]) if len(sys.argv) > 2 else 1
 extra = level > 0
-c0 = get_club(name); club = ClubSpec(c0.name, replace(c0.shaft, damping_ratio=0.0), c0.head)
+club = undamped(get_club(name))
 m = ClubModel.build(club, ModelOptions(n_modes=12))
 raw, Phi = m.raw, m.Phi
 cC, J, Hf, Hp = raw["cC"], raw["J_tip"], raw["H_fore"], raw["H_phi"]

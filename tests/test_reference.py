@@ -68,15 +68,13 @@ def test_the_default_swing_on_both_models():
     16 elements, 0.024 with 32) and its dynamic loft within 0.15 deg (0.08 / 0.10); the first-order tip
     rotation of earlier versions missed the face angle by 0.64 deg. Speed is 0.11 m/s low and path
     0.12 deg off (the second-order dynamics still to add), asserted at 0.15 m/s and 0.2 deg."""
-    from dataclasses import replace
-
     from golf_env.impact import find_impact
     from golf_env.motion import DefaultSwing
     from golf_env.simulate import simulate
+    from golf_env.validation.compare import undamped
     from golf_env.validation.reference import simulate_reference
 
-    club = get_club("driver-S")
-    club = ClubSpec(club.name, replace(club.shaft, damping_ratio=0.0), club.head)
+    club = undamped(get_club("driver-S"))
     ref = simulate_reference(club, DefaultSwing(), 16, 1e-4, t_end=0.29).impact(club)
     red = find_impact(simulate(club, DefaultSwing(), initial_state="rest"))
     first = find_impact(simulate(club, DefaultSwing(), initial_state="rest",

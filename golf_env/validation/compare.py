@@ -32,6 +32,7 @@ GOAL = {"deg": 0.1, "mps": 0.1, "s": 1e-3}
 
 
 def undamped(club) -> ClubSpec:
+    """The club without structural damping (the beam elements take none, so both models run undamped)."""
     return ClubSpec(club.name, replace(club.shaft, damping_ratio=0.0), club.head, club.description, club.flex)
 
 
