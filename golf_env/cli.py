@@ -52,6 +52,11 @@ def number(lo: float, hi: float, unit: str, integer: bool = False, lo_open: bool
     return parse
 
 
+def _wrote(folder: str, *names: str) -> None:
+    """The closing line of a command that wrote a result folder."""
+    print("wrote " + ", ".join(os.path.join(folder, n) for n in names))
+
+
 def _markers(text: str):
     names = [n.strip() for n in text.split(",")]
     if len(names) != 3 or len(set(names)) != 3 or not all(names):
@@ -80,11 +85,9 @@ def _cmd_simulate(args) -> int:
         report.to_json(out / "impact.json")
         result.save_npz(out / "swing.npz")
         result.save_csv(out / "swing.csv")
-    out = args.out
     print(f"club: {club.name}   motion: {motion.name}   dt = {args.dt * 1e3:g} ms   modes = {result.model.n_modes}")
     print(report.table())
-    print(f"wrote {os.path.join(out, 'impact.json')}, {os.path.join(out, 'swing.npz')}, "
-          f"{os.path.join(out, 'swing.csv')}")
+    _wrote(args.out, "impact.json", "swing.npz", "swing.csv")
     return 0
 
 
@@ -174,8 +177,7 @@ def _cmd_mocap(args) -> int:
     for k in ("club_speed_mps", "face_angle_deg", "club_path_deg", "attack_angle_deg", "dynamic_loft_deg"):
         print(f"{k:<22} {meas[k]:10.3f} {sim[k]:10.3f}")
     print(f"RMS head-trajectory difference over the last 50 ms: {1e3 * cmp['rms_head_trajectory_last_50ms_m']:.1f} mm")
-    print(f"wrote {os.path.join(args.out, 'grip.csv')}, {os.path.join(args.out, 'measured_head.csv')}, "
-          f"{os.path.join(args.out, 'comparison.json')}")
+    _wrote(args.out, "grip.csv", "measured_head.csv", "comparison.json")
     return 0
 
 
@@ -207,7 +209,7 @@ def _cmd_validate(args) -> int:
                       f"({r['speed_ratio']:.0f}x)")
         (out / "comparison.json").write_text(json.dumps(results, indent=2) + "\n")
         (out / "table.md").write_text(table(results))
-    print(f"wrote {os.path.join(args.out, 'comparison.json')}, {os.path.join(args.out, 'table.md')}")
+    _wrote(args.out, "comparison.json", "table.md")
     return 0
 
 
