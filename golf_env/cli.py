@@ -8,6 +8,8 @@
     golf-env validate [--clubs driver-S,driver-X] [--motions default,iron-byron] [--elements 16] --out DIR
     golf-env robot-test [--clubs A,B] [--profiles P,Q] [--motions CSV_OR_DIR ...] [--repeats 10] --out DIR
     golf-env robot-test --recorded MOCAP_DIR_OR_C3D ... [--grip-markers ... --head-markers ...] --out DIR
+    golf-env view RESULT_DIR [--html swing.html] [--video swing.mp4] [--serve] [--exaggerate 5]
+    golf-env plot RESULT_DIR [--out DIR] [--formats png,svg]
 
 One error path (DESIGN section 7): every failure prints one line ``golf-env: error: FILE: field 'F':
 what was expected`` on stderr and exits with status 2, with no traceback unless ``--debug``. Output
@@ -85,11 +87,10 @@ def _cmd_simulate(args) -> int:
         result = simulate(club, motion, dt=args.dt, options=opts, full_history=True)
         report = find_impact(result).check_physical(f"club {args.club}, motion {args.motion}")
         report.to_json(out / "impact.json")
-        result.save_npz(out / "swing.npz")
-        result.save_csv(out / "swing.csv")
+        result.save(out)
     print(f"club: {club.name}   motion: {motion.name}   dt = {args.dt * 1e3:g} ms   modes = {result.model.n_modes}")
     print(report.table())
-    _wrote(args.out, "impact.json", "swing.npz", "swing.csv")
+    _wrote(args.out, "impact.json", "swing.npz", "swing.csv", "club.yaml")
     return 0
 
 
@@ -328,6 +329,107 @@ def _cmd_robot_test(args) -> int:
     return 0
 
 
+def _swing_folder(folder: str):
+    """The result and impact report of a 'golf-env simulate' folder."""
+    from golf_env.impact import ImpactReport
+    from golf_env.simulate import load_result
+
+    result = load_result(folder)
+    report_path = os.path.join(folder, "impact.json")
+    if not os.path.exists(report_path):
+        raise ConfigError("not found: expected the impact report written by 'golf-env simulate'", report_path)
+    return result, ImpactReport.load(report_path)
+
+
+def _cmd_view(args) -> int:
+    from golf_env.files import ResultFile
+    from golf_env.viz.scene import club_geometry, swing_pose
+
+    if not (args.html or args.video or args.serve):
+        raise ConfigError("nothing to do: expected --html FILE, --video FILE or --serve", "command line", "--html")
+    outputs = [ResultFile(p, args.overwrite, f) for p, f in ((args.html, "--html"), (args.video, "--video")) if p]
+    result, report = _swing_folder(args.result)
+    window = args.window or (float(result.t[0]), float(result.t[-1]))
+    t_imp = report["time_s"] if report.impact else None
+    caption = (f"{result.club.name}: {report['club_speed_mps']:.1f} m/s at impact, face "
+               f"{report['face_angle_deg']:+.1f} deg" if report.impact else f"{result.club.name}: no impact")
+    caption += f" ({args.slowdown:g}x slower than life" + (f", deformation x{args.exaggerate:g})" if
+                                                            args.exaggerate != 1 else ")")
+    wrote = []
+    if args.html:
+        from golf_env.viz.html import swing_html
+
+        page = swing_html(result, fps=args.fps, slowdown=args.slowdown, exaggerate=args.exaggerate, window=window,
+                          impact_time=t_imp, caption=caption)
+        with outputs.pop(0) as tmp:
+            tmp.write_text(page, encoding="utf-8")
+        wrote.append(args.html)
+    if args.video:
+        from golf_env.viz.render import write_video
+
+        geometry = club_geometry(result.model)
+        pose = swing_pose(result, geometry, fps=args.fps, slowdown=args.slowdown, exaggerate=args.exaggerate,
+                          window=window)
+        width, height = args.size
+        with outputs.pop(0) as tmp:
+            n = write_video(pose, geometry, tmp, fps=args.fps, camera=args.camera, width=width, height=height)
+        wrote.append(f"{args.video} ({n} frames, {n / args.fps:.1f} s)")
+    if wrote:
+        print("wrote " + ", ".join(wrote))
+    if args.serve:
+        import time
+
+        from golf_env.viz.meshcat import Viewer
+
+        geometry = club_geometry(result.model)
+        pose = swing_pose(result, geometry, fps=args.fps, slowdown=args.slowdown, exaggerate=args.exaggerate,
+                          window=window)
+        with Viewer(geometry) as viewer:
+            viewer.animate(pose, fps=args.fps, repetitions=1000)
+            print(f"meshcat viewer at {viewer.url} (this machine only); Ctrl-C stops it")
+            sys.stdout.flush()
+            while True:
+                time.sleep(1.0)
+    return 0
+
+
+def _cmd_plot(args) -> int:
+    from golf_env.viz.plots import swing_plots
+
+    formats = [f.strip() for f in args.formats.split(",") if f.strip()]
+    bad = [f for f in formats if f not in ("png", "svg", "pdf")]
+    if bad or not formats:
+        raise ConfigError(f"expected formats among png, svg, pdf separated by commas, got {args.formats!r}",
+                          "command line", "--formats")
+    out_dir = args.out or os.path.join(args.result, "plots")
+    with ResultFolder(out_dir, args.overwrite) as out:
+        result, report = _swing_folder(args.result)
+        paths = swing_plots(result, report, out, formats)
+    print(f"wrote {len(paths)} files to {out_dir}: " + ", ".join(sorted({p.stem for p in paths})) +
+          f" ({', '.join(formats)})")
+    return 0
+
+
+def _window(text: str):
+    try:
+        a, b = (float(x) for x in text.split(","))
+    except ValueError:
+        a = b = None
+    if a is None or not (math.isfinite(a) and math.isfinite(b)) or b <= a:
+        raise argparse.ArgumentTypeError(f"expected T0,T1 in s with T0 < T1, got {text!r}")
+    return a, b
+
+
+def _size(text: str):
+    try:
+        w, h = (int(x) for x in text.lower().split("x"))
+    except ValueError:
+        w = h = 0
+    if not (16 <= w <= 4096 and 16 <= h <= 4096):
+        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT in pixels, 16-4096 each, got {text!r}")
+    return w, h
+
+
 def _output(parser, default: str) -> None:
     """The --out / --overwrite pair of a command that writes a result folder."""
     parser.add_argument("--out", default=default, help=f"output folder (default: {default})")
@@ -444,6 +546,36 @@ def build_parser() -> argparse.ArgumentParser:
     rt.add_argument("--no-plots", action="store_true", help="skip the plots")
     _output(rt, "out/robot-test")
     rt.set_defaults(func=_cmd_robot_test)
+    vw = sub.add_parser("view", help="look at a simulated swing: standalone HTML, video, or a live meshcat viewer",
+                        description="Draw a 'golf-env simulate' result (the deformed shaft, the head at its true pose, "
+                                    "the ball, the target line and the face's trail): a self-contained animated HTML "
+                                    "page (--html), a video from fixed cameras (--video, headless), or a meshcat "
+                                    "viewer on 127.0.0.1 (--serve, until Ctrl-C).")
+    vw.add_argument("result", help="result folder of 'golf-env simulate --out DIR'")
+    vw.add_argument("--html", default=None, metavar="FILE", help="write the animated page to FILE (opens offline)")
+    vw.add_argument("--video", default=None, metavar="FILE", help="write a video (.mp4, or .gif) to FILE")
+    vw.add_argument("--serve", action="store_true", help="serve a live meshcat viewer until Ctrl-C")
+    vw.add_argument("--camera", default="down-the-line", choices=["down-the-line", "face-on"],
+                    help="the video's camera (default down-the-line)")
+    vw.add_argument("--fps", type=number(1.0, 240.0, "frames/s"), default=30.0, help="frames per second (default 30)")
+    vw.add_argument("--slowdown", type=number(0.1, 1000.0, "x"), default=10.0,
+                    help="play the swing this many times slower than life (default 10)")
+    vw.add_argument("--exaggerate", type=number(0.0, 50.0, "x"), default=1.0,
+                    help="magnify the shaft's deformation and the head's rotation from it (default 1: true)")
+    vw.add_argument("--window", type=_window, default=None, metavar="T0,T1",
+                    help="only the swing between T0 and T1 s (default: all of it)")
+    vw.add_argument("--size", type=_size, default=(640, 480), metavar="WxH", help="video frame size (default 640x480)")
+    vw.add_argument("--overwrite", action="store_true", help="replace existing --html / --video files")
+    vw.set_defaults(func=_cmd_view)
+    pl = sub.add_parser("plot", help="plot a simulated swing: deflection, loft and droop, speed, grip loads",
+                        description="Plot a 'golf-env simulate' result: tip deflection (lead/lag, toe-up/down), loft "
+                                    "change, droop and closure (the paper's Figures 4 and 5), head speed, the grip's "
+                                    "force and moment, and the impact report, as PNG and SVG.")
+    pl.add_argument("result", help="result folder of 'golf-env simulate --out DIR'")
+    pl.add_argument("--formats", default="png,svg", help="comma-separated png, svg, pdf (default png,svg)")
+    pl.add_argument("--out", default=None, help="output folder (default: RESULT/plots)")
+    pl.add_argument("--overwrite", action="store_true", help="replace an existing result in --out (default: refuse)")
+    pl.set_defaults(func=_cmd_plot)
     return p
 
 

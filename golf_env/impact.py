@@ -47,7 +47,7 @@ from golf_env.constants import BALL_RADIUS, IMPACT_WINDOW, MPH
 from golf_env.dynamics.drive import drive_of_frame, pack_frames
 from golf_env.dynamics.integrator import SLOW_FRACTION, point_W
 from golf_env.dynamics.model import ClubModel
-from golf_env.errors import SimulationError
+from golf_env.errors import ConfigError, SimulationError
 from golf_env.motion.splines import cubic_hermite_root, hermite_state
 from golf_env.simulate import SwingResult, simulate_batch
 
@@ -101,6 +101,26 @@ class ImpactReport:
 
     def __getitem__(self, key):
         return self.metrics[key]
+
+    @classmethod
+    def load(cls, path) -> "ImpactReport":
+        """The report an ``impact.json`` holds (``to_json``'s layout); errors name the file and field."""
+        from golf_env.files import read_text
+
+        try:
+            d = json.loads(read_text(path, "an impact report", 1 << 20))
+        except json.JSONDecodeError as exc:
+            raise ConfigError(f"not valid JSON ({exc.msg} at line {exc.lineno})", str(path)) from None
+        if not isinstance(d, dict) or "impact" not in d:
+            raise ConfigError("expected an impact report (a JSON object with 'impact')", str(path), "impact")
+        if not d["impact"]:
+            return cls(False, reason=str(d.get("reason", "")), closest_approach=d.get("closest_approach") or {})
+        metrics = {k: v for k, v in d.items() if k != "impact"}
+        bad = [k for k in METRICS if not isinstance(metrics.get(k), (int, float))]
+        if bad:
+            raise ConfigError(f"expected a number for every impact metric, {bad[0]!r} is "
+                              f"{'missing' if bad[0] not in metrics else repr(metrics[bad[0]])}", str(path), bad[0])
+        return cls(True, {k: float(v) for k, v in metrics.items()})
 
     def table(self) -> str:
         """A printable two-column table."""
@@ -580,6 +600,19 @@ def downswing_start(fc_velocity: np.ndarray):
     top = np.zeros(len(v), dtype=np.int64)
     detect(face, np.full(len(v), v.shape[1], dtype=np.int64), 0.0, 0.0, top, np.zeros(len(v), dtype=np.int64))
     return int(top[0]) if one else top
+
+
+def deformation_series(tip_rotation, tip_deflection, handedness: str = "right") -> dict:
+    """The head's deformation metrics over time, defined as at impact (module docstring): from the tip
+    rotation vector phi (n, 3) in C and the tip deflection (n, 2) (toe-down, lead), the arrays (n,)
+    ``loft_change_deg``, ``droop_deg``, ``closure_deg``, ``lead_deflection_m``, ``toe_down_deflection_m``
+    (a left-handed club's read as its mirror image's)."""
+    phi = np.atleast_2d(np.asarray(tip_rotation, dtype=float))
+    tip = np.atleast_2d(np.asarray(tip_deflection, dtype=float))
+    S = -1.0 if handedness == "left" else 1.0
+    return {"loft_change_deg": -np.degrees(phi[:, 1]), "droop_deg": S * np.degrees(phi[:, 2]),
+            "closure_deg": -S * np.degrees(phi[:, 0]), "lead_deflection_m": tip[:, 1].copy(),
+            "toe_down_deflection_m": S * tip[:, 0]}
 
 
 def face_metrics(face_normal, face_velocity) -> dict:

@@ -12,8 +12,10 @@ output from the stored modal states, so outputs are consistent with the dynamics
 from __future__ import annotations
 
 import csv
-from dataclasses import dataclass
+import json
+from dataclasses import asdict, dataclass, fields
 from functools import cached_property
+from pathlib import Path
 
 import numba
 import numpy as np
@@ -167,10 +169,23 @@ class SwingResult:
         return cols
 
     def save_npz(self, path) -> None:
+        """Every ``columns()`` entry plus what :func:`load_result` needs to rebuild the result: the modal
+        states, the club frame's kinematics (``kin_*``), the drive coefficients, the face track, the
+        step and the model options (JSON); the club itself goes beside it as ``club.yaml``."""
         cols = self.columns()
-        np.savez_compressed(path, q=self.q, qd=self.qd, qdd=self.qdd, R_WC=self.kin.R,
+        kin = {f"kin_{f.name}": getattr(self.kin, f.name) for f in fields(FrameKinematics)}
+        np.savez_compressed(path, q=self.q, qd=self.qd, qdd=self.qdd, R_WC=self.kin.R, drive=self.drive,
+                            face_track=np.hstack(self.face_center), dt=self.dt,
+                            complete=self.complete, options=json.dumps(asdict(self.model.options)),
                             natural_frequencies_hz=self.model.natural_frequencies_hz, club=self.club.name,
-                            **cols)
+                            **kin, **cols)
+
+    def save(self, folder) -> None:
+        """``swing.npz``, ``swing.csv`` and the club's ``club.yaml`` into ``folder`` (which exists)."""
+        folder = Path(folder)
+        self.save_npz(folder / "swing.npz")
+        self.save_csv(folder / "swing.csv")
+        self.club.to_yaml(folder / "club.yaml")
 
     def save_csv(self, path) -> None:
         """All ``columns()`` as CSV (SI units: s, m, m/s, N, N m, rad, J; W frame)."""
@@ -180,6 +195,48 @@ class SwingResult:
             w.writerow(list(cols))
             for row in np.column_stack(list(cols.values())):
                 w.writerow([f"{x:.9g}" for x in row])
+
+
+#: the arrays of swing.npz that :func:`load_result` reads
+_SAVED = ("q", "qd", "qdd", "drive", "face_track", "dt", "complete", "options") + tuple(
+    f"kin_{f.name}" for f in fields(FrameKinematics))
+
+
+def load_result(folder) -> SwingResult:
+    """The ``SwingResult`` a result folder holds (``golf-env simulate --out DIR``: ``swing.npz`` and
+    ``club.yaml``), its model rebuilt from the saved club and options; no motion is attached, so
+    outputs come at the nodes only. Errors name the file and the missing or inconsistent field."""
+    folder = Path(folder)
+    npz, yml = folder / "swing.npz", folder / "club.yaml"
+    for f, what in ((folder, "a result folder"), (npz, "the swing"), (yml, "the club")):
+        if not f.exists():
+            raise ConfigError(f"not found: expected {what} written by 'golf-env simulate --out {folder}'", str(f))
+    try:
+        data = np.load(npz, allow_pickle=False)
+    except (OSError, ValueError) as exc:
+        raise ConfigError(f"not a readable .npz archive ({exc})", str(npz)) from None
+    with data:
+        missing = [k for k in _SAVED if k not in data.files]
+        if missing:
+            raise ConfigError(f"lacks {', '.join(missing)} (written by an older golf_env? simulate it again)",
+                              str(npz), missing[0])
+        arr = {k: data[k] for k in _SAVED}
+    try:
+        options = ModelOptions(**json.loads(str(arr["options"])))
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(f"expected the model options as JSON, got {str(arr['options'])[:80]!r} ({exc})",
+                          str(npz), "options") from None
+    model = ClubModel.build(load_club(str(yml)), options)
+    q = arr["q"]
+    n = len(arr["kin_t"])
+    if q.ndim != 2 or q.shape != (n, model.n_modes) or arr["qd"].shape != q.shape or arr["qdd"].shape != q.shape:
+        raise ConfigError(f"expected q, qd, qdd of shape ({n}, {model.n_modes}) for the saved club and options, "
+                          f"got {q.shape}", str(npz), "q")
+    if not all(np.isfinite(arr[k]).all() for k in ("q", "qd", "qdd", "kin_position", "kin_R")):
+        raise ConfigError("holds non-finite states", str(npz), "q")
+    kin = FrameKinematics(*(arr[f"kin_{f.name}"] for f in fields(FrameKinematics)))
+    return SwingResult(t=kin.t, q=q, qd=arr["qd"], qdd=arr["qdd"], kin=kin, drive=arr["drive"], model=model,
+                       dt=float(arr["dt"]), face=arr["face_track"], complete=bool(arr["complete"]))
 
 
 def _as_model(club, options: ModelOptions | None, model: ClubModel | None) -> ClubModel:

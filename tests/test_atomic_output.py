@@ -72,7 +72,7 @@ def _kill_mid_write(argv, out: Path):
     return False
 
 
-@pytest.mark.parametrize("argv,files", [(["simulate"], {"impact.json", "swing.npz", "swing.csv"}),
+@pytest.mark.parametrize("argv,files", [(["simulate"], {"impact.json", "swing.npz", "swing.csv", "club.yaml"}),
                                         (CAPTURE, {"grip.csv", "measured_head.csv", "comparison.json"})],
                          ids=["simulate", "mocap"])
 def test_a_run_killed_while_writing_leaves_nothing_or_the_previous_result(tmp_path, argv, files):

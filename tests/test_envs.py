@@ -61,6 +61,58 @@ def test_gymnasium_and_sb3_checkers_pass_without_warnings(env_id):
     assert [str(w.message) for w in caught] == []
     env.close()
     env.close()  # a second close does not raise
+    assert meshcat_servers() == []  # the checker made each render mode ("human": a viewer) and closed it
+
+
+def meshcat_servers() -> list:
+    """pids of meshcat server processes this test process started and has not reaped."""
+    import os
+    from pathlib import Path
+
+    out = []
+    for d in Path("/proc").glob("[0-9]*"):
+        try:
+            cmd = (d / "cmdline").read_bytes().decode(errors="replace")
+            ppid = int((d / "stat").read_text().rsplit(")", 1)[1].split()[1])
+        except (OSError, ValueError, IndexError):
+            continue
+        if "golf_env.viz.meshcat_server" in cmd and ppid == os.getpid():
+            out.append(int(d.name))
+    return out
+
+
+def test_rgb_array_frames_show_the_club_moving_and_the_vector_env_draws_each_member():
+    pytest.importorskip("vtkmodules")
+    env = gym.make(ID, render_mode="rgb_array", width=160, height=120)
+    env.reset(seed=3)
+    first = env.render()
+    assert first.shape == (120, 160, 3) and first.dtype == np.uint8
+    for _ in range(60):
+        env.step(np.array([1.0, 0.0, 0.0], dtype=np.float32))
+    later = env.render()
+    assert (np.abs(first.astype(int) - later.astype(int)).sum(-1) > 30).sum() > 20  # the club swung down
+    env.close()
+    vec = gym.make_vec(ID, num_envs=2, vectorization_mode="vector_entry_point", render_mode="rgb_array", width=160,
+                       height=120)
+    vec.reset(seed=3)
+    frames = vec.render()
+    assert len(frames) == 2 and all(f.shape == (120, 160, 3) for f in frames)
+    assert np.array_equal(frames[0], first)  # member 0 seeded 3 starts where the single env seeded 3 did
+    vec.close()
+    with pytest.raises(gym.error.Error, match="human"):
+        gym.make_vec(ID, num_envs=2, vectorization_mode="vector_entry_point", render_mode="human")
+
+
+def test_human_mode_shows_a_live_viewer_and_close_stops_its_server():
+    pytest.importorskip("meshcat")
+    env = gym.make(ID, render_mode="human")
+    env.reset(seed=0)
+    for _ in range(5):
+        assert env.step(np.zeros(3, dtype=np.float32))[0].dtype == np.float32
+    assert env.render() is None
+    assert len(meshcat_servers()) == 1
+    env.close()
+    assert meshcat_servers() == []
 
 
 def test_registered_on_import_and_by_module_prefix():

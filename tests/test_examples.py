@@ -21,6 +21,7 @@ EXPECT = {
     "robot_test_campaign.py": "X - R",
     "robot_swing_env.py": "the scripted law through the env",
     "club_fitting_env.py": "best fit",
+    "view_swing.py": "swing.mp4",
 }
 
 

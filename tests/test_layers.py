@@ -21,7 +21,9 @@ LAYERS = [
     ["golf_env.simulate"],
     ["golf_env.impact", "golf_env.frequency"],
     ["golf_env.robots", "golf_env.mocap", "golf_env.ball"],
-    ["golf_env.envs", "golf_env.viz", "golf_env.evaluation", "golf_env.validation"],
+    ["golf_env.viz"],
+    ["golf_env.envs"],
+    ["golf_env.evaluation", "golf_env.validation"],
     ["golf_env.cli"],
 ]
 

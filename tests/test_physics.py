@@ -48,12 +48,16 @@ def test_stepping_control_intervals_reproduces_simulate(default_model):
     assert phys.shaft_tension()[0] == pytest.approx(whole.shaft_tension[node], rel=1e-12)
     F, _ = phys.grip_wrench()
     assert np.allclose(F[0], whole.grip_wrench[0][node], rtol=1e-9, atol=1e-9)
-    # the shaft centreline ends at the tip point: the head's tip, s = L
-    tip = phys.shaft_centreline([default_model.club.shaft.length])[0, 0]
+    # the shaft centreline ends at the head's tip point (second order: bent, it is shorter along x_C)
+    L = default_model.club.shaft.length
+    tip = phys.shaft_centreline([L])[0, 0]
+    tip_expected, _ = phys.point(default_model.point_map(np.zeros(3)))
+    assert np.allclose(tip, tip_expected[0], atol=1e-12)
     R = phys.kinematics().R[0]
-    tip_expected = phys.kinematics().position[0] + R @ np.array([default_model.club.shaft.length,
-                                                                *phys.tip_deflection()[0]])
-    assert np.allclose(tip, tip_expected, atol=1e-12)
+    first_order = phys.kinematics().position[0] + R @ np.array([L, *phys.tip_deflection()[0]])
+    shortening = (first_order - tip) @ R[:, 0]
+    bend = np.linalg.norm(phys.tip_deflection()[0])
+    assert 0.0 < shortening < bend**2 / (L - default_model.club.shaft.clamp)  # ~ (3/5) delta^2 / l for a cantilever
 
 
 def test_batch_members_equal_single_swings(default_model):

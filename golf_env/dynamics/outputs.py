@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from golf_env.dynamics.basis import ShapeBasis
+from golf_env.dynamics.basis import ShapeBasis, gauss
 from golf_env.dynamics.drive import N_DRIVE, FrameKinematics, pack_frames
 from golf_env.dynamics.integrator import points_W
 from golf_env.dynamics.model import ClubModel
@@ -146,9 +146,12 @@ def club_energies(model, kin, q, qd):
     return {"kinetic": ke, "strain": model.strain_energy(q), "gravity": pe}
 
 
-def shaft_centreline(model: ClubModel, kin: FrameKinematics, q, s) -> np.ndarray:
-    """W positions (n, len(s), 3) of the shaft axis at arclengths ``s`` (m from the butt), first order
-    in the bending (the rigid grip segment [0, clamp] does not bend)."""
+def shaft_centreline(model: ClubModel, kin: FrameKinematics, q, s, drive=None) -> np.ndarray:
+    """W positions (n, len(s), 3) of the shaft axis at arclengths ``s`` (m from the butt) for modal q
+    (n, m): the lateral deflections (v, w) of the shape functions and, to second order as the head's
+    ``point_in_C``, the foreshortening ``-1/2 int_clamp^s (v'^2 + w'^2) ds`` along x_C; ``drive`` (n, 15)
+    adds the quasi-static axial stretch, spread evenly over the flexible length. The rigid grip
+    segment [0, clamp] does not bend; at s = L this is the head's tip point ``point_in_C(q, 0)``."""
     sh = model.club.shaft
     s = np.atleast_1d(np.asarray(s, dtype=float))
     q = np.atleast_2d(q)
@@ -157,8 +160,23 @@ def shaft_centreline(model: ClubModel, kin: FrameKinematics, q, s) -> np.ndarray
     flex = s > sh.clamp
     if np.any(flex):
         nb = model.options.n_bend
-        psi = ShapeBasis(nb, 2, sh.clamp, sh.length)(s[flex])  # (k, nb)
+        x, w = gauss(0.0, 1.0, 12)
+        span = s[flex] - sh.clamp
+
+        def shapes():
+            basis = ShapeBasis(nb, 2, sh.clamp, sh.length)
+            # the shapes at the stations (k, nb), their slopes at 12 Gauss points per station (k * 12, nb)
+            return basis(s[flex]), basis((sh.clamp + span[:, None] * x).ravel(), der=1)
+
+        psi, dpsi = model.derived(("centreline", tuple(s[flex].tolist())), shapes)
         qr = q @ model.Phi.T
         p[:, flex, 1] = qr[:, :nb] @ psi.T
         p[:, flex, 2] = qr[:, nb: 2 * nb] @ psi.T
+        # foreshortening: the slopes' quadratic form integrated from the clamp to each station
+        slope_v = (qr[:, :nb] @ dpsi.T).reshape(q.shape[0], span.size, x.size)
+        slope_w = (qr[:, nb: 2 * nb] @ dpsi.T).reshape(q.shape[0], span.size, x.size)
+        p[:, flex, 0] -= 0.5 * span * ((slope_v**2 + slope_w**2) @ w)
+        if drive is not None:
+            stretch = np.asarray(drive)[..., :N_DRIVE] @ model.raw["U_axial"]
+            p[:, flex, 0] += stretch[:, None] * ((s[flex] - sh.clamp) / (sh.length - sh.clamp))
     return kin.position[:, None, :] + np.einsum("nij,nkj->nki", kin.R, p)

@@ -288,8 +288,9 @@ class ClubPhysics:
         return self.head_rotation() @ self.model.club.head.face_normal
 
     def shaft_centreline(self, s) -> np.ndarray:
-        """W positions (n, len(s), 3) of the shaft axis at arclengths s (m from the butt)."""
-        return shaft_centreline(self.model, self.kinematics(), self.q, s)
+        """W positions (n, len(s), 3) of the shaft axis at arclengths s (m from the butt), second order
+        in the bending with the axial stretch (``golf_env.dynamics.outputs.shaft_centreline``)."""
+        return shaft_centreline(self.model, self.kinematics(), self.q, s, self._dcur)
 
     def shaft_tension(self) -> np.ndarray:
         """Axial force at the clamp (n,) (N), positive in tension (quasi-static)."""

@@ -16,10 +16,11 @@ from gymnasium.utils import EzPickle
 from golf_env.ball.flight import Air, fly
 from golf_env.ball.launch import strike_launch
 from golf_env.club.catalog import load_club
+from golf_env.envs.rendering import RENDER_MODES, EnvRenderer
 from golf_env.errors import GolfEnvError
 from golf_env.impact import METRICS, impact_table
 from golf_env.robots import load_profile
-from golf_env.simulate import simulate
+from golf_env.simulate import STOP_AFTER, simulate
 
 #: the observation: the base club and swing, each over its scale
 OBSERVATION = (("base_loft_deg", 10.0), ("base_ei_mid_Nm2", 50.0), ("target_speed_mps", 50.0),
@@ -67,21 +68,25 @@ class ClubFittingEnv(gym.Env, EzPickle):
     | `carry_weight`, `offline_weight` | float | `1.0, 0.02` | reward per carry over the base club's, per m offline |
     | `miss_penalty` | float | `1.0` | reward of a swing that misses the ball |
     | `temperature_c`, `altitude_m` | float | `15.0, 0.0` | the air |
+    | `render_mode` | str | `None` | `"rgb_array"` or `"human"`: the last swing's club at the strike |
+    | `width`, `height`, `camera` | int, int, str | `480, 360, "face-on"` | `rgb_array` frames |
 
     ## Version History
     * v0: initial version.
     """
 
-    metadata = {"render_modes": [], "render_fps": 1}
+    metadata = {"render_modes": RENDER_MODES, "render_fps": 1}
 
     def __init__(self, club: str = "driver-S", profile: str = "iron-byron", ei_scale_range=(0.7, 1.4),
                  cg_depth_range_mm=(-8.0, 8.0), loft_range_deg=(7.0, 14.0), carry_weight: float = 1.0,
                  offline_weight: float = 0.02, miss_penalty: float = 1.0, temperature_c: float = 15.0,
-                 altitude_m: float = 0.0, render_mode: str | None = None):
+                 altitude_m: float = 0.0, render_mode: str | None = None, width: int = 480, height: int = 360,
+                 camera: str = "face-on"):
         EzPickle.__init__(self, club, profile, ei_scale_range, cg_depth_range_mm, loft_range_deg, carry_weight,
-                          offline_weight, miss_penalty, temperature_c, altitude_m, render_mode)
-        if render_mode is not None:
-            raise gym.error.Error(f"render_mode {render_mode!r}: ClubFitting-v0 renders nothing")
+                          offline_weight, miss_penalty, temperature_c, altitude_m, render_mode, width, height, camera)
+        self.render_mode = render_mode
+        self._renderer = EnvRenderer(render_mode, width, height, camera)
+        self._shown = None  # the swing render() draws: the base club's until a step fits one
         self.profile = load_profile(profile)
         self.base = self.profile.mounted(load_club(club))
         self.cal = self.profile.calibrate(self.base)
@@ -93,6 +98,7 @@ class ClubFittingEnv(gym.Env, EzPickle):
         self.miss_penalty = float(miss_penalty)
         self.air = Air(temperature_c=temperature_c, altitude_m=altitude_m)
         self.base_result = self._swing(self.base)
+        self._base_swing = self._shown
         if self.base_result is None:
             raise gym.error.Error(f"the base club {self.base.name} misses the ball on {self.profile.name}")
         b = self.base_result
@@ -102,6 +108,10 @@ class ClubFittingEnv(gym.Env, EzPickle):
         self._obs = np.clip(raw / np.array([s for _, s in OBSERVATION]), -10, 10).astype(np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (3,), np.float32)
         self.observation_space = spaces.Box(-10.0, 10.0, (len(OBSERVATION),), np.float32)
+
+    def _render_step(self) -> None:
+        if self.render_mode == "human":
+            self.render()
 
     def parameters(self, action) -> dict:
         """The club variant's parameters of an action (clipped to [-1, 1]; non-finite counts as 0)."""
@@ -121,7 +131,9 @@ class ClubFittingEnv(gym.Env, EzPickle):
         """Impact, launch and flight of the profile's robot, as set up on the base club, swinging ``club``."""
         cal = self.cal
         robot = self.profile.robot(club, cal.scale, cal.placement, cal.attack_input_deg)
-        table = impact_table(simulate(club, robot))
+        result = simulate(club, robot)
+        self._shown = result
+        table = impact_table(result)
         if not table.impact[0]:
             return None
         m = {k: float(table.metrics[k][0]) for k in METRICS}
@@ -131,7 +143,18 @@ class ClubFittingEnv(gym.Env, EzPickle):
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
+        self._shown = self._base_swing
+        if self.render_mode == "human":
+            self.render()
         return self._obs.copy(), {}
+
+    def render(self):
+        """The last swing's club at the strike (the base club's before a step): ``rgb_array`` a frame,
+        ``human`` the meshcat view."""
+        return self._renderer.render_swing(self._shown, -1 - STOP_AFTER)
+
+    def close(self):
+        self._renderer.close()
 
     def step(self, action):
         p = self.parameters(action)
@@ -143,8 +166,10 @@ class ClubFittingEnv(gym.Env, EzPickle):
             r, info["failure"] = None, str(exc)
         if r is None:
             info.setdefault("failure", "missed")
+            self._render_step()
             return self._obs.copy(), -self.miss_penalty, True, False, info
         info.update(r)
+        self._render_step()
         reward = self.carry_weight * r["carry_yd"] / self.base_result["carry_yd"] - self.offline_weight * abs(r["offline_m"])
         if not np.isfinite(reward):
             info["failure"] = "non-finite result"

@@ -20,6 +20,7 @@ from golf_env.club.catalog import load_club
 from golf_env.constants import MPH
 from golf_env.dynamics.physics import DIVERGED
 from golf_env.envs.physics import SwingRobotPhysics
+from golf_env.envs.rendering import RENDER_MODES, EnvRenderer
 from golf_env.impact import MAX_SPEED, METRICS
 from golf_env.robots import load_profile
 
@@ -196,6 +197,9 @@ _DOC_ARGS = """
     | `hub_torque_max`, `wrist_torque_max` | float | 1.5x the drive's hub, 3x its wrist | N m at action +-1 |
     | `roll_rate_max` | float | `40.0` | forearm roll rate (rad/s) at action +-1 |
     | `reset_noise_scale` | float | `0.01` | uniform noise (rad, rad/s) on the top pose |
+    | `render_mode` | str | `None` | `"rgb_array"` (headless frames, VTK) or `"human"` (live meshcat on 127.0.0.1) |
+    | `width`, `height`, `camera` | int, int, str | `480, 360, "down-the-line"` | `rgb_array` frames; camera `"down-the-line"` or `"face-on"` |
+    | `render_exaggerate` | float | `1.0` | magnify the club's deformation in the drawing |
 """
 
 
@@ -257,27 +261,28 @@ class RobotSwingEnv(gym.Env, EzPickle):
     * v0: initial version.
     """
 
-    metadata = {"render_modes": [], "render_fps": 500}
+    metadata = {"render_modes": RENDER_MODES, "render_fps": 500}
 
     def __init__(self, club: str = "driver-S", profile: str = "iron-byron", sim_dt: float = 1e-3, ctrl_dt: float = 2e-3,
                  target_speed_mph: float | None = None, target_face_deg: float = 0.0, target_path_deg: float = 0.0,
                  speed_weight: float = 1.0, face_weight: float = 0.03, path_weight: float = 0.03,
                  strike_weight: float = 0.03, miss_penalty: float = 1.0, shaping_weight: float = 0.0,
                  time_limit: float = 0.6, hub_torque_max: float | None = None, wrist_torque_max: float | None = None,
-                 roll_rate_max: float = 40.0, reset_noise_scale: float = 0.01, render_mode: str | None = None):
+                 roll_rate_max: float = 40.0, reset_noise_scale: float = 0.01, render_mode: str | None = None,
+                 width: int = 480, height: int = 360, camera: str = "down-the-line", render_exaggerate: float = 1.0):
         EzPickle.__init__(self, club, profile, sim_dt, ctrl_dt, target_speed_mph, target_face_deg, target_path_deg,
                           speed_weight, face_weight, path_weight, strike_weight, miss_penalty, shaping_weight,
-                          time_limit, hub_torque_max, wrist_torque_max, roll_rate_max, reset_noise_scale, render_mode)
-        if render_mode is not None:
-            raise gym.error.Error(f"render_mode {render_mode!r}: the viewer (golf_env.viz) is not built yet; "
-                                  "RobotSwing-v0 renders nothing")
+                          time_limit, hub_torque_max, wrist_torque_max, roll_rate_max, reset_noise_scale, render_mode,
+                          width, height, camera, render_exaggerate)
+        self._renderer = EnvRenderer(render_mode, width, height, camera, render_exaggerate)
         self.club, self.robot, self.task, self._scales, self._noise = _arguments(
             club, profile, sim_dt, ctrl_dt, target_speed_mph, target_face_deg, target_path_deg, speed_weight,
             face_weight, path_weight, strike_weight, miss_penalty, shaping_weight, time_limit, hub_torque_max,
             wrist_torque_max, roll_rate_max, reset_noise_scale)
         self.physics = SwingRobotPhysics(self.club, self.robot, 1, sim_dt, ctrl_dt)
         self.dt = float(ctrl_dt)
-        self.render_mode = None
+        self.render_mode = render_mode
+        self._new_episode = True
         self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.dt))}
         self.action_space = spaces.Box(-1.0, 1.0, (3,), np.float32)
         self.observation_space = spaces.Box(-OBS_LIMIT, OBS_LIMIT, (len(OBSERVATION),), np.float32)
@@ -286,7 +291,19 @@ class RobotSwingEnv(gym.Env, EzPickle):
         super().reset(seed=seed)
         noise = self.np_random.uniform(-self._noise, self._noise, 4)
         self.physics.reset(joint_noise=noise[None])
+        self._new_episode = True
+        if self.render_mode == "human":
+            self.render()
         return self.task.observation(self.physics)[0], {"time_s": 0.0}
+
+    def render(self):
+        """``rgb_array``: the club now, (height, width, 3) uint8; ``human``: the live meshcat view."""
+        frame = self._renderer.render(self.physics.club, 0, self._new_episode)
+        self._new_episode = False
+        return frame
+
+    def close(self):
+        self._renderer.close()
 
     def step(self, action):
         a = joint_commands(action, self._scales)[0]
@@ -300,6 +317,8 @@ class RobotSwingEnv(gym.Env, EzPickle):
             info["impact"] = {k: float(ph.strike[0, i]) for i, k in enumerate(METRICS)}
         elif reason[0]:
             info["failure"] = str(reason[0])
+        if self.render_mode == "human":
+            self.render()
         return self.task.observation(ph)[0], float(reward[0]), bool(done[0]), False, info
 
 
@@ -315,26 +334,33 @@ class RobotSwingVectorEnv(gym.vector.VectorEnv):
     its ``_key`` mask. The keyword arguments are ``RobotSwingEnv``'s.
     """
 
-    metadata = {"render_modes": [], "render_fps": 500, "autoreset_mode": gym.vector.AutoresetMode.SAME_STEP}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 500,
+                "autoreset_mode": gym.vector.AutoresetMode.SAME_STEP}
 
     def __init__(self, num_envs: int = 1, max_episode_steps: int | None = None, **kwargs):
-        if kwargs.get("render_mode") is not None:
-            raise gym.error.Error("the vector RobotSwing renders nothing (golf_env.viz is not built yet)")
-        kwargs.pop("render_mode", None)
+        render_mode = kwargs.pop("render_mode", None)
+        if render_mode not in (None, "rgb_array"):
+            raise gym.error.Error(f"render_mode {render_mode!r}: the vector RobotSwing renders 'rgb_array' (a frame "
+                                  "per member); for 'human' make a single RobotSwing-v0")
+        render_keys = ("width", "height", "camera", "render_exaggerate")
+        render_args = {k: kwargs.pop(k) for k in render_keys if k in kwargs}
         defaults = {k: p.default for k, p in inspect.signature(RobotSwingEnv.__init__).parameters.items()
-                    if k not in ("self", "render_mode")}  # RobotSwingEnv's keywords, with its defaults
+                    if k not in ("self", "render_mode", *render_keys)}  # RobotSwingEnv's keywords, with its defaults
         unknown = set(kwargs) - set(defaults)
         if unknown:
             raise TypeError(f"unknown keyword arguments {sorted(unknown)}")
         args = {**defaults, **kwargs}
-        self._kwargs = dict(num_envs=num_envs, max_episode_steps=max_episode_steps, **kwargs)
+        self._kwargs = dict(num_envs=num_envs, max_episode_steps=max_episode_steps, render_mode=render_mode,
+                            **render_args, **kwargs)
+        sig = inspect.signature(RobotSwingEnv.__init__).parameters
+        self._renderer = EnvRenderer(render_mode, *(render_args.get(k, sig[k].default) for k in render_keys))
         self.club, self.robot, self.task, self._scales, self._noise = _arguments(**args)
         self.num_envs = int(num_envs)
         self.physics = SwingRobotPhysics(self.club, self.robot, self.num_envs, args["sim_dt"], args["ctrl_dt"])
         self.dt = float(args["ctrl_dt"])
         self.max_episode_steps = (int(max_episode_steps) if max_episode_steps is not None
                                   else int(round(args["time_limit"] / self.dt)) + 100)
-        self.render_mode = None
+        self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.dt))}
         self.single_action_space = spaces.Box(-1.0, 1.0, (3,), np.float32)
         self.single_observation_space = spaces.Box(-OBS_LIMIT, OBS_LIMIT, (len(OBSERVATION),), np.float32)
@@ -345,6 +371,15 @@ class RobotSwingVectorEnv(gym.vector.VectorEnv):
 
     def __getstate__(self):
         return self._kwargs
+
+    def render(self):
+        """``rgb_array``: a tuple of every member's frame now ((height, width, 3) uint8 each)."""
+        if self.render_mode is None:
+            return None
+        return tuple(self._renderer.render(self.physics.club, i) for i in range(self.num_envs))
+
+    def close_extras(self, **kwargs):
+        self._renderer.close()
 
     def __setstate__(self, state):
         self.__init__(**state)
