@@ -20,33 +20,28 @@ KEYS = ("club_speed_mps", "face_angle_deg", "club_path_deg", "attack_angle_deg",
 
 
 def load(model_dir: Path):
-    from stable_baselines3 import PPO, SAC
+    from golf_env.envs.rollout import load_policy
 
     meta = json.loads((model_dir / "hyperparams.json").read_text())
-    cls = {"ppo": PPO, "sac": SAC}[meta["algo"]]
-    return cls.load(model_dir / "model.zip", device="cpu"), meta
+    return load_policy(model_dir / "model.zip", meta["algo"]), meta
 
 
 def run_policy(model, env_id: str, env_kwargs: dict, episodes: int, seed: int = 1000):
+    """The policy's episodes (seeds seed, seed + 1, ...) measured by golf_env.envs.rollout, the robot
+    test's policy source: (the environment, the strikes' metrics, failures counted by reason)."""
     import gymnasium as gym
 
-    import golf_env  # noqa: F401
+    from golf_env.envs.rollout import policy_strikes
+    from golf_env.impact import METRICS
 
-    env = gym.make(env_id, **env_kwargs)
-    strikes, failures = [], {}
-    for e in range(episodes):
-        obs, _ = env.reset(seed=seed + e)
-        while True:
-            action, _ = model.predict(obs, deterministic=True)
-            obs, r, term, trunc, info = env.step(action)
-            if term or trunc:
-                break
-        if "impact" in info:
-            strikes.append(info["impact"])
-        else:
-            why = info.get("failure", "truncated")
-            failures[why] = failures.get(why, 0) + 1
-    return env, strikes, failures
+    kwargs = dict(env_kwargs)
+    club = kwargs.pop("club", "driver-S")
+    tab = policy_strikes(model, env_id, club, seeds=range(seed, seed + episodes), env_kwargs=kwargs)
+    strikes = [{k: float(tab.metrics[k][i]) for k in METRICS} for i in np.nonzero(tab.impact)[0]]
+    failures = {}
+    for miss in tab.misses.values():
+        failures[miss.reason] = failures.get(miss.reason, 0) + 1
+    return gym.make(env_id, club=club, **kwargs), strikes, failures
 
 
 def scripted(env):

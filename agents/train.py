@@ -86,14 +86,18 @@ def learning_curve(monitor: Path, png: Path, title: str) -> dict:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    rows = np.loadtxt(monitor, delimiter=",", skiprows=2, ndmin=2)
+    import warnings
+
+    with warnings.catch_warnings():  # a run too short to finish an episode has no rows
+        warnings.simplefilter("ignore", UserWarning)
+        rows = np.loadtxt(monitor, delimiter=",", skiprows=2, ndmin=2).reshape(-1, 3)
     r, length = rows[:, 0], rows[:, 1]
     steps = np.cumsum(length)
     w = max(1, len(r) // 50)
-    smooth = np.convolve(r, np.ones(w) / w, mode="valid")
     fig, ax = plt.subplots(figsize=(7, 4), constrained_layout=True)
     ax.plot(steps, r, ".", ms=2, alpha=0.3, label="episodes")
-    ax.plot(steps[w - 1:], smooth, lw=2, label=f"mean of {w}")
+    if len(r):
+        ax.plot(steps[w - 1:], np.convolve(r, np.ones(w) / w, mode="valid"), lw=2, label=f"mean of {w}")
     ax.set_xlabel("environment steps")
     ax.set_ylabel("episode return")
     ax.set_title(title)
@@ -101,7 +105,8 @@ def learning_curve(monitor: Path, png: Path, title: str) -> dict:
     ax.legend()
     fig.savefig(png, dpi=110)
     plt.close(fig)
-    return {"episodes": int(len(r)), "final_mean_return": float(np.mean(r[-max(1, len(r) // 10):]))}
+    final = float(np.mean(r[-max(1, len(r) // 10):])) if len(r) else None
+    return {"episodes": int(len(r)), "final_mean_return": final}
 
 
 def main(argv=None) -> int:
@@ -132,7 +137,7 @@ def main(argv=None) -> int:
                                                           "seed": args.seed, "env_kwargs": env_kwargs,
                                                           "hyperparams": hp, "wall_s": wall, **curve}, indent=2) + "\n")
     print(f"{args.algo} on {args.env}: {steps} steps ({n_envs} envs) in {wall:.0f} s, {curve['episodes']} episodes, "
-          f"final mean return {curve['final_mean_return']:.3f}")
+          "final mean return " + (f"{curve['final_mean_return']:.3f}" if curve["episodes"] else "n/a (none finished)"))
     print(f"wrote {args.out}/model.zip, monitor.csv, learning_curve.png, hyperparams.json")
     return 0
 

@@ -8,6 +8,7 @@
     golf-env validate [--clubs driver-S,driver-X] [--motions default,iron-byron] [--elements 16] --out DIR
     golf-env robot-test [--clubs A,B] [--profiles P,Q] [--motions CSV_OR_DIR ...] [--repeats 10] --out DIR
     golf-env robot-test --recorded MOCAP_DIR_OR_C3D ... [--grip-markers ... --head-markers ...] --out DIR
+    golf-env robot-test --policy MODEL.zip --env golf_env/RobotSwing-v0 [--clubs ...] --out DIR
     golf-env view RESULT_DIR [--html swing.html] [--video swing.mp4] [--serve] [--exaggerate 5]
     golf-env plot RESULT_DIR [--out DIR] [--formats png,svg]
 
@@ -275,9 +276,9 @@ def _cmd_robot_test(args) -> int:
     from golf_env.evaluation.report import (comparisons, headline_table, markdown, recorded_comparison, summaries,
                                             write_csv, write_json)
 
-    if args.policy or args.env:
-        raise ConfigError("a trained policy as a swing source needs the Gymnasium environments (golf_env.envs), "
-                          "which this version does not have yet", "command line", "--policy")
+    if (args.policy is None) != (args.env is None):
+        raise ConfigError("--policy MODEL and --env ID go together (a trained policy and the environment it swings "
+                          "in)", "command line", "--env" if args.policy else "--policy")
     if args.scheduler and args.workers:
         raise ConfigError("give either --scheduler (an existing Dask cluster) or --workers (a local one)",
                           "command line", "--workers")
@@ -285,9 +286,18 @@ def _cmd_robot_test(args) -> int:
     folder = ResultFolder(args.out, args.overwrite)
     with folder as out:
         given = args.motions or args.recorded
-        profiles = args.profiles if args.profiles is not None else ([] if given else list(DEFAULT_PROFILES))
+        default = list(DEFAULT_PROFILES)
+        if args.policy:  # beside the policy: the scripted profile its environment drives
+            from golf_env.envs.rollout import env_profile
+
+            default = [env_profile(args.env)]
+        profiles = args.profiles if args.profiles is not None else ([] if given else default)
         clubs = args.clubs or list(CATALOG)
         sources = [profile_source(p) for p in profiles] + [swing_source(m) for m in args.motions or []]
+        if args.policy:
+            from golf_env.evaluation.campaign import policy_source
+
+            sources.append(policy_source(args.policy, args.env))
         sources += _recorded_sources(args, clubs[0], out)
         campaign = Campaign(clubs=clubs, sources=sources,
                             repeats=args.repeats, seed=args.seed, sweep=dict(args.sweep or []),
@@ -541,8 +551,12 @@ def build_parser() -> argparse.ArgumentParser:
     rt.add_argument("--workers", type=number(1, 256, "workers", integer=True), default=None,
                     help="run on a local Dask cluster of this many worker processes")
     rt.add_argument("--scheduler", default=None, help="run on the Dask cluster at this address (tcp://HOST:PORT)")
-    rt.add_argument("--policy", default=None, help="a trained SB3 policy as the swing source (needs --env)")
-    rt.add_argument("--env", default=None, help="the Gymnasium environment id of --policy")
+    rt.add_argument("--policy", default=None, metavar="MODEL",
+                    help="a trained stable-baselines3 model (agents/train.py's model.zip) as a swing source: one "
+                         "seeded episode per repeat on each club, closed loop (needs --env; beside it by default: "
+                         "the environment's own robot profile)")
+    rt.add_argument("--env", default=None, metavar="ID",
+                    help="the Gymnasium environment --policy swings in (golf_env/RobotSwing-v0 or SwingTuning-v0)")
     rt.add_argument("--no-plots", action="store_true", help="skip the plots")
     _output(rt, "out/robot-test")
     rt.set_defaults(func=_cmd_robot_test)

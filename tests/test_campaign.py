@@ -209,7 +209,7 @@ def test_robot_test_command_writes_the_report(tmp_path, capsys):
 @pytest.mark.parametrize("argv, needle", [
     (["--profiles", "no-such-robot"], "unknown robot profile 'no-such-robot'"),
     (["--motions", "examples/data/synthetic_swing.c3d"], "run 'golf-env mocap"),
-    (["--policy", "model.zip", "--env", "golf_env/Swing-v0"], "needs the Gymnasium environments"),
+    (["--policy", "model.zip", "--env", "golf_env/Swing-v0"], "expected a swing environment"),
     (["--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], "either --scheduler"),
     (["--repeats", "0"], "expected an integer in [1, 100000]"),
     (["--altitude-m", "9000"], "expected a number in [-500, 5000] m"),

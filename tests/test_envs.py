@@ -164,9 +164,10 @@ def test_same_seed_gives_identical_trajectories():
     assert not np.array_equal(rollout(env, lambda obs: next(it), seed=43)[0][0], runs[0][0])
 
 
+@pytest.mark.parametrize("mode", ["torque", "acceleration"])
 @pytest.mark.parametrize("kind", ["random", "extreme", "nonfinite"])
-def test_fuzzed_actions_never_give_nan(kind):
-    env = gym.make(ID)
+def test_fuzzed_actions_never_give_nan(kind, mode):
+    env = gym.make(ID, action_mode=mode)
     rng = np.random.default_rng(7)
     for episode in range(3):
         obs, _ = env.reset(seed=episode)
@@ -299,3 +300,60 @@ def test_swing_tuning_with_no_correction_is_the_profiles_swing():
                                 info2["impact"]["club_speed_mps"] != info_t["impact"]["club_speed_mps"])
     clone = pickle.loads(pickle.dumps(tune.unwrapped))
     assert clone.residual_scale == tune.unwrapped.residual_scale
+
+
+def test_acceleration_actions_drive_ideal_servos():
+    """action_mode="acceleration": a held action is a constant angular acceleration of each joint, so
+    from rest at the top the joint angles are exact quadratics in time (no dynamics, no torque limit)."""
+    from golf_env.envs.robot_swing import ACCELERATION_MAX
+
+    env = gym.make(ID, action_mode="acceleration", reset_noise_scale=0.0).unwrapped
+    env.reset(seed=0)
+    ph = env.physics
+    top = ph.joints.state[0].copy()
+    a = np.array([0.5, -0.2, 0.1])
+    for _ in range(20):
+        env.step(a.astype(np.float32))
+    t = 20 * env.dt
+    acc = np.asarray(ACCELERATION_MAX) * a.astype(np.float32)
+    arm, club = top[0] + 0.5 * acc[0] * t**2, top[1] + 0.5 * (acc[0] + acc[1]) * t**2
+    assert ph.joints.state[0, 0] == pytest.approx(arm, abs=1e-12)
+    assert ph.joints.state[0, 1] == pytest.approx(club, abs=1e-12)
+    assert ph.joints.state[0, 3] == pytest.approx((acc[0] + acc[1]) * t, abs=1e-12)
+    assert ph.roll_rate[0] == pytest.approx(acc[2] * t, abs=1e-12) and ph.roll[0] == pytest.approx(0.5 * acc[2] * t**2)
+    from gymnasium.utils.env_checker import check_env
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_env(gym.make(ID, action_mode="acceleration").unwrapped, skip_render_check=True)
+    assert [str(w.message) for w in caught] == []
+
+
+def test_the_torque_laws_joint_accelerations_replay_its_swing():
+    """The profile's torque-law swing (SwingTuning with no correction), its joints' interval-mean
+    accelerations fed back as acceleration actions: the same strike (the rates agree at every
+    control instant, the angles to O(h^2) within each interval)."""
+    from golf_env.envs.robot_swing import ACCELERATION_MAX
+
+    law = gym.make("golf_env/SwingTuning-v0", reset_noise_scale=0.0).unwrapped
+    law.reset(seed=0)
+    states = [law.physics.joints.state[0].copy()]
+    while True:
+        *_, term, trunc, info = law.step(np.zeros(3, dtype=np.float32))
+        states.append(law.physics.joints.state[0].copy())
+        if term or trunc:
+            break
+    S = np.array(states)
+    arm, club = np.diff(S[:, 2]) / law.dt, np.diff(S[:, 3]) / law.dt
+    acts = np.column_stack([arm, club - arm, np.zeros_like(arm)]) / np.asarray(ACCELERATION_MAX)
+    assert np.abs(acts).max() < 1.0  # inside the action range
+    servo = gym.make(ID, action_mode="acceleration", reset_noise_scale=0.0).unwrapped
+    servo.reset(seed=0)
+    for act in acts:
+        *_, term, trunc, info2 = servo.step(act.astype(np.float32))
+        if term or trunc:
+            break
+    a, b = info["impact"], info2["impact"]
+    assert b["club_speed_mps"] == pytest.approx(a["club_speed_mps"], rel=1e-3)
+    for k in ("face_angle_deg", "club_path_deg", "attack_angle_deg", "dynamic_loft_deg"):
+        assert b[k] == pytest.approx(a[k], abs=0.05), k

@@ -30,6 +30,8 @@ from golf_env.motion.robot import PendulumJoints
 from golf_env.motion.splines import cubic_hermite_root, quintic_hermite_state
 from golf_env.robots.calibration import model_for
 
+#: what an action sets: the joints' torques and the roll rate, or the three joints' accelerations
+ACTION_MODES = ("torque", "acceleration")
 #: intervals of joint samples kept for the strike's exact grip motion
 _KEEP = 3
 #: face-centre nodes kept for the strike's bracket
@@ -56,11 +58,15 @@ class SwingRobotPhysics:
     that struck (NaN otherwise).
     """
 
-    def __init__(self, club, robot, n: int = 1, sim_dt: float = 1e-3, ctrl_dt: float = 2e-3):
+    def __init__(self, club, robot, n: int = 1, sim_dt: float = 1e-3, ctrl_dt: float = 2e-3,
+                 action_mode: str = "torque"):
         k = ctrl_dt / sim_dt
         if not (k >= 1 and abs(k - round(k)) < 1e-9):
             raise ValueError(f"ctrl_dt ({ctrl_dt} s) must be a whole number of sim_dt ({sim_dt} s)")
         self.k = int(round(k))
+        if action_mode not in ACTION_MODES:
+            raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
+        self.action_mode = action_mode
         self.n, self.sim_dt, self.ctrl_dt = int(n), float(sim_dt), float(ctrl_dt)
         self.club_spec = club
         self.rig = robot.rig
@@ -116,11 +122,17 @@ class SwingRobotPhysics:
 
     def step(self, hub_torque, wrist_torque, roll_rate) -> None:
         """Advance every member one control interval: hub and wrist torques (n,) (N m) held, the roll
-        rate ramped linearly from its present value to ``roll_rate`` (n,) (rad/s). Members that
-        struck (and were measured), diverged or stopped stay where they are."""
+        rate ramped linearly from its present value to ``roll_rate`` (n,) (rad/s). With
+        ``action_mode="acceleration"`` the three inputs are instead the arm's, the wrist's and the
+        roll's angular accelerations (rad/s^2), held (ideal servos, ``PendulumJoints.step_accelerations``).
+        Members that struck (and were measured), diverged or stopped stay where they are."""
         k, h = self.k, self.ctrl_dt
         live = self.club.status == 0
-        ang, rate, acc = self.joints.step(hub_torque, wrist_torque, h, 2 * k)
+        if self.action_mode == "acceleration":
+            ang, rate, acc = self.joints.step_accelerations(hub_torque, wrist_torque, h, 2 * k)
+            roll_rate = self.roll_rate + h * np.asarray(roll_rate, dtype=float).reshape(-1)
+        else:
+            ang, rate, acc = self.joints.step(hub_torque, wrist_torque, h, 2 * k)
         s = self._stage[None, :]
         w0 = self.roll_rate[:, None]
         w1 = np.broadcast_to(np.asarray(roll_rate, dtype=float).reshape(-1), (self.n,))[:, None]

@@ -19,10 +19,15 @@ from gymnasium.utils import EzPickle
 from golf_env.club.catalog import load_club
 from golf_env.constants import MPH
 from golf_env.dynamics.physics import DIVERGED
-from golf_env.envs.physics import SwingRobotPhysics
+from golf_env.envs.physics import ACTION_MODES, SwingRobotPhysics
 from golf_env.envs.rendering import RENDER_MODES, EnvRenderer
 from golf_env.impact import MAX_SPEED, METRICS
 from golf_env.robots import load_profile
+
+#: joint accelerations (rad/s^2: arm, wrist, forearm roll) at action +-1 with action_mode="acceleration"
+#: (iron-byron's torque law on driver-S peaks at 250 and 420 rad/s^2 in the arm and the wrist, and
+#: does not roll)
+ACCELERATION_MAX = (400.0, 1500.0, 1000.0)
 
 #: observation entries (name, scale): the observation is the value over its scale, clipped to +-OBS_LIMIT
 OBSERVATION = (("sin_arm", 1.0), ("cos_arm", 1.0), ("sin_wrist", 1.0), ("cos_wrist", 1.0), ("roll_rad", 2.0),
@@ -140,12 +145,16 @@ class SwingTask:
         return reward, struck | fail, reason, terms
 
 
-def joint_commands(action, scales) -> np.ndarray:
-    """(hub torque, wrist torque, roll rate) (n, 3) of actions (n, 3) in [-1, 1] (clipped; a non-finite
-    entry counts as 0): hub = hub_max (1 + 2 a0) / 3, from -1/3 (braking) to 1 of ``hub_max``, so the
-    zero action already drives the arm down; wrist = wrist_max a1; roll rate = roll_max a2."""
+def joint_commands(action, scales, action_mode: str = "torque") -> np.ndarray:
+    """The physics' inputs (n, 3) of actions (n, 3) in [-1, 1] (clipped; a non-finite entry counts as 0).
+    ``"torque"``: (hub torque, wrist torque, roll rate) with hub = hub_max (1 + 2 a0) / 3, from -1/3
+    (braking) to 1 of ``hub_max``, so the zero action already drives the arm down; wrist = wrist_max a1;
+    roll rate = roll_max a2. ``"acceleration"``: the arm's, wrist's and roll's angular accelerations,
+    each its maximum times the action."""
     a = np.clip(np.asarray(action, dtype=float).reshape(-1, 3), -1.0, 1.0)
     a = np.where(np.isfinite(a), a, 0.0)
+    if action_mode == "acceleration":
+        return a * np.asarray(scales, dtype=float)
     return np.column_stack([scales[0] * (1.0 + 2.0 * a[:, 0]) / 3.0, scales[1] * a[:, 1], scales[2] * a[:, 2]])
 
 
@@ -159,7 +168,8 @@ def joint_actions(hub, wrist, roll_rate, scales) -> np.ndarray:
 
 def _arguments(club, profile, sim_dt, ctrl_dt, target_speed_mph, target_face_deg, target_path_deg, speed_weight,
                face_weight, path_weight, strike_weight, miss_penalty, shaping_weight, time_limit, hub_torque_max,
-               wrist_torque_max, roll_rate_max, reset_noise_scale):
+               wrist_torque_max, roll_rate_max, reset_noise_scale, action_mode="torque",
+               acceleration_max=ACCELERATION_MAX):
     """The common construction of both env classes: (club, robot, task, action scales)."""
     spec = load_club(club)
     prof = load_profile(profile)
@@ -177,6 +187,13 @@ def _arguments(club, profile, sim_dt, ctrl_dt, target_speed_mph, target_face_deg
     hub = hub_torque_max if hub_torque_max else 1.5 * drive.hub_torque
     wrist = wrist_torque_max if wrist_torque_max else 3.0 * max(drive.wrist_torque_max, drive.release_torque)
     scales = np.array([hub, wrist, roll_rate_max])
+    if action_mode not in ACTION_MODES:
+        raise gym.error.Error(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
+    if action_mode == "acceleration":
+        scales = np.asarray(acceleration_max, dtype=float).reshape(-1)
+        if scales.shape != (3,) or not np.all(np.isfinite(scales)) or np.any(scales <= 0):
+            raise gym.error.Error(f"acceleration_max must be three positive rad/s^2 (arm, wrist, roll), got "
+                                  f"{acceleration_max!r}")
     return spec, robot, task, scales, float(reset_noise_scale)
 
 
@@ -197,6 +214,8 @@ _DOC_ARGS = """
     | `hub_torque_max`, `wrist_torque_max` | float | 1.5x the drive's hub, 3x its wrist | N m at action +-1 |
     | `roll_rate_max` | float | `40.0` | forearm roll rate (rad/s) at action +-1 |
     | `reset_noise_scale` | float | `0.01` | uniform noise (rad, rad/s) on the top pose |
+    | `action_mode` | str | `"torque"` | `"torque"` (hub and wrist torques, roll rate) or `"acceleration"` (the arm's, wrist's and roll's angular accelerations: ideal servos) |
+    | `acceleration_max` | tuple | `(400, 1500, 1000)` | rad/s^2 (arm, wrist, roll) at action +-1 in `"acceleration"` mode |
     | `render_mode` | str | `None` | `"rgb_array"` (headless frames, VTK) or `"human"` (live meshcat on 127.0.0.1) |
     | `width`, `height`, `camera` | int, int, str | `480, 360, "down-the-line"` | `rgb_array` frames; camera `"down-the-line"` or `"face-on"` |
     | `render_exaggerate` | float | `1.0` | magnify the club's deformation in the drawing |
@@ -217,7 +236,10 @@ class RobotSwingEnv(gym.Env, EzPickle):
     `Box(-1, 1, (3,), float32)` (`joint_commands`): hub torque `hub_torque_max (1 + 2 a0) / 3` (from
     a third of it braking to all of it driving; the zero action drives the arm down at a third), wrist
     torque `wrist_torque_max a1` (N m, positive uncocks toward the target), roll rate
-    `roll_rate_max a2` (rad/s, positive opens the face).
+    `roll_rate_max a2` (rad/s, positive opens the face). With `action_mode="acceleration"` the three
+    actions are the arm's, the wrist's (club relative to arm) and the forearm roll's angular
+    accelerations, `acceleration_max` times the action (rad/s^2), held over the interval by ideal
+    servos: the joint angles are exact quadratics in time and no torque limit applies.
 
     ## Observation Space
     `Box(-10, 10, (19,), float32)`, each entry the quantity over a scale (clipped at +-10):
@@ -268,18 +290,20 @@ class RobotSwingEnv(gym.Env, EzPickle):
                  speed_weight: float = 1.0, face_weight: float = 0.03, path_weight: float = 0.03,
                  strike_weight: float = 0.03, miss_penalty: float = 1.0, shaping_weight: float = 0.0,
                  time_limit: float = 0.6, hub_torque_max: float | None = None, wrist_torque_max: float | None = None,
-                 roll_rate_max: float = 40.0, reset_noise_scale: float = 0.01, render_mode: str | None = None,
-                 width: int = 480, height: int = 360, camera: str = "down-the-line", render_exaggerate: float = 1.0):
+                 roll_rate_max: float = 40.0, reset_noise_scale: float = 0.01, action_mode: str = "torque",
+                 acceleration_max=ACCELERATION_MAX, render_mode: str | None = None, width: int = 480,
+                 height: int = 360, camera: str = "down-the-line", render_exaggerate: float = 1.0):
         EzPickle.__init__(self, club, profile, sim_dt, ctrl_dt, target_speed_mph, target_face_deg, target_path_deg,
                           speed_weight, face_weight, path_weight, strike_weight, miss_penalty, shaping_weight,
-                          time_limit, hub_torque_max, wrist_torque_max, roll_rate_max, reset_noise_scale, render_mode,
-                          width, height, camera, render_exaggerate)
+                          time_limit, hub_torque_max, wrist_torque_max, roll_rate_max, reset_noise_scale, action_mode,
+                          acceleration_max, render_mode, width, height, camera, render_exaggerate)
         self._renderer = EnvRenderer(render_mode, width, height, camera, render_exaggerate)
         self.club, self.robot, self.task, self._scales, self._noise = _arguments(
             club, profile, sim_dt, ctrl_dt, target_speed_mph, target_face_deg, target_path_deg, speed_weight,
             face_weight, path_weight, strike_weight, miss_penalty, shaping_weight, time_limit, hub_torque_max,
-            wrist_torque_max, roll_rate_max, reset_noise_scale)
-        self.physics = SwingRobotPhysics(self.club, self.robot, 1, sim_dt, ctrl_dt)
+            wrist_torque_max, roll_rate_max, reset_noise_scale, action_mode, acceleration_max)
+        self.action_mode = action_mode
+        self.physics = SwingRobotPhysics(self.club, self.robot, 1, sim_dt, ctrl_dt, action_mode)
         self.dt = float(ctrl_dt)
         self.render_mode = render_mode
         self._new_episode = True
@@ -306,7 +330,7 @@ class RobotSwingEnv(gym.Env, EzPickle):
         self._renderer.close()
 
     def step(self, action):
-        a = joint_commands(action, self._scales)[0]
+        a = joint_commands(action, self._scales, self.action_mode)[0]
         ph = self.physics
         before = ph.club.club_speed().copy()
         ph.step(a[0:1], a[1:2], a[2:3])
@@ -356,7 +380,9 @@ class RobotSwingVectorEnv(gym.vector.VectorEnv):
         self._renderer = EnvRenderer(render_mode, *(render_args.get(k, sig[k].default) for k in render_keys))
         self.club, self.robot, self.task, self._scales, self._noise = _arguments(**args)
         self.num_envs = int(num_envs)
-        self.physics = SwingRobotPhysics(self.club, self.robot, self.num_envs, args["sim_dt"], args["ctrl_dt"])
+        self.action_mode = args["action_mode"]
+        self.physics = SwingRobotPhysics(self.club, self.robot, self.num_envs, args["sim_dt"], args["ctrl_dt"],
+                                         self.action_mode)
         self.dt = float(args["ctrl_dt"])
         self.max_episode_steps = (int(max_episode_steps) if max_episode_steps is not None
                                   else int(round(args["time_limit"] / self.dt)) + 100)
@@ -402,7 +428,7 @@ class RobotSwingVectorEnv(gym.vector.VectorEnv):
         self._steps[mask] = 0
 
     def step(self, actions):
-        a = joint_commands(actions, self._scales)
+        a = joint_commands(actions, self._scales, self.action_mode)
         ph = self.physics
         before = ph.club.club_speed().copy()
         ph.step(a[:, 0], a[:, 1], a[:, 2])

@@ -56,6 +56,8 @@ class SwingTuningEnv(RobotSwingEnv):
 
     def __init__(self, club: str = "driver-S", profile: str = "iron-byron", residual_scale: float = 0.2,
                  target_attack_deg: float | None = None, attack_weight: float = 0.03, **kwargs):
+        if kwargs.get("action_mode", "torque") != "torque":
+            raise ValueError("SwingTuning corrects the profile's torque law: action_mode must be 'torque'")
         super().__init__(club=club, profile=profile, **kwargs)
         EzPickle.__init__(self, club, profile, residual_scale, target_attack_deg, attack_weight, **kwargs)
         if not 0 < residual_scale <= 2:

@@ -56,19 +56,25 @@ SWEEPS = ("ei_scale", "cg_depth_mm", "loft_deg")
 
 @dataclass(frozen=True)
 class SwingSource:
-    """Where a campaign's swings come from: ``kind`` "profile" (``ref`` a robot profile name or YAML)
-    or "motion" (``ref`` a grip CSV); ``name`` the label in reports; ``digest`` the content hash of
-    the profile or file (a campaign's identity changes when its inputs do)."""
+    """Where a campaign's swings come from: ``kind`` "profile" (``ref`` a robot profile name or YAML),
+    "motion" (``ref`` a grip CSV) or "policy" (``ref`` a trained stable-baselines3 model, swinging in
+    the environment ``env``); ``name`` the label in reports; ``digest`` the content hash of the
+    profile or file (a campaign's identity changes when its inputs do)."""
 
     kind: str
     name: str
     ref: str
     digest: str
+    env: str = ""
 
     @property
     def repeatable(self) -> bool:
-        """Whether repeats differ (a robot's jitter); a recording swings once."""
-        return self.kind == "profile"
+        """Whether repeats differ (a robot's jitter, a policy's seeded start); a recording swings once."""
+        return self.kind in ("profile", "policy")
+
+    def to_dict(self) -> dict:
+        d = {"kind": self.kind, "name": self.name, "ref": self.ref, "digest": self.digest}
+        return {**d, "env": self.env} if self.env else d
 
 
 def _file_digest(path: Path) -> str:
@@ -81,6 +87,20 @@ def profile_source(name) -> SwingSource:
 
     prof = load_profile(name)
     return SwingSource("profile", prof.name, str(name), prof.key())
+
+
+def policy_source(model, env_id: str) -> SwingSource:
+    """A trained policy (a stable-baselines3 model zip) swinging in the Gymnasium environment ``env_id``
+    (``golf_env.envs.rollout``): each repeat is one seeded episode on each club, closed loop."""
+    from golf_env.envs.rollout import check_swing_env
+
+    check_swing_env(env_id)
+    p = Path(model)
+    if not p.is_file():
+        raise ConfigError("no such file: expected a stable-baselines3 model zip (agents/train.py writes model.zip)",
+                          str(p), "--policy")
+    name = p.parent.name if p.stem == "model" and p.parent.name else p.stem
+    return SwingSource("policy", f"policy:{name}", str(p), _file_digest(p), env=env_id)
 
 
 def swing_source(spec: str, field: str = "--motions") -> SwingSource:
@@ -203,7 +223,7 @@ class Campaign:
         return {"clubs": [{"name": c.name, "ref": r, "variant": v, "digest": club_key(c)}
                           for c, (r, v) in zip(self.club_specs, self.club_refs)],
                 "club_refs": list(self.clubs), "sweep": self.sweep,
-                "sources": [{"kind": s.kind, "name": s.name, "ref": s.ref, "digest": s.digest} for s in self.sources],
+                "sources": [s.to_dict() for s in self.sources],
                 "repeats": self.repeats, "seed": int(self.seed), "dt": float(self.dt), "chunk": int(self.chunk),
                 "air": {"temperature_c": self.air.temperature_c, "altitude_m": self.air.altitude_m}}
 
@@ -211,7 +231,7 @@ class Campaign:
         """The spec without the recordings' paths: a recording is known by its content, wherever it lies
         (a C3D's recovered grip motion is written into each run's output folder)."""
         spec = self.spec()
-        spec["sources"] = [{k: v for k, v in s.items() if not (s["kind"] == "motion" and k == "ref")}
+        spec["sources"] = [{k: v for k, v in s.items() if not (s["kind"] in ("motion", "policy") and k == "ref")}
                            for s in spec["sources"]]
         return spec
 
@@ -266,6 +286,12 @@ def run_task(spec: dict, task: Task) -> list:
         batch = prof.sample(len(reps), club=mounted, seeds=seeds, dt=camp.dt)
         res = simulate_batch(mounted, batch, dt=camp.dt, keep="report", on_divergence="mask", parallel=False)
         head = mounted.head
+    elif src.kind == "policy":
+        from golf_env.envs.rollout import load_policy, policy_strikes
+
+        seeds = [camp.seed_of(task.club, task.source, r) for r in reps]
+        table = policy_strikes(load_policy(src.ref), src.env, club, seeds)
+        head = club.head
     else:
         from golf_env.motion.sampled import SampledGripMotion
 
@@ -274,7 +300,8 @@ def run_task(spec: dict, task: Task) -> list:
         mounted = club.for_hand(motion.handedness) if motion.handedness else club
         res = simulate_batch(mounted, [motion], dt=camp.dt, keep="report", on_divergence="mask", parallel=False)
         head = mounted.head
-    table = impact_table(res)
+    if src.kind != "policy":
+        table = impact_table(res)
     vals = {k: np.asarray(table.metrics[k], dtype=float) for k in METRICS}
     hit = table.impact
     L = strike_launch(table, head)
@@ -298,7 +325,7 @@ def _campaign_from_spec(spec: dict) -> Campaign:
     camp = _SPEC_CACHE.get(key)
     if camp is None:
         camp = Campaign(clubs=spec["club_refs"], sweep=spec["sweep"],
-                        sources=[SwingSource(s["kind"], s["name"], s["ref"], s["digest"]) for s in spec["sources"]],
+                        sources=[SwingSource(**s) for s in spec["sources"]],
                         repeats=spec["repeats"], seed=spec["seed"], dt=spec["dt"], chunk=spec["chunk"],
                         air=Air(**spec["air"]))
         if camp.spec() != spec:

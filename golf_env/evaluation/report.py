@@ -101,6 +101,11 @@ def write_json(rows, campaign: Campaign, summ: dict, comp: dict, timing: dict, p
     Path(path).write_text("{\n " + ",\n ".join(parts) + ',\n "swings": [\n  ' + swings + "\n ]\n}\n")
 
 
+#: how the report names each kind of swing source
+SOURCE_KINDS = {"profile": "robot profile", "motion": "recorded grip motion",
+                "policy": "trained policy, closed loop, one seeded episode per repeat"}
+
+
 def markdown(campaign: Campaign, summ: dict, comp: dict, timing: dict, plots: list, recorded: dict | None = None) -> str:
     """The report.md text."""
     from golf_env.ball.flight import LYU_2018
@@ -109,9 +114,8 @@ def markdown(campaign: Campaign, summ: dict, comp: dict, timing: dict, plots: li
     air = campaign.air
     L = ["# Virtual robot test", ""]
     L.append(f"Clubs: {', '.join(clubs)}. Swing sources: "
-             + ", ".join(f"{s.name} ({'robot profile' if s.kind == 'profile' else 'recorded grip motion'})"
-                         for s in campaign.sources)
-             + f". Repeats per robot profile: {campaign.repeats} (a recording swings once). Seed {campaign.seed}; "
+             + ", ".join(f"{s.name} ({SOURCE_KINDS[s.kind]}{' in ' + s.env if s.env else ''})" for s in campaign.sources)
+             + f". Repeats per robot profile or policy: {campaign.repeats} (a recording swings once). Seed {campaign.seed}; "
                f"campaign key `{campaign.key()}`.")
     L.append("")
     L.append(f"Air: {air.temperature_c:g} C at {air.altitude_m:g} m ({air.density:.4f} kg/m^3), still. Launch: "

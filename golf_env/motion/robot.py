@@ -496,6 +496,23 @@ class PendulumJoints:
         _pendulum_advance(self.params, self.state, tau, h, samples * per, per, ys, acc)
         return ys[..., :2], ys[..., 2:], acc
 
+    def step_accelerations(self, arm_acceleration, wrist_acceleration, duration: float, samples: int):
+        """Advance ``duration`` seconds as ideal servos: the arm's and the wrist's (club minus arm)
+        angular accelerations (n,) (rad/s^2) held, so angles are exact quadratics in time (no
+        dynamics: the motors supply whatever torque that takes). Returns ``step``'s three arrays."""
+        a = np.stack(np.broadcast_arrays(np.asarray(arm_acceleration, dtype=float).reshape(-1),
+                                         np.asarray(wrist_acceleration, dtype=float).reshape(-1)), axis=1)
+        a = a * np.ones((self.n, 1))
+        if not np.all(np.isfinite(a)):
+            raise ValueError("joint accelerations must be finite")
+        acc = np.stack([a[:, 0], a[:, 0] + a[:, 1]], axis=1)  # (arm, club) absolute
+        s = np.linspace(0.0, duration, samples + 1)[None, :, None]
+        ang0, rate0 = self.state[:, None, :2], self.state[:, None, 2:]
+        ang = ang0 + rate0 * s + 0.5 * acc[:, None] * s * s
+        rate = rate0 + acc[:, None] * s
+        self.state[:, :2], self.state[:, 2:] = ang[:, -1], rate[:, -1]
+        return ang, rate, np.broadcast_to(acc[:, None], ang.shape).copy()
+
 
 class SwingRobot(GripMotion):
     """A robot's swing of one club: the GripMotion of the club frame (see the module docstring).

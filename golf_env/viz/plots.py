@@ -58,36 +58,27 @@ def swing_plots(result, report: ImpactReport, folder, formats=FORMATS, title: st
     d = deformation_series(result.tip_rotation, result.tip_deflection, result.club.head.handedness)
     paths = []
 
-    fig, ax = plt.subplots(figsize=(7, 4.2), constrained_layout=True)
-    ax.plot(t, 100 * d["lead_deflection_m"], label="lead (+) / lag (-)")
-    ax.plot(t, 100 * d["toe_down_deflection_m"], label="toe-down (+) / toe-up (-)")
-    ax.set_ylabel("tip deflection (cm)")
-    _mark_impact(ax, report)
-    ax.legend()
-    ax.set_title(f"{title}: shaft deflection at the tip")
-    paths += _save(fig, folder, "deflection", formats)
-    plt.close(fig)
+    def curves(name: str, ylabel: str, heading: str, lines) -> None:
+        """One figure of time series ``lines`` ((values, label, line style), ...) with the strike marked."""
+        fig, ax = plt.subplots(figsize=(7, 4.2), constrained_layout=True)
+        for y, label, style in lines:
+            ax.plot(t, y, style, label=label)
+        ax.set_ylabel(ylabel)
+        _mark_impact(ax, report)
+        ax.legend()
+        ax.set_title(f"{title}: {heading}")
+        paths.extend(_save(fig, folder, name, formats))
+        plt.close(fig)
 
-    fig, ax = plt.subplots(figsize=(7, 4.2), constrained_layout=True)
-    for key, label in (("loft_change_deg", "loft change (+ adds loft)"), ("droop_deg", "droop (+ toe down)"),
-                       ("closure_deg", "closure (+ closing)")):
-        ax.plot(t, d[key], label=label)
-    ax.set_ylabel("head rotation from the undeformed club (deg)")
-    _mark_impact(ax, report)
-    ax.legend()
-    ax.set_title(f"{title}: loft change, droop and closure")
-    paths += _save(fig, folder, "head_angles", formats)
-    plt.close(fig)
-
-    fig, ax = plt.subplots(figsize=(7, 4.2), constrained_layout=True)
-    ax.plot(t, result.club_speed, label="face centre (club speed)")
-    ax.plot(t, np.linalg.norm(result.cg[1], axis=1), label="head CG", ls=":")
-    ax.set_ylabel("speed (m/s)")
-    _mark_impact(ax, report)
-    ax.legend()
-    ax.set_title(f"{title}: head speed")
-    paths += _save(fig, folder, "head_speed", formats)
-    plt.close(fig)
+    curves("deflection", "tip deflection (cm)", "shaft deflection at the tip",
+           [(100 * d["lead_deflection_m"], "lead (+) / lag (-)", "-"),
+            (100 * d["toe_down_deflection_m"], "toe-down (+) / toe-up (-)", "-")])
+    curves("head_angles", "head rotation from the undeformed club (deg)", "loft change, droop and closure",
+           [(d["loft_change_deg"], "loft change (+ adds loft)", "-"), (d["droop_deg"], "droop (+ toe down)", "-"),
+            (d["closure_deg"], "closure (+ closing)", "-")])
+    curves("head_speed", "speed (m/s)", "head speed",
+           [(result.club_speed, "face centre (club speed)", "-"),
+            (np.linalg.norm(result.cg[1], axis=1), "head CG", ":")])
 
     F, M = result.grip_wrench
     fig, axes = plt.subplots(2, 1, figsize=(7, 6.5), sharex=True, constrained_layout=True)
