@@ -4,7 +4,9 @@
     golf-env frequency [--club NAME_OR_YAML] [--clamp-in 5] [--tip-mass-g 205]
     golf-env clubs
     golf-env profiles [--club NAME_OR_YAML]
-    golf-env mocap SWING.c3d --grip-markers A,B,C --head-markers D,E,F [--calibration TRIAL.c3d] --out DIR
+    golf-env mocap SWING.c3d --grip-markers A,B,C --head-markers D,E,F [--calibration TRIAL.c3d | --marker-set M.yaml
+                  | --address spec] --out DIR
+    golf-env mocap SWING.c3d --list
     golf-env validate [--clubs driver-S,driver-X] [--motions default,iron-byron] [--elements 16] --out DIR
     golf-env robot-test [--clubs A,B] [--profiles P,Q] [--motions CSV_OR_DIR ...] [--repeats 10] --out DIR
     golf-env robot-test --recorded MOCAP_DIR_OR_C3D ... [--grip-markers ... --head-markers ...] --out DIR
@@ -149,23 +151,47 @@ def _cmd_mocap(args) -> int:
     from golf_env.club.catalog import load_club
     from golf_env.mocap.pipeline import RECORDING_FILES, process_capture, write_recording
 
+    if args.list:
+        from golf_env.mocap.inventory import listing
+        from golf_env.mocap.markers import read_markers
+
+        print(listing(read_markers(args.capture, vertical=args.vertical or "z")))
+        return 0
     grip, head = args.grip_markers, args.head_markers
-    if set(grip) & set(head):
+    if not args.marker_set and (grip is None or head is None):
+        raise ConfigError("name the clusters with --grip-markers and --head-markers (or give a --marker-set file "
+                          "that names them; 'golf-env mocap CAPTURE --list' shows the rigid clusters)", "command line",
+                          "--grip-markers" if grip is None else "--head-markers")
+    if grip and head and set(grip) & set(head):
         raise ConfigError(f"marker(s) {sorted(set(grip) & set(head))} are named in both clusters", "command line",
                           "--head-markers")
+    routes = [r for r, given in (("--calibration", args.calibration), ("--marker-set", args.marker_set),
+                                 ("--address", args.address)) if given]
+    if len(routes) > 1:
+        raise ConfigError(f"give one calibration route, got {' and '.join(routes)}", "command line", routes[1])
     with ResultFolder(args.out, args.overwrite) as out:
         club = load_club(args.club)
         rec, cmp = process_capture(args.capture, club, grip, head, args.calibration, vertical=args.vertical,
-                                   max_gap=args.max_gap_ms / 1000.0, f_hi=args.f_hi, start=args.start)
+                                   max_gap=args.max_gap_ms / 1000.0, f_hi=args.f_hi, start=args.start,
+                                   marker_set_path=args.marker_set, address=bool(args.address))
         write_recording(out, rec, cmp)
-    print(f"{args.capture}: {rec.log['swapped_frames_' + grip[0]] + rec.log['swapped_frames_' + head[0]]} swapped "
-          f"frames fixed, {len(rec.log['gaps_patched'])} gaps patched, swing frames {rec.log['trim_frames']}, "
-          f"calibration residuals {1e3 * rec.log['calibration']['grip_rms_m']:.2f} / "
-          f"{1e3 * rec.log['calibration']['head_rms_m']:.2f} mm")
+    log, cal = cmp["pipeline"], cmp["calibration"]
+    swapped = sum(v for k, v in log.items() if k.startswith("swapped_frames_"))
+    print(f"{args.capture}: {swapped} swapped frames fixed, {len(log['gaps_patched'])} gaps patched, swing frames "
+          f"{log['trim_frames']}, calibration: {cal['method']} (residuals {1e3 * cal['residuals']['grip_rms_m']:.2f} / "
+          f"{1e3 * cal['residuals']['head_rms_m']:.2f} mm)")
+    if "trimmed_after" in log:
+        tr = log["trimmed_after"]
+        lost = tr["markers_with_gaps_after"]
+        print(f"analysis window ends at frame {tr['frame']} ({tr['time_s']:.3f} s), the impact plus the follow-through "
+              f"the filters need" + (f"; trimmed after it: gaps in {', '.join(lost)}" if lost else ""))
     meas, sim = cmp["measured"], cmp["simulated"]
-    print(f"{'at impact':<22} {'measured':>10} {'simulated':>10}")
+    sens = cal.get("sensitivity_per_deg")
+    print(f"{'at impact':<22} {'measured':>10} {'simulated':>10}" + ("   per deg of lie / face error at address"
+                                                                       if sens else ""))
     for k in ("club_speed_mps", "face_angle_deg", "club_path_deg", "attack_angle_deg", "dynamic_loft_deg"):
-        print(f"{k:<22} {meas[k]:10.3f} {sim[k]:10.3f}")
+        extra = f"   {sens['lie']['simulated.' + k]:+7.3f} / {sens['face']['simulated.' + k]:+7.3f}" if sens else ""
+        print(f"{k:<22} {meas[k]:10.3f} {sim[k]:10.3f}{extra}")
     print(f"RMS head-trajectory difference over the last 50 ms: {1e3 * cmp['rms_head_trajectory_last_50ms_m']:.1f} mm")
     _wrote(args.out, *RECORDING_FILES)
     return 0
@@ -249,15 +275,15 @@ def _recorded_sources(args, club_name: str, out) -> list:
                                       "capture, or pass the folder with --motions", str(f), "--recorded")
                 sources.append(src)
         elif p.suffix.lower() in (".c3d", ".csv"):
-            if not (args.grip_markers and args.head_markers):
-                raise ConfigError("a capture needs --grip-markers and --head-markers (its rigid clusters)", item,
-                                  "--recorded")
+            if not (args.grip_markers and args.head_markers) and not args.marker_set:
+                raise ConfigError("a capture needs --grip-markers and --head-markers (its rigid clusters) or a "
+                                  "--marker-set file that names them", item, "--recorded")
             if not p.is_file():
                 raise ConfigError("no such file", item, "--recorded")
             folder = out / "recorded" / p.stem
             folder.mkdir(parents=True, exist_ok=False)
             rec, cmp = process_capture(p, load_club(club_name), args.grip_markers, args.head_markers, args.calibration,
-                                       vertical=args.vertical)
+                                       vertical=args.vertical, marker_set_path=args.marker_set)
             write_recording(folder, rec, cmp)
             sources.append(swing_source(str(folder), "--recorded"))
         else:
@@ -486,11 +512,21 @@ def build_parser() -> argparse.ArgumentParser:
                                     "filter, waggle trim, club calibration, lab -> world), write grip.csv and "
                                     "measured_head.csv, simulate the club on the recovered grip motion and compare.")
     mc.add_argument("capture", help="C3D or marker CSV of the swing")
-    mc.add_argument("--grip-markers", required=True, type=_markers,
-                    help="three grip-cluster marker names, comma-separated")
-    mc.add_argument("--head-markers", required=True, type=_markers, help="three head marker names, comma-separated")
-    mc.add_argument("--calibration", help="static calibration trial with BUTT, TIP, FACE_C, FACE_HEEL, FACE_TOP "
-                                          "(default: the capture's own address frames)")
+    mc.add_argument("--list", action="store_true",
+                    help="print the capture's labels, rate, units, each marker's coverage and the rigid clusters, "
+                         "and stop (to pick the grip and head markers)")
+    mc.add_argument("--grip-markers", type=_markers, default=None,
+                    help="three grip-cluster marker names, comma-separated (or from --marker-set)")
+    mc.add_argument("--head-markers", type=_markers, default=None,
+                    help="three head marker names, comma-separated (or from --marker-set)")
+    mc.add_argument("--calibration", help="static calibration trial with BUTT, TIP, FACE_C, FACE_HEEL, FACE_TOP")
+    mc.add_argument("--marker-set", default=None, metavar="YAML",
+                    help="each grip marker's position in the club frame and each head marker's in the head frame, "
+                         "as measured once per club (no calibration markers needed)")
+    mc.add_argument("--address", choices=["spec"], default=None,
+                    help="calibrate from the still address: the head soled at the club's spec lie, the face square "
+                         "to the target line, the face centre behind the ball (the default without a trial, "
+                         "calibration markers or a marker set; needs a BALL marker)")
     mc.add_argument("--club", default="driver-S", help="catalogue name or club YAML (default: driver-S)")
     mc.add_argument("--vertical", default=None, choices=["x", "y", "z"],
                     help="lab vertical axis x|y|z (default: from the file or inferred); checked against the still club")
@@ -534,6 +570,8 @@ def build_parser() -> argparse.ArgumentParser:
     rt.add_argument("--grip-markers", type=_markers, default=None, help="grip-cluster markers of --recorded captures")
     rt.add_argument("--head-markers", type=_markers, default=None, help="head markers of --recorded captures")
     rt.add_argument("--calibration", default=None, help="static calibration trial of --recorded captures")
+    rt.add_argument("--marker-set", default=None, metavar="YAML",
+                    help="marker-set file of --recorded captures (see golf-env mocap --help)")
     rt.add_argument("--vertical", default=None, choices=["x", "y", "z"], help="lab vertical of --recorded captures")
     rt.add_argument("--sweep", type=_sweep, action="append", default=None, metavar="NAME=V1,V2",
                     help="sweep a club parameter over values (repeatable): ei_scale (shaft bending stiffness "

@@ -92,10 +92,12 @@ def test_the_targets_hold_over_noise_seeds():
         assert got["grip_angular_speed_radps"] == pytest.approx(ref["grip_angular_speed_radps"], rel=0.01), seed
 
 
-def test_capture_without_calibration_markers_or_trial_is_refused():
+def test_capture_without_calibration_markers_trial_or_ball_is_refused():
+    """No trial, no calibration markers, no marker-set file: the address calibrates, and it needs
+    the ball's position (a BALL marker) to place the club."""
     club = get_club()
-    cap = synthetic_capture(club, noise_mm=0.0)
-    with pytest.raises(ConfigError, match=r"calibration markers \['BUTT', 'TIP'"):
+    cap = synthetic_capture(club, noise_mm=0.0, ball_markers=False)
+    with pytest.raises(ConfigError, match=r"field 'BALL': the address calibration needs the ball's position"):
         recover_swing(cap.captured, club, GRIP, HEAD)
 
 

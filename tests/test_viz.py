@@ -223,6 +223,8 @@ def test_viewer_replays_a_swing_as_one_animation(swing, meshcat_server):
     assert [k["time"] for k in track["keys"]] == list(range(len(pose)))  # a keyframe per drawn instant
     positions = np.array([k["value"] for k in track["keys"]])
     assert np.allclose(positions, pose.head_origin, atol=1e-9)
+    grip = next(t for t in clips["/meshcat/club/grip_frame"]["tracks"] if t["name"] == ".position")
+    assert np.allclose([k["value"] for k in grip["keys"]], pose.butt, atol=1e-9)  # the grip frame C at the butt
     objects = {c["path"] for c in cmds if c["type"] == "set_object"}
     assert {"/meshcat/club/head/body", "/meshcat/club/head/face", "/meshcat/scene/ball", "/meshcat/scene/trail"} <= objects
 

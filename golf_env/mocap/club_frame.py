@@ -157,3 +157,131 @@ def face_track(ms: MarkerSet, cal: ClubMarkerCalibration):
     """Measured face centre (n, 3) and face normal (n, 3) from the head cluster."""
     R, p, _ = kabsch(cal.head_shape, ms.get(cal.head_markers))
     return p + np.einsum("nij,j->ni", R, cal.face_center), np.einsum("nij,j->ni", R, cal.face_normal)
+
+
+# ---- calibration without a trial ------------------------------------------------------------------
+@dataclass(frozen=True)
+class MarkerSetSpec:
+    """Where each marker sits on the club, as a lab measures it once per club (m): ``grip`` name ->
+    position in the club frame C (x along the shaft from the butt, y toward the heel / toe-down, z
+    lead), ``head`` name -> position in the head frame H (origin the shaft's tip point, axes parallel
+    to W at square address). Read by :func:`load_marker_set`."""
+
+    grip: dict
+    head: dict
+    source: str
+
+
+def load_marker_set(path) -> MarkerSetSpec:
+    """A marker-set YAML file::
+
+        units: mm                 # m (default), cm or mm
+        grip:                     # the grip cluster, in the club frame C
+          GRIP1: [320, 100, 0]
+          GRIP2: [320, -25.9, 96.6]
+          GRIP3: [320, -70.7, -70.7]
+        head:                     # the head cluster, in the head frame H
+          HEAD1: [-15, -20, 30]
+          ...
+
+    Each cluster has exactly three markers (the pipeline's rigid fit); errors name the file and field."""
+    from golf_env.files import read_yaml
+    from golf_env.mocap.markers import UNIT_SCALE
+
+    d = read_yaml(path, "a marker set")
+    src = str(path)
+    units = str(d.get("units", "m")).strip().lower()
+    if units not in UNIT_SCALE:
+        raise ConfigError(f"expected units m, cm or mm, got {units!r}", src, "units")
+    out = {}
+    for part in ("grip", "head"):
+        block = d.get(part)
+        if not isinstance(block, dict) or len(block) != 3:
+            raise ConfigError(f"expected the three markers of the {part} cluster as NAME: [x, y, z], got "
+                              f"{type(block).__name__ if not isinstance(block, dict) else len(block)}", src, part)
+        pos = {}
+        for name, xyz in block.items():
+            try:
+                v = np.asarray(xyz, dtype=float) * UNIT_SCALE[units]
+            except (TypeError, ValueError):
+                v = np.zeros(0)
+            if v.shape != (3,) or not np.all(np.isfinite(v)):
+                raise ConfigError(f"expected [x, y, z] in {units}, got {xyz!r}", src, f"{part}.{name}")
+            if np.linalg.norm(v) > 2.0:
+                raise ConfigError(f"is {np.linalg.norm(v):.3g} m from the frame's origin; a club is about 1.2 m long: "
+                                  f"are the units ({units}) right?", src, f"{part}.{name}")
+            pos[str(name)] = v
+        out[part] = pos
+    unknown = set(d) - {"units", "grip", "head"}
+    if unknown:
+        raise ConfigError(f"unknown fields {sorted(unknown)}; expected units, grip, head", src, sorted(unknown)[0])
+    return MarkerSetSpec(out["grip"], out["head"], src)
+
+
+def _cluster_pose(x: np.ndarray):
+    """(shape (k, 3), mean rotation, mean origin, rms) of a rigid cluster seen still in frames x (n, k, 3)."""
+    shape = cluster_shape(x)
+    R, p, rms = kabsch(shape, x)
+    return shape, _mean_rotation(R), p.mean(axis=0), float(rms.mean())
+
+
+def calibration_from_marker_set(spec: MarkerSetSpec, club, still: MarkerSet) -> ClubMarkerCalibration:
+    """The calibration a marker-set file gives (no calibration markers needed): the clusters' shapes are
+    the file's; ``residuals`` holds the RMS misfit of the file's shapes to the markers as seen at the still
+    address (a wrong or mis-measured file shows there: 0.5-1 mm is a marker's own noise)."""
+    grip, head = list(spec.grip), list(spec.head)
+    P = np.array([spec.grip[m] for m in grip])
+    Q = np.array([spec.head[m] for m in head])
+    gc, hc = P.mean(axis=0), Q.mean(axis=0)
+    res = {}
+    for name, shape, markers in (("grip", P - gc, grip), ("head", Q - hc, head)):
+        x = still.get(markers)
+        x = x[np.all(np.isfinite(x), axis=(1, 2))]
+        if len(x) == 0:
+            raise ConfigError(f"the {name} markers {markers} are never all seen at the still address", still.source,
+                              f"{name}_markers")
+        res[f"{name}_rms_m"] = float(kabsch(shape, x)[2].mean())
+    h = club.head
+    return ClubMarkerCalibration(grip, head, P - gc, Q - hc, -gc, np.eye(3), np.asarray(h.face_center) - hc,
+                                 np.asarray(h.face_normal), res)
+
+
+def address_pose(club, lie_error_deg: float = 0.0, face_error_deg: float = 0.0, ball_radius: float = 0.021335):
+    """The club at address as the address calibration assumes it, in W: the head soled at its spec lie
+    (plus ``lie_error_deg``, the club more upright) with the face square to the target line (plus
+    ``face_error_deg``, open) and no forward shaft lean, its face centre touching the ball's back
+    (``(-R_b, 0, 0)``); soled, the ground carries the head and the shaft is straight (no sag).
+    Returns (R_WC, butt_W, R_WH, face centre W)."""
+    from scipy.spatial.transform import Rotation
+
+    lie, face = np.radians(lie_error_deg), np.radians(face_error_deg)
+    R_WH = Rotation.from_euler("zx", [-face, lie]).as_matrix()  # H parallel to W at square address; open: -z
+    if club.head.handedness == "left":
+        R_WH = np.diag([1.0, -1.0, 1.0]) @ R_WH @ np.diag([1.0, -1.0, 1.0])
+    fc_W = np.array([-ball_radius, 0.0, 0.0])
+    R_WC = R_WH @ club.head.R_CH.T
+    tip_W = fc_W - R_WH @ np.asarray(club.head.face_center)
+    return R_WC, tip_W - club.shaft.length * R_WC[:, 0], R_WH, fc_W
+
+
+def calibration_from_address(still: MarkerSet, club, grip_markers, head_markers, R_LW, origin,
+                             lie_error_deg: float = 0.0, face_error_deg: float = 0.0) -> ClubMarkerCalibration:
+    """The calibration the address gives: the club taken to be at :func:`address_pose` (in the world
+    frame ``p_W = R_LW (p_lab - origin)``) over the still address frames ``still``, which places the
+    club frame against the grip and head clusters. ``lie_error_deg`` / ``face_error_deg`` shift the
+    assumption (for the sensitivity of the results to it)."""
+    R_WC, butt_W, R_WH, fc_W = address_pose(club, lie_error_deg, face_error_deg)
+    R_lab_C, butt = R_LW.T @ R_WC, R_LW.T @ butt_W + origin
+    R_lab_H, fc = R_LW.T @ R_WH, R_LW.T @ fc_W + origin
+    g = still.get(grip_markers)
+    h = still.get(head_markers)
+    ok = np.all(np.isfinite(g), axis=(1, 2)) & np.all(np.isfinite(h), axis=(1, 2))
+    if ok.sum() < 10:
+        raise ConfigError(f"the address calibration needs at least 10 still frames with all of "
+                          f"{list(grip_markers) + list(head_markers)} seen, found {int(ok.sum())}", still.source, "markers")
+    gs, Rg, pg, rms_g = _cluster_pose(g[ok])
+    hs, Rh, ph, rms_h = _cluster_pose(h[ok])
+    n_H = np.asarray(club.head.face_normal)
+    return ClubMarkerCalibration(list(grip_markers), list(head_markers), gs, hs, Rg.T @ (butt - pg), Rg.T @ R_lab_C,
+                                 Rh.T @ (fc - ph), Rh.T @ R_lab_H @ n_H,
+                                 {"grip_rms_m": rms_g, "head_rms_m": rms_h})

@@ -45,6 +45,7 @@ class MarkerSet:
     labels: list
     source: str = "<markers>"
     vertical_from: str = ""  # where the lab's vertical axis came from (error messages)
+    units: str = "m"  # the file's length unit (positions here are always metres)
 
     @property
     def rate(self) -> float:
@@ -63,7 +64,7 @@ class MarkerSet:
 
     def copy(self, xyz=None, t=None) -> "MarkerSet":
         return MarkerSet(self.t.copy() if t is None else t, self.xyz.copy() if xyz is None else xyz,
-                         list(self.labels), self.source, self.vertical_from)
+                         list(self.labels), self.source, self.vertical_from, self.units)
 
     def rotated(self, R) -> "MarkerSet":
         return self.copy(xyz=np.einsum("ij,nkj->nki", np.asarray(R, dtype=float), self.xyz))
@@ -136,11 +137,12 @@ def read_c3d(path, vertical: str | None = "z", upper=None, lower=None) -> Marker
         pts[np.asarray(res[0]).T < 0] = np.nan
     t = np.arange(pts.shape[0]) / rate
     _check_frames(t.size, str(path))
-    return to_z_up(MarkerSet(t, pts, labels, str(path)), vertical, upper, lower, "as given (--vertical)")
+    return to_z_up(MarkerSet(t, pts, labels, str(path), units=units), vertical, upper, lower, "as given (--vertical)")
 
 
-def write_c3d(path, ms: MarkerSet, units: str = "mm") -> None:
-    """Write a MarkerSet (Z-up, m) as a C3D file in ``units``; gaps are written with residual -1."""
+def write_c3d(path, ms: MarkerSet, units: str = "mm", vertical: str = "z") -> None:
+    """Write a MarkerSet (Z-up, m) as a C3D file in ``units``, in a lab whose ``vertical`` axis is up
+    (a Y-up lab: ``vertical="y"``); gaps are written with residual -1."""
     import ezc3d
 
     c = ezc3d.c3d()
@@ -148,7 +150,8 @@ def write_c3d(path, ms: MarkerSet, units: str = "mm") -> None:
     c["parameters"]["POINT"]["LABELS"]["value"] = tuple(ms.labels)
     c["parameters"]["POINT"]["UNITS"]["value"] = [units]
     pts = np.ones((4, len(ms.labels), ms.t.size))
-    pts[:3] = ms.xyz.transpose(2, 1, 0) / UNIT_SCALE[units]
+    xyz = np.einsum("ij,nkj->nki", _TO_Z_UP[vertical].T, ms.xyz)  # Z-up -> the lab's axes
+    pts[:3] = xyz.transpose(2, 1, 0) / UNIT_SCALE[units]
     gap = ~np.all(np.isfinite(ms.xyz), axis=2).T  # (k, n)
     pts[:3, gap] = 0.0
     c["data"]["points"] = pts
@@ -210,7 +213,7 @@ def read_marker_csv(path, vertical: str | None = None, upper=None, lower=None) -
         raise ConfigError(f"the file's '# vertical: {said}' line contradicts the vertical {vertical} named on the command "
                           "line; remove one of them", src, "vertical")
     where = "from the file's '# vertical:' line" if said is not None else "as given (--vertical)"
-    return to_z_up(MarkerSet(t, xyz, names, src), said or vertical, upper, lower, where)
+    return to_z_up(MarkerSet(t, xyz, names, src, units=units), said or vertical, upper, lower, where)
 
 
 def write_marker_csv(path, ms: MarkerSet, units: str = "m", vertical: str = "z") -> None:

@@ -36,8 +36,57 @@ TRIAD_BOLTS = [(0.100, 0.0), (0.100, np.radians(105.0)), (0.100, np.radians(225.
 HEAD_MARKERS_H = np.array([[-0.015, -0.020, 0.030], [-0.075, -0.050, 0.028], [-0.030, -0.095, 0.026]])
 
 
-def triad_in_C() -> np.ndarray:
-    return np.array([[TRIAD_S, r * np.cos(a), r * np.sin(a)] for r, a in TRIAD_BOLTS])
+#: body markers of a full-body set (Plug-in Gait names): a lab's capture carries them beside the club's
+BODY_MARKERS = ("LFHD", "RFHD", "LBHD", "RBHD", "C7", "T10", "CLAV", "STRN", "LSHO", "RSHO", "LELB", "RELB",
+                "LWRA", "LWRB", "RWRA", "RWRB", "LFIN", "RFIN", "LASI", "RASI", "LPSI", "RPSI", "LTHI", "RTHI",
+                "LKNE", "RKNE", "LTIB", "RTIB", "LANK", "RANK", "LHEE", "RHEE", "LTOE", "RTOE")
+
+
+#: the body markers' heights above the ground (m), by the end of their names
+_HEIGHTS = (("HD", 1.70), ("C7", 1.45), ("T10", 1.25), ("CLAV", 1.42), ("STRN", 1.30), ("SHO", 1.45),
+            ("ELB", 1.15), ("ASI", 0.95), ("PSI", 0.97), ("THI", 0.65), ("KNE", 0.50), ("TIB", 0.30),
+            ("ANK", 0.08), ("HEE", 0.05), ("TOE", 0.03))
+
+
+def triad_in_C(s: float = TRIAD_S) -> np.ndarray:
+    """The grip triad's markers in C (m): the clamp at arclength s from the butt, the bolts around it."""
+    return np.array([[s, r * np.cos(a), r * np.sin(a)] for r, a in TRIAD_BOLTS])
+
+
+def _body_markers(kin, rng, rate: float) -> tuple[np.ndarray, list]:
+    """Body markers (n, 34, 3) of a golfer holding the club (W): the hand and wrist markers ride the
+    grip (offsets in C), the rest stand about the golfer's centre and turn with the club's azimuth;
+    each marker loses one to three stretches of 40-150 ms (occlusions), longer than can be patched."""
+    n = len(kin.t)
+    hands = {"LWRA": (0.02, 0.04, 0.03), "LWRB": (0.03, -0.04, 0.03), "RWRA": (0.11, 0.04, -0.03),
+             "RWRB": (0.12, -0.04, -0.03), "LFIN": (0.06, 0.0, 0.05), "RFIN": (0.14, 0.0, -0.05)}
+    centre = np.array([0.0, 0.95, 0.0])  # the golfer stands ~0.95 m from the ball (toward +Y)
+    # the club's azimuth about the golfer's vertical, for the torso's turn (half the club's)
+    d = kin.position[:, :2] - centre[:2]
+    az = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
+    turn = 0.5 * (az - az[0])
+    out = np.empty((n, len(BODY_MARKERS), 3))
+    # skin and clothing move under each marker: a few mm of slow wobble, its own phase per marker
+    wobble = 0.004 * np.sin(2 * np.pi * rng.uniform(0.8, 2.5, (len(BODY_MARKERS), 1, 3)) * kin.t[None, :, None]
+                            + rng.uniform(0, 2 * np.pi, (len(BODY_MARKERS), 1, 3)))
+    for j, name in enumerate(BODY_MARKERS):
+        if name in hands:
+            out[:, j] = kin.position + np.einsum("nij,j->ni", kin.R, hands[name]) + wobble[j]
+            continue
+        h = next(v for k, v in _HEIGHTS if name.endswith(k))
+        side = 0.15 if name.startswith("L") else -0.15 if name.startswith("R") else 0.0
+        base = np.array([side, 0.05 * (j % 3), h])  # around the golfer's vertical axis
+        c, s_ = np.cos(turn), np.sin(turn)
+        out[:, j, 0] = centre[0] + c * base[0] - s_ * base[1]
+        out[:, j, 1] = centre[1] + s_ * base[0] + c * base[1]
+        out[:, j, 2] = base[2] - 0.04 + 0.01 * np.sin(2 * np.pi * 0.7 * kin.t + j)
+        out[:, j] += wobble[j]
+    for j in range(len(BODY_MARKERS)):
+        for _ in range(int(rng.integers(1, 4))):
+            length = int(rate * rng.uniform(0.04, 0.15))
+            a = int(rng.integers(0, n - length))
+            out[a: a + length, j] = np.nan
+    return out, list(BODY_MARKERS)
 
 
 class Waggle(GripMotion):
@@ -66,6 +115,39 @@ class Waggle(GripMotion):
         k.position[:, 0] += np.where(inside, x, 0.0)
         k.velocity[:, 0] += np.where(inside, dx, 0.0)
         k.acceleration[:, 0] += np.where(inside, ddx, 0.0)
+        return k
+
+
+class FollowThrough(GripMotion):
+    """A base motion until ``t1``, then a follow-through that brakes it: the club frame's angular and
+    linear velocity at t1 decay exponentially (time constant ``tau`` s) about a fixed axis until
+    ``t_end`` (position and velocity continuous at t1). The robot's own torque law, left on past
+    impact, would whip the club round ever faster; a golfer's follow-through slows it."""
+
+    def __init__(self, base: GripMotion, t1: float, t_end: float, tau: float = 0.08):
+        self.base, self.t1, self.tau = base, float(t1), float(tau)
+        self.t_start, self.t_end, self.t_impact_hint = base.t_start, float(t_end), base.t_impact_hint
+        self.name, self.handedness = base.name, base.handedness
+        self.k1 = base.kinematics(np.array([self.t1]))
+
+    def kinematics(self, t):
+        from scipy.spatial.transform import Rotation
+
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        k = self.base.kinematics(np.minimum(t, self.t1))
+        late = t > self.t1
+        if np.any(late):
+            d = t[late] - self.t1
+            decay = np.exp(-d / self.tau)
+            travel = self.tau * (1.0 - decay)  # integral of the decay: s
+            k1 = self.k1
+            k.position[late] = k1.position + np.outer(travel, k1.velocity[0])
+            k.velocity[late] = np.outer(decay, k1.velocity[0])
+            k.acceleration[late] = np.outer(-decay / self.tau, k1.velocity[0])
+            k.R[late] = Rotation.from_rotvec(np.outer(travel, k1.omega[0])).as_matrix() @ k1.R[0]
+            k.omega[late] = np.outer(decay, k1.omega[0])
+            k.alpha[late] = np.outer(-decay / self.tau, k1.omega[0])
+            k.t[late] = t[late]
         return k
 
 
@@ -108,22 +190,37 @@ def lab_frame(yaw_deg: float = 0.0, offset=(0.0, 0.0, 0.0)):
 
 def synthetic_capture(club=None, rate: float = 500.0, noise_mm: float = 0.5, seed: int = 0,
                       address_time: float = 1.4, gaps=None, swap=None, ball_markers: bool = True,
-                      lab=None, strike: float = 0.0, noise_bound_mm: float = 1.0) -> SyntheticCapture:
+                      lab=None, strike: float = 0.0, noise_bound_mm: float = 1.0, triad_s: float = TRIAD_S,
+                      follow_through: float = 0.15, body_markers: bool = False, late_gap=None,
+                      lie_error_deg: float = 0.0) -> SyntheticCapture:
     """Make a synthetic capture of a full robot swing (see the module docstring).
 
     ``ball_markers`` adds a static BALL marker (the ball's centre) and a TARGET marker 1.5 m down the
     target line; ``lab`` (from ``lab_frame``) expresses the captured markers in a lab frame;
     ``strike`` (e.g. 0.3) makes the head markers lose that fraction of their speed at impact, as a
     struck ball takes it (positions stay continuous; the grip and the simulated club do not see it).
+
+    As a lab shares a capture: ``triad_s`` places the grip triad that far below the butt (m);
+    ``follow_through`` (s) runs the swing on past impact; ``body_markers`` adds the 34 markers of a
+    full-body set (``BODY_MARKERS``, with their own long gaps); ``late_gap`` = (marker, seconds after
+    impact, length in s) removes a marker then; ``lie_error_deg`` tilts the whole swing about the
+    target line through the ball, so that the club at address stands that much more upright than its
+    spec lie (the truth is the tilted swing).
     """
     club = club or get_club()
-    robot = SwingRobot(club, PendulumDrive(), full_swing=True, address_time=address_time, follow_through=0.15,
-                       name="synthetic")
+    robot = SwingRobot(club, PendulumDrive(), full_swing=True, address_time=address_time,
+                       follow_through=min(follow_through, 0.15), name="synthetic")
     motion = Waggle(robot, t0=robot.t_start + 0.1)  # a slow waggle (~1.4 Hz), then a 0.6 s pause
+    if follow_through > 0.15:  # past the robot's first 0.15 s after impact, a braking follow-through
+        motion = FollowThrough(motion, t1=robot.t_end - 0.05, t_end=robot.t_end + follow_through - 0.15)
+    if lie_error_deg:
+        a = np.radians(lie_error_deg)
+        tilt = np.array([[1.0, 0.0, 0.0], [0.0, np.cos(a), -np.sin(a)], [0.0, np.sin(a), np.cos(a)]])
+        motion = TranslatedGripMotion(motion, rotation=tilt)  # about X_W through the ball: lie + a at address
     result = simulate(club, motion, dt=1e-3, full_history=True)
-    t = robot.t_start + np.arange(int(np.floor((robot.t_end - robot.t_start) * rate)) + 1) / rate
+    t = robot.t_start + np.arange(int(np.floor((motion.t_end - robot.t_start) * rate)) + 1) / rate
     kin = motion.kinematics(t)
-    grip = kin.position[:, None, :] + np.einsum("nij,kj->nki", kin.R, triad_in_C())
+    grip = kin.position[:, None, :] + np.einsum("nij,kj->nki", kin.R, triad_in_C(triad_s))
     head = np.stack([_head_marker(result, t, p) for p in HEAD_MARKERS_H], axis=1)
     if strike:
         t_imp = find_impact(result)["time_s"]
@@ -144,6 +241,12 @@ def synthetic_capture(club=None, rate: float = 500.0, noise_mm: float = 0.5, see
         j = truth.labels.index(name)
         xyz[first: first + length, j] = np.nan
         gap_frames.append((name, first, first + length - 1))
+    if late_gap is not None:
+        name, after, length = late_gap
+        j = truth.labels.index(name)
+        first = int(np.searchsorted(t, find_impact(result)["time_s"] + after))
+        xyz[first: first + int(round(length * rate)), j] = np.nan
+        gap_frames.append((name, first, first + int(round(length * rate)) - 1))
     swap = swap if swap is not None else ("GRIP1", "GRIP3", t_top - 300, 20)
     a, b = truth.labels.index(swap[0]), truth.labels.index(swap[1])
     s0, s1 = swap[2], swap[2] + swap[3]
@@ -155,6 +258,11 @@ def synthetic_capture(club=None, rate: float = 500.0, noise_mm: float = 0.5, see
         extra = static[None] + np.clip(1e-3 * noise_mm * rng.standard_normal((n, 2, 3)), -bound, bound)
         xyz = np.concatenate([xyz, extra], axis=1)
         labels += ["BALL", "TARGET"]
+    if body_markers:
+        body, names = _body_markers(kin, rng, rate)
+        xyz = np.concatenate([xyz, body + np.clip(1e-3 * noise_mm * rng.standard_normal(body.shape),
+                                                  -1e-3 * noise_bound_mm, 1e-3 * noise_bound_mm)], axis=1)
+        labels += names
     if lab is not None:
         xyz = lab(xyz)
     captured = MarkerSet(truth.t.copy(), xyz, labels, "<synthetic capture>")
@@ -206,3 +314,22 @@ def synthetic_calibration_trial(club=None, rate: float = 500.0, duration: float 
     xyz = xyz + np.clip(1e-3 * noise_mm * rng.standard_normal(xyz.shape), -bound, bound)
     labels = GRIP + HEAD + ["BUTT", "TIP", "FACE_C", "FACE_HEEL", "FACE_TOP"]
     return MarkerSet(t, xyz if lab is None else lab(xyz), labels, "<synthetic calibration trial>")
+
+
+#: a capture as labs share one (``synthetic_capture(**LAB_STYLE)``): the grip triad 0.32 m below the
+#: butt, 34 body markers with their own gaps, a long braking follow-through with a 35 ms gap in a head
+#: marker 0.45 s after impact; no calibration markers (and no trial); written Y-up in mm
+LAB_STYLE = dict(triad_s=0.32, follow_through=0.6, body_markers=True, late_gap=("HEAD2", 0.45, 0.035))
+
+
+def marker_set_text(triad_s: float = TRIAD_S, units: str = "mm") -> str:
+    """The marker-set file (``golf-env mocap --marker-set``) of the synthetic club's markers: the grip
+    triad in the club frame C, the head markers in the head frame H."""
+    k = {"mm": 1e3, "cm": 1e2, "m": 1.0}[units]
+    lines = [f"# marker positions of the synthetic club (labelled synthetic), {units}",
+             "# grip: club frame C (x along the shaft from the butt, y toward the heel, z lead)",
+             "# head: head frame H (origin the shaft's tip point, axes parallel to W at square address)",
+             f"units: {units}", "grip:"]
+    lines += [f"  {n}: [{', '.join(f'{k * v:.3f}' for v in p)}]" for n, p in zip(GRIP, triad_in_C(triad_s))]
+    lines += ["head:"] + [f"  {n}: [{', '.join(f'{k * v:.3f}' for v in p)}]" for n, p in zip(HEAD, HEAD_MARKERS_H)]
+    return "\n".join(lines) + "\n"

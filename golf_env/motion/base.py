@@ -168,10 +168,12 @@ class HeldGripMotion(GripMotion):
 
 
 class TranslatedGripMotion(GripMotion):
-    """Another motion shifted rigidly by ``offset`` (m, W) and in time by ``time_shift`` (s)."""
+    """Another motion moved rigidly, rotated by ``rotation`` (3, 3) about the origin of W (default
+    none), then shifted by ``offset`` (m, W), and in time by ``time_shift`` (s)."""
 
-    def __init__(self, motion: GripMotion, offset=(0.0, 0.0, 0.0), time_shift: float = 0.0):
+    def __init__(self, motion: GripMotion, offset=(0.0, 0.0, 0.0), time_shift: float = 0.0, rotation=None):
         self.base = motion
+        self.rotation = None if rotation is None else np.asarray(rotation, dtype=float)
         self.offset = np.asarray(offset, dtype=float)
         self.shift = float(time_shift)
         self.t_start, self.t_end = motion.t_start + self.shift, motion.t_end + self.shift
@@ -182,7 +184,7 @@ class TranslatedGripMotion(GripMotion):
 
     def kinematics(self, t) -> FrameKinematics:
         k = self.base.kinematics(np.atleast_1d(np.asarray(t, dtype=float)) - self.shift)
-        return k.rigidly_moved(offset=self.offset, time_shift=self.shift)
+        return k.rigidly_moved(R=self.rotation, offset=self.offset, time_shift=self.shift)
 
 
 class MotionBatch(BatchMotion):

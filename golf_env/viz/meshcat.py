@@ -8,7 +8,7 @@ with meshcat's animation (play, pause, scrub, slow motion), and a standalone HTM
         html = viewer.static_html()             # self-contained page with the animation
 
 The scene (``golf_env.viz.scene``): the ground at the tee's height, the ball, the target line, the
-grip, the deformed shaft as a chain of cylinders through the beam's centreline (one per drawing
+grip and its frame C (a triad at the butt), the deformed shaft as a chain of cylinders through the beam's centreline (one per drawing
 segment, not a rigid stick), the head mesh at its true pose with its face marked and its hosel, and
 an optional trail of the face centre. ``exaggerate`` (in the pose) magnifies the deformation.
 
@@ -162,11 +162,20 @@ def segment_transforms(pose: ClubPose, index: int) -> np.ndarray:
     return T
 
 
-def head_transform(pose: ClubPose, index: int) -> np.ndarray:
+def _transform(R, p) -> np.ndarray:
     T = np.eye(4)
-    T[:3, :3] = pose.head_R[index]
-    T[:3, 3] = pose.head_origin[index]
+    T[:3, :3], T[:3, 3] = R, p
     return T
+
+
+def head_transform(pose: ClubPose, index: int) -> np.ndarray:
+    """The head frame H at instant ``index`` (4, 4)."""
+    return _transform(pose.head_R[index], pose.head_origin[index])
+
+
+def grip_transform(pose: ClubPose, index: int) -> np.ndarray:
+    """The grip (club) frame C at instant ``index`` (4, 4)."""
+    return _transform(pose.grip_R[index], pose.butt[index])
 
 
 class Viewer:
@@ -232,12 +241,11 @@ class Viewer:
         self._send(vis["club/head/face"].set_object, mg.TriangularMeshGeometry(m.face, m.face_triangles),
                    lambert("face"))
         axis = m.hosel[1] - m.hosel[0]
-        T = np.eye(4)
-        T[:3, :3] = _rotation_from_y(axis[None])[0]
-        T[:3, 3] = 0.5 * (m.hosel[0] + m.hosel[1])
         self._send(vis["club/head/hosel"].set_object, mg.Cylinder(float(np.linalg.norm(axis)), radius=0.0065),
                    lambert("head"))
-        self._send(vis["club/head/hosel"].set_transform, T)
+        self._send(vis["club/head/hosel"].set_transform,
+                   _transform(_rotation_from_y(axis[None])[0], 0.5 * (m.hosel[0] + m.hosel[1])))
+        self._send(vis["club/grip_frame"].set_object, mg.triad(0.12))  # C at the butt: x_C red, y_C green, z_C blue
         # down the line: the orbit's centre at the ball's side of the golfer, the camera behind the ball
         self._send(vis["/Cameras/default"].set_transform, tf.translation_matrix([0.0, 0.45, 0.95]))
         self._send(vis["/Cameras/default/rotated/<object>"].set_property, "position", [-3.0, 0.5, 0.0])
@@ -262,6 +270,7 @@ class Viewer:
         for path, T in zip(self._segments, segment_transforms(pose, index)):
             self._send(self.vis[path].set_transform, T)
         self._send(self.vis["club/head"].set_transform, head_transform(pose, index))
+        self._send(self.vis["club/grip_frame"].set_transform, grip_transform(pose, index))
         if self.show_trail:
             self._trail.append(np.asarray(pose.face_center[index], float))
             self._trail_object(np.array(self._trail))
@@ -282,6 +291,7 @@ class Viewer:
                 for path, T in zip(self._segments, segment_transforms(pose, i)):
                     frame[path].set_transform(T)
                 frame["club/head"].set_transform(head_transform(pose, i))
+                frame["club/grip_frame"].set_transform(grip_transform(pose, i))
         self.show(pose, 0)
         if self.show_trail:
             self._trail_object(pose.face_center)

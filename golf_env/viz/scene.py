@@ -126,13 +126,16 @@ def club_geometry(model: ClubModel, n_stations: int = 17) -> ClubGeometry:
 @dataclass
 class ClubPose:
     """The club's pose at n instants (W, m): t (n,) s; shaft (n, k, 3) centreline at the geometry's
-    stations; head_R (n, 3, 3) R_WH; head_origin (n, 3) the tip point; face_center (n, 3)."""
+    stations; head_R (n, 3, 3) R_WH; head_origin (n, 3) the tip point; face_center (n, 3); the grip
+    (club) frame C: grip_R (n, 3, 3) R_WC and butt (n, 3)."""
 
     t: np.ndarray
     shaft: np.ndarray
     head_R: np.ndarray
     head_origin: np.ndarray
     face_center: np.ndarray
+    grip_R: np.ndarray
+    butt: np.ndarray
 
     def __len__(self) -> int:
         return len(self.t)
@@ -140,7 +143,8 @@ class ClubPose:
     def frame(self, i: int) -> "ClubPose":
         """The pose at instant i alone (leading axis of length 1)."""
         sl = slice(i, i + 1)
-        return ClubPose(self.t[sl], self.shaft[sl], self.head_R[sl], self.head_origin[sl], self.face_center[sl])
+        return ClubPose(self.t[sl], self.shaft[sl], self.head_R[sl], self.head_origin[sl], self.face_center[sl],
+                        self.grip_R[sl], self.butt[sl])
 
 
 def club_pose(model: ClubModel, geometry: ClubGeometry, kin: FrameKinematics, q, t, drive=None,
@@ -156,7 +160,8 @@ def club_pose(model: ClubModel, geometry: ClubGeometry, kin: FrameKinematics, q,
     phi = model.tip_displacement(q)[1]
     head_R = kin.R @ Rotation.from_rotvec(phi).as_matrix() @ model.raw["R_CH"]
     fc = shaft[:, -1] + np.einsum("nij,j->ni", head_R, model.club.head.face_center)
-    return ClubPose(np.atleast_1d(np.asarray(t, float)), shaft, head_R, shaft[:, -1].copy(), fc)
+    return ClubPose(np.atleast_1d(np.asarray(t, float)), shaft, head_R, shaft[:, -1].copy(), fc,
+                    np.asarray(kin.R, float).copy(), np.asarray(kin.position, float).copy())
 
 
 def physics_pose(physics, geometry: ClubGeometry, exaggerate: float = 1.0) -> ClubPose:
