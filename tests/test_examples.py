@@ -22,6 +22,7 @@ EXPECT = {
     "robot_swing_env.py": "the scripted law through the env",
     "club_fitting_env.py": "best fit",
     "view_swing.py": "swing.mp4",
+    "policy_robot_test.py": "of 3 struck",
 }
 
 

@@ -122,7 +122,7 @@ def _window_class():
     import zmq
 
     class Window(meshcat.visualizer.ViewerWindow):
-        def __init__(self, zmq_url: str, web_url: str):  # noqa: super().__init__ would start or query a server
+        def __init__(self, zmq_url: str, web_url: str):  # not super().__init__: it would start or query a server
             self.server_proc, self.zmq_url, self.web_url = None, zmq_url, web_url
             self.connect_zmq()
 
