@@ -23,6 +23,7 @@ EXPECT = {
     "club_fitting_env.py": "best fit",
     "view_swing.py": "swing.mp4",
     "policy_robot_test.py": "of 3 struck",
+    "swing_tuning_recorded.py": "tuned toward 110 mph",
 }
 
 

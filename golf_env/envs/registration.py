@@ -30,7 +30,7 @@ def register_envs() -> None:
                      vector_entry_point="golf_env.envs.robot_swing:RobotSwingVectorEnv",
                      max_episode_steps=ROBOT_SWING_STEPS)
     if SWING_TUNING not in gym.registry:
-        gym.register(id=SWING_TUNING, entry_point="golf_env.envs.swing_tuning:SwingTuningEnv",
+        gym.register(id=SWING_TUNING, entry_point="golf_env.envs.swing_tuning:make",
                      max_episode_steps=ROBOT_SWING_STEPS)
     if CLUB_FITTING not in gym.registry:
         gym.register(id=CLUB_FITTING, entry_point="golf_env.envs.club_fitting:ClubFittingEnv", max_episode_steps=1)

@@ -76,6 +76,21 @@ class SwingTask:
     target_attack_deg: float | None = None
     attack_weight: float = 0.03
 
+    def strike_terms(self, m: dict) -> dict:
+        """The reward terms of strikes with impact metrics ``m`` (name -> (n,) arrays): the speed term
+        times a factor exp(-weight |error|) per aim error, so any strike earns more than any miss; the
+        terms are the factors' shares, summing to the product."""
+        off = 1e3 * np.hypot(m["impact_toe_offset_m"], m["impact_high_offset_m"])
+        v = self.speed_weight * np.nan_to_num(m["club_speed_mps"]) / self.target_speed
+        f_face = np.exp(-self.face_weight * np.abs(np.nan_to_num(m["face_angle_deg"]) - self.target_face_deg))
+        f_path = np.exp(-self.path_weight * np.abs(np.nan_to_num(m["club_path_deg"]) - self.target_path_deg))
+        f_off = np.exp(-self.strike_weight * np.nan_to_num(off))
+        f_att = (np.ones_like(v) if self.target_attack_deg is None else
+                 np.exp(-self.attack_weight * np.abs(np.nan_to_num(m["attack_angle_deg"]) - self.target_attack_deg)))
+        return {"reward_speed": v, "reward_face": v * (f_face - 1.0), "reward_path": v * f_face * (f_path - 1.0),
+                "reward_attack": v * f_face * f_path * (f_att - 1.0),
+                "reward_strike": v * f_face * f_path * f_att * (f_off - 1.0)}
+
     def observation(self, ph: SwingRobotPhysics) -> np.ndarray:
         """Observations (n, len(OBSERVATION)) float32."""
         js = ph.joints.state
@@ -111,20 +126,7 @@ class SwingTask:
                  "reward_attack": np.zeros(n), "reward_strike": np.zeros(n), "reward_miss": np.zeros(n),
                  "reward_shaping": np.zeros(n)}
         if np.any(struck):
-            # the strike's reward is the speed term times a factor exp(-weight |error|) per aim error, so any
-            # strike earns more than any miss; the terms are the factors' shares, summing to the product
-            off = 1e3 * np.hypot(m["impact_toe_offset_m"], m["impact_high_offset_m"])
-            v = self.speed_weight * np.nan_to_num(m["club_speed_mps"]) / self.target_speed
-            f_face = np.exp(-self.face_weight * np.abs(np.nan_to_num(m["face_angle_deg"]) - self.target_face_deg))
-            f_path = np.exp(-self.path_weight * np.abs(np.nan_to_num(m["club_path_deg"]) - self.target_path_deg))
-            f_off = np.exp(-self.strike_weight * np.nan_to_num(off))
-            f_att = (np.ones(n) if self.target_attack_deg is None else
-                     np.exp(-self.attack_weight * np.abs(np.nan_to_num(m["attack_angle_deg"]) - self.target_attack_deg)))
-            terms["reward_speed"] = np.where(struck, v, 0.0)
-            terms["reward_face"] = np.where(struck, v * (f_face - 1.0), 0.0)
-            terms["reward_path"] = np.where(struck, v * f_face * (f_path - 1.0), 0.0)
-            terms["reward_attack"] = np.where(struck, v * f_face * f_path * (f_att - 1.0), 0.0)
-            terms["reward_strike"] = np.where(struck, v * f_face * f_path * f_att * (f_off - 1.0), 0.0)
+            terms.update({k: np.where(struck, v, 0.0) for k, v in self.strike_terms(m).items()})
         timeout = ph.time >= self.time_limit - 1e-9
         fail = ~struck & (diverged | ground | missed | wide | overspeed | timeout)
         # a swing past the ball, into the ground or out of time is penalised by how far from the ball the
