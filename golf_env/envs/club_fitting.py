@@ -16,18 +16,18 @@ from gymnasium.utils import EzPickle
 from golf_env.ball.flight import Air, fly
 from golf_env.ball.launch import strike_launch
 from golf_env.club.catalog import load_club
-from golf_env.envs.rendering import RENDER_MODES, EnvRenderer
+from golf_env.envs.one_swing import OneSwingEnv
 from golf_env.errors import GolfEnvError
 from golf_env.impact import METRICS, impact_table
 from golf_env.robots import load_profile
-from golf_env.simulate import STOP_AFTER, simulate
+from golf_env.simulate import simulate
 
 #: the observation: the base club and swing, each over its scale
 OBSERVATION = (("base_loft_deg", 10.0), ("base_ei_mid_Nm2", 50.0), ("target_speed_mps", 50.0),
                ("base_dynamic_loft_deg", 10.0), ("base_attack_deg", 5.0), ("base_carry_yd", 250.0))
 
 
-class ClubFittingEnv(gym.Env, EzPickle):
+class ClubFittingEnv(OneSwingEnv, EzPickle):
     """Fit a driver to a swing in one step.
 
     ## Description
@@ -75,8 +75,6 @@ class ClubFittingEnv(gym.Env, EzPickle):
     * v0: initial version.
     """
 
-    metadata = {"render_modes": RENDER_MODES, "render_fps": 1}
-
     def __init__(self, club: str = "driver-S", profile: str = "iron-byron", ei_scale_range=(0.7, 1.4),
                  cg_depth_range_mm=(-8.0, 8.0), loft_range_deg=(7.0, 14.0), carry_weight: float = 1.0,
                  offline_weight: float = 0.02, miss_penalty: float = 1.0, temperature_c: float = 15.0,
@@ -84,8 +82,7 @@ class ClubFittingEnv(gym.Env, EzPickle):
                  camera: str = "face-on"):
         EzPickle.__init__(self, club, profile, ei_scale_range, cg_depth_range_mm, loft_range_deg, carry_weight,
                           offline_weight, miss_penalty, temperature_c, altitude_m, render_mode, width, height, camera)
-        self.render_mode = render_mode
-        self._renderer = EnvRenderer(render_mode, width, height, camera)
+        self._init_rendering(render_mode, width, height, camera)
         self._shown = None  # the swing render() draws: the base club's until a step fits one
         self.profile = load_profile(profile)
         self.base = self.profile.mounted(load_club(club))
@@ -108,10 +105,6 @@ class ClubFittingEnv(gym.Env, EzPickle):
         self._obs = np.clip(raw / np.array([s for _, s in OBSERVATION]), -10, 10).astype(np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (3,), np.float32)
         self.observation_space = spaces.Box(-10.0, 10.0, (len(OBSERVATION),), np.float32)
-
-    def _render_step(self) -> None:
-        if self.render_mode == "human":
-            self.render()
 
     def parameters(self, action) -> dict:
         """The club variant's parameters of an action (clipped to [-1, 1]; non-finite counts as 0)."""
@@ -141,21 +134,6 @@ class ClubFittingEnv(gym.Env, EzPickle):
         f = fly(L.velocity, L.spin, air=self.air)
         return {**m, **L.row(0), **f.row(0)}
 
-    def reset(self, *, seed=None, options=None):
-        super().reset(seed=seed)
-        self._shown = self._base_swing
-        if self.render_mode == "human":
-            self.render()
-        return self._obs.copy(), {}
-
-    def render(self):
-        """The last swing's club at the strike (the base club's before a step): ``rgb_array`` a frame,
-        ``human`` the meshcat view."""
-        return self._renderer.render_swing(self._shown, -1 - STOP_AFTER)
-
-    def close(self):
-        self._renderer.close()
-
     def step(self, action):
         p = self.parameters(action)
         info = dict(p)
@@ -166,10 +144,10 @@ class ClubFittingEnv(gym.Env, EzPickle):
             r, info["failure"] = None, str(exc)
         if r is None:
             info.setdefault("failure", "missed")
-            self._render_step()
+            self._rendered()
             return self._obs.copy(), -self.miss_penalty, True, False, info
         info.update(r)
-        self._render_step()
+        self._rendered()
         reward = self.carry_weight * r["carry_yd"] / self.base_result["carry_yd"] - self.offline_weight * abs(r["offline_m"])
         if not np.isfinite(reward):
             info["failure"] = "non-finite result"

@@ -21,14 +21,14 @@ from gymnasium import spaces
 from gymnasium.utils import EzPickle
 
 from golf_env.constants import MPH
-from golf_env.envs.rendering import RENDER_MODES, EnvRenderer
+from golf_env.envs.one_swing import OneSwingEnv
 from golf_env.envs.robot_swing import RobotSwingEnv, SwingTask, joint_actions
 from golf_env.errors import ConfigError, GolfEnvError
 from golf_env.impact import METRICS, impact_table
 from golf_env.motion.corrections import CorrectedMotion
 from golf_env.motion.robot import law_torques
 from golf_env.robots.calibration import model_for
-from golf_env.simulate import STOP_AFTER, simulate
+from golf_env.simulate import simulate
 
 
 class SwingTuningEnv(RobotSwingEnv):
@@ -105,7 +105,7 @@ MOTION_OBSERVATION = (("base_speed_mps", 50.0), ("base_face_deg", 10.0), ("base_
                       ("target_face_deg", 10.0), ("target_path_deg", 10.0), ("target_attack_deg", 10.0))
 
 
-class MotionTuningEnv(gym.Env, EzPickle):
+class MotionTuningEnv(OneSwingEnv, EzPickle):
     """Tune a recorded (or any sampled) grip motion toward a target delivery: one step.
 
     ## Description
@@ -151,8 +151,6 @@ class MotionTuningEnv(gym.Env, EzPickle):
     * v0: initial version.
     """
 
-    metadata = {"render_modes": RENDER_MODES, "render_fps": 1}
-
     def __init__(self, base: str, club: str = "driver-S", target_speed_mph: float | None = None,
                  target_face_deg: float = 0.0, target_path_deg: float = 0.0, target_attack_deg: float | None = None,
                  tempo_range: float = 0.1, rotation_max_deg=(5.0, 5.0, 3.0), speed_weight: float = 1.0,
@@ -197,8 +195,7 @@ class MotionTuningEnv(gym.Env, EzPickle):
         self._obs = np.clip(raw / np.array([s for _, s in MOTION_OBSERVATION]), -10, 10).astype(np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (4,), np.float32)
         self.observation_space = spaces.Box(-10.0, 10.0, (len(MOTION_OBSERVATION),), np.float32)
-        self.render_mode = render_mode
-        self._renderer = EnvRenderer(render_mode, width, height, camera)
+        self._init_rendering(render_mode, width, height, camera)
         self._base_swing = self._shown
 
     def _strike(self, motion):
@@ -214,13 +211,6 @@ class MotionTuningEnv(gym.Env, EzPickle):
         a = np.clip(np.nan_to_num(np.asarray(action, dtype=float).reshape(4), nan=0.0, posinf=1.0, neginf=-1.0), -1, 1)
         return CorrectedMotion(self.motion, self.t_top, self.t_impact, tempo=1.0 + self.tempo_range * a[0],
                                rotation_deg=self.rotation_max * a[1:])
-
-    def reset(self, *, seed=None, options=None):
-        super().reset(seed=seed)
-        self._shown = self._base_swing
-        if self.render_mode == "human":
-            self.render()
-        return self._obs.copy(), {}
 
     def step(self, action):
         motion = self.corrected(action)
@@ -239,16 +229,8 @@ class MotionTuningEnv(gym.Env, EzPickle):
             reward = float(sum(v[0] for v in terms.values()))
             if not np.isfinite(reward):
                 info["failure"], reward = "non-finite result", -self.miss_penalty
-        if self.render_mode == "human":
-            self.render()
+        self._rendered()
         return self._obs.copy(), float(reward), True, False, info
-
-    def render(self):
-        """The last swing's club at the strike (the base's before a step)."""
-        return self._renderer.render_swing(self._shown, -1 - STOP_AFTER)
-
-    def close(self):
-        self._renderer.close()
 
 
 def make(base: str | None = None, **kwargs):
