@@ -203,29 +203,35 @@ def _cmd_validate(args) -> int:
     from golf_env.club.catalog import load_club
     from golf_env.robots import get_motion
 
-    from golf_env.validation.compare import compare_swing, table
+    from golf_env.validation.compare import compare_swing, plot_deformation, table
     from golf_env.validation.reference import available
 
     if not available():
         raise ConfigError("the beam-element reference needs the 'validation' extra: pip install golf_env[validation]",
                           "command line", "validate")
     with ResultFolder(args.out, args.overwrite) as out:
-        results = []
+        results, plots = [], []
         for club_name in args.clubs.split(","):
             club = load_club(club_name.strip())
             for motion_name in args.motions.split(","):
                 motion = get_motion(motion_name.strip(), club)
                 r = compare_swing(club, motion, n_elements=args.elements, dt=args.dt)
+                plot = f"deformation-{club.name}-{motion.name}.png"
+                plot_deformation(r, out / plot)
+                plots.append(plot)
+                r = {k: v for k, v in r.items() if k != "tracks"}  # the time series live in the plots
                 results.append(r)
                 m = r["metrics"]
                 print(f"{club.name:<9} {motion.name:<14} speed {m['club_speed_mps']['difference']:+.3f} m/s  face "
                       f"{m['face_angle_deg']['difference']:+.3f}  loft {m['dynamic_loft_deg']['difference']:+.3f}  path "
-                      f"{m['club_path_deg']['difference']:+.3f}  attack {m['attack_angle_deg']['difference']:+.3f} deg"
+                      f"{m['club_path_deg']['difference']:+.3f}  attack {m['attack_angle_deg']['difference']:+.3f}  "
+                      f"loft change {m['loft_change_deg']['difference']:+.3f}  droop {m['droop_deg']['difference']:+.3f} deg"
+                      f"  lead {1e3 * m['lead_deflection_m']['difference']:+.2f} mm"
                       f"   {r['reference']['wall_s']:.1f} s vs {1e3 * r['reduced']['wall_s']:.2f} ms "
                       f"({r['speed_ratio']:.0f}x)")
         (out / "comparison.json").write_text(json.dumps(results, indent=2) + "\n")
         (out / "table.md").write_text(table(results))
-    _wrote(args.out, "comparison.json", "table.md")
+    _wrote(args.out, "comparison.json", "table.md", *plots)
     return 0
 
 #: the default campaign of ``golf-env robot-test`` (4 catalogue drivers x these profiles x 10 repeats)

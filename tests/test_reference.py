@@ -100,7 +100,13 @@ def test_validate_command_writes_the_table_and_json(tmp_path):
     assert abs(m["face_angle_deg"]["difference"]) < 0.1 and abs(m["club_speed_mps"]["difference"]) < 0.2
     assert rows[0]["speed_ratio"] > 100  # 8 coarse elements; 16 at 1e-4 s give ~3,500x
     assert max(abs(x) for x in rows[0]["frequency_test"]["relative_difference"]) < 5e-3
-    assert "| face_angle_deg |" in (out / "table.md").read_text()
+    assert "| face_angle_deg |" in (out / "table.md").read_text() and "| droop_deg |" in (out / "table.md").read_text()
+    # the overlaid deformation: both models' head rotations at impact within a few tenths of a degree
+    # (the reference's from its head's pose, the reduced model's from its modal state) and the plot written
+    for k in ("droop_deg", "closure_deg", "loft_change_deg"):
+        assert abs(m[k]["difference"]) < 0.3, k
+    assert abs(m["toe_down_deflection_m"]["difference"]) < 2e-3 and abs(m["lead_deflection_m"]["difference"]) < 5e-3
+    assert (out / "deformation-driver-S-default-swing.png").stat().st_size > 10_000
 
 
 class SpinUp:

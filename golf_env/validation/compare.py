@@ -23,12 +23,14 @@ from golf_env.frequency import bending_frequencies_hz
 from golf_env.impact import find_impact
 from golf_env.simulate import simulate
 
-#: the metrics compared (the face metrics at impact; both models use golf_env.impact's definitions)
+#: the metrics compared at impact (both models use golf_env.impact's definitions): the face's ...
 METRICS = ("club_speed_mps", "face_angle_deg", "dynamic_loft_deg", "club_path_deg", "attack_angle_deg", "time_s")
+#: ... and the head's deformation (the paper's Table 1 rows), the reference's from its head's pose
+DEFORMATION = ("loft_change_deg", "droop_deg", "closure_deg", "lead_deflection_m", "toe_down_deflection_m")
 #: largest relative difference of the first two test frequencies of the two models
 FREQUENCY_TOLERANCE = 5e-3
 #: the issue's agreement goals: angles (deg), speed (m/s)
-GOAL = {"deg": 0.1, "mps": 0.1, "s": 1e-3}
+GOAL = {"deg": 0.1, "mps": 0.1, "s": 1e-3, "m": 1e-3}
 
 
 def undamped(club) -> ClubSpec:
@@ -74,8 +76,11 @@ def compare_swing(club, motion, n_elements: int = 16, dt: float = 1e-4) -> dict:
     t_red = float(np.median(walls))
     ref_swing = simulate_reference(club, motion, n_elements, dt, t_end=min(motion.t_end, red["time_s"] + 0.01))
     ref = ref_swing.impact(club)
+    tracks = deformation_tracks(club, motion, model, ref_swing)
+    tr = tracks["reference"]
+    ref = {**ref, **{k: float(np.interp(ref["time_s"], tr["t"], tr[k])) for k in DEFORMATION}}
     rows = {}
-    for k in METRICS:
+    for k in METRICS + DEFORMATION:
         unit = k.rsplit("_", 1)[1]
         diff = red[k] - ref[k]
         rows[k] = {"reduced": red[k], "reference": ref[k], "difference": diff, "goal": GOAL[unit],
@@ -83,14 +88,65 @@ def compare_swing(club, motion, n_elements: int = 16, dt: float = 1e-4) -> dict:
     return {"club": club.name, "motion": motion.name, "metrics": rows, "frequency_test": guard,
             "reference": {"n_elements": n_elements, "dt_s": dt, "wall_s": ref_swing.wall_s},
             "reduced": {"modes": model.n_modes, "dt_s": 1e-3, "wall_s": t_red},
-            "speed_ratio": ref_swing.wall_s / t_red}
+            "speed_ratio": ref_swing.wall_s / t_red, "tracks": tracks, "impact_time_s": {"reduced": red["time_s"],
+                                                                                         "reference": ref["time_s"]}}
+
+
+def deformation_tracks(club, motion, model, ref_swing) -> dict:
+    """The head's deformation over the swing in both models, as the impact metrics define it
+    (``golf_env.impact.deformation_series``): ``{"reduced": {...}, "reference": {...}}`` with ``t`` (s),
+    ``lead_deflection_m``, ``toe_down_deflection_m``, ``loft_change_deg``, ``droop_deg``, ``closure_deg``.
+    The reference's come from its head: the tip point (face centre less the face offset turned by the
+    head) and the head's rotation, each relative to the rigid club frame of the motion."""
+    from scipy.spatial.transform import Rotation
+
+    from golf_env.impact import deformation_series
+
+    res = simulate(model=model, motion=motion, initial_state="rest", full_history=True)
+    red = {"t": res.t, **deformation_series(res.tip_rotation, res.tip_deflection, club.head.handedness)}
+    kin = motion.kinematics(ref_swing.t)
+    face_body = club.head.R_CH @ np.asarray(club.head.face_center)  # face offset from the tip in body (C) axes
+    tip_W = ref_swing.face_center - np.einsum("nij,j->ni", ref_swing.R_body, face_body)
+    d_C = np.einsum("nji,nj->ni", kin.R, tip_W - kin.position)
+    phi = Rotation.from_matrix(np.einsum("nji,njk->nik", kin.R, ref_swing.R_body)).as_rotvec()
+    ref = {"t": ref_swing.t, **deformation_series(phi, d_C[:, 1:], club.head.handedness)}
+    return {"reduced": red, "reference": ref}
+
+
+def plot_deformation(result: dict, path) -> None:
+    """Both models' tip deflections and head rotations against time on one figure (PNG), the strike
+    marked: the paper's Figures 4 and 5 with the reference overlaid."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    tr = result["tracks"]
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), constrained_layout=True)
+    panels = ((axes[0], (("lead_deflection_m", "lead"), ("toe_down_deflection_m", "toe-down")), 100.0, "tip deflection (cm)"),
+              (axes[1], (("loft_change_deg", "loft change"), ("droop_deg", "droop"), ("closure_deg", "closure")), 1.0,
+               "head rotation (deg)"))
+    for ax, keys, scale, label in panels:
+        for j, (k, name) in enumerate(keys):
+            colour = f"C{j}"
+            ax.plot(tr["reduced"]["t"], scale * tr["reduced"][k], color=colour, label=f"{name}, reduced")
+            ax.plot(tr["reference"]["t"], scale * tr["reference"][k], color=colour, ls="--", lw=1.2,
+                    label=f"{name}, beam elements")
+        ax.axvline(result["impact_time_s"]["reduced"], color="0.4", ls=":", lw=1)
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(f"{result['club']} on {result['motion']}: reduced model (solid) and beam elements (dashed)")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def table(results: list) -> str:
     """The comparison in the paper's Table 1 layout (markdown): one column pair per case."""
     head = "| metric | " + " | ".join(f"{r['club']} / {r['motion']}: reduced | reference | diff" for r in results) + " |"
     lines = [head, "|---|" + "---|---|---|" * len(results)]
-    for k in METRICS:
+    for k in METRICS + DEFORMATION:
         cells = []
         for r in results:
             m = r["metrics"][k]
@@ -99,4 +155,4 @@ def table(results: list) -> str:
         lines.append(f"| {k} | " + " | ".join(cells) + " |")
     lines.append("| wall time | " + " | ".join(f"{1e3 * r['reduced']['wall_s']:.2f} ms | {r['reference']['wall_s']:.1f} s | "
                                                f"{r['speed_ratio']:.0f}x" for r in results) + " |")
-    return "\n".join(lines) + "\n\n(!) beyond the goal: 0.1 deg, 0.1 m/s, 1 ms\n"
+    return "\n".join(lines) + "\n\n(!) beyond the goal: 0.1 deg, 0.1 m/s, 1 mm, 1 ms\n"
