@@ -546,11 +546,13 @@ def build_parser() -> argparse.ArgumentParser:
     mc.set_defaults(func=_cmd_mocap)
     va = sub.add_parser("validate", help="the reduced model against geometrically exact beam elements (Exudyn)",
                         description="Run each club on each motion with the reduced model and with the beam-element "
-                                    "reference (both undamped, from rest), after the same virtual frequency test; "
+                                    "reference (both undamped, starting undeformed with the club frame), after the "
+                                    "same virtual frequency test; "
                                     "write comparison.json and table.md (the paper's Table 1 layout) to --out.")
     va.add_argument("--clubs", default="driver-S", help="comma-separated catalogue names or club YAMLs (default driver-S)")
     va.add_argument("--motions", default="default",
-                    help="comma-separated motions that start at rest: 'default' or robot profiles (default: default)")
+                    help="comma-separated motions: 'default', robot profiles or grip CSVs (default: default); both "
+                         "models start undeformed, moving rigidly with the club frame")
     va.add_argument("--elements", type=number(4, 64, "elements", integer=True), default=16,
                     help="beam elements of the reference (default 16)")
     va.add_argument("--dt", type=number(0.0, 1e-3, "s", lo_open=True), default=1e-4,

@@ -180,3 +180,27 @@ def test_rotating_cantilever_stiffening_on_the_reference():
         sag[W] = float(np.mean(ref.face_center[tail, 2]))
         assert sag[W] == pytest.approx(z_red, rel=3e-2)
     assert sag[30.0] / sag[0.0] < 0.6  # the spin really stiffens it
+
+
+def test_a_moving_start_moves_every_node_rigidly_with_the_clamp(tmp_path):
+    """A grip CSV cut 0.12 s into the default downswing (the butt at 8 m/s, the club turning at 6
+    rad/s): the reference starts undeformed with the club frame's rigid-body velocity field, as the
+    reduced model's rest start does, so its head's velocity at the start is the rigid one exactly;
+    the two models then strike at the same speed within 0.15 m/s (both ring alike)."""
+    from golf_env.motion import get_motion
+    from golf_env.motion.sampled import SampledGripMotion, write_grip_csv
+    from golf_env.validation.compare import compare_swing, undamped
+    from golf_env.validation.reference import simulate_reference
+
+    club = undamped(get_club("driver-S"))
+    base = get_motion("default", club)
+    write_grip_csv(tmp_path / "moving.csv", base.kinematics(np.arange(0.12, base.t_end, 0.002)))
+    moving = SampledGripMotion.from_csv(tmp_path / "moving.csv")
+    k0 = moving.kinematics(np.array([moving.t_start]))
+    assert np.linalg.norm(k0.velocity[0]) > 5.0 and np.linalg.norm(k0.omega[0]) > 5.0
+    ref = simulate_reference(club, moving, 8, 2e-4, t_end=moving.t_start + 1e-3)
+    face = club.head.R_CH @ np.asarray(club.head.face_center) + np.array([club.shaft.length, 0.0, 0.0])
+    rigid = k0.velocity[0] + np.cross(k0.omega[0], k0.R[0] @ face)
+    assert np.allclose(ref.face_velocity[0], rigid, atol=1e-9)
+    r = compare_swing(club, moving, n_elements=8, dt=2e-4)
+    assert abs(r["metrics"]["club_speed_mps"]["difference"]) < 0.15

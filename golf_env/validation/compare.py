@@ -1,9 +1,14 @@
 """The reduced model against the beam-element reference on one club and one grip motion: the
 paper's Table 1 comparison (``golf-env validate``).
 
-Both models run undamped (the reference's beam elements take no structural damping) and start
-undeformed, at rest relative to the club frame, at the motion's first instant; so the motion must
-start at rest (the default downswing and the robot profiles from the top do). The same virtual
+Both models run undamped (the reference's beam elements take no structural damping) and start the
+same way at the motion's first instant: undeformed and moving rigidly with the club frame (at
+rest relative to it: the reduced model's ``initial_state="rest"``, every beam node and the head
+given the frame's rigid-body velocity field). For a motion that starts at rest at the top this is
+the club's real state; for one that starts moving (a grip CSV cut near the top, a recording) the
+real shaft is already bent and bending, and the undeformed start rings the first mode (several per
+cent of club speed against a quasi-static start: ``simulate``'s default), but it rings both models
+alike, so the comparison still compares the models. The same virtual
 frequency test (5 in clamp, 205 g tip weight) runs on both first: their first two bending
 frequencies must agree within :data:`FREQUENCY_TOLERANCE`, or the models are not the same club.
 """
@@ -50,16 +55,11 @@ def frequency_test(club, n_elements: int = 32) -> dict:
 
 
 def compare_swing(club, motion, n_elements: int = 16, dt: float = 1e-4) -> dict:
-    """Impact metrics of both models on ``motion`` (a GripMotion that starts at rest), their wall times
-    and ratio, and the frequency guard; a ConfigError when the guard fails or the motion is moving."""
+    """Impact metrics of both models on ``motion`` (started as the module docstring says), their wall
+    times and ratio, and the frequency guard; a ConfigError when the guard fails."""
     from golf_env.validation.reference import simulate_reference
 
     club = undamped(club)
-    k0 = motion.kinematics(np.array([motion.t_start]))
-    if np.linalg.norm(k0.velocity[0]) > 1e-6 or np.linalg.norm(k0.omega[0]) > 1e-6:
-        raise ConfigError(f"starts moving (grip {np.linalg.norm(k0.velocity[0]):.3g} m/s, "
-                          f"{np.linalg.norm(k0.omega[0]):.3g} rad/s); the comparison starts both models at rest",
-                          motion.name, "motion")
     guard = frequency_test(club)
     if max(abs(x) for x in guard["relative_difference"]) > FREQUENCY_TOLERANCE:
         raise ConfigError(f"the two models' frequency tests differ by more than {FREQUENCY_TOLERANCE:.1%} ({guard})",

@@ -81,16 +81,27 @@ def _section(shaft, s: float):
     return sec
 
 
-def _add_shaft(mbs, shaft, clamp: float, n_elements: int, R0, r0, load=None) -> list:
+def _rigid_velocity(R0, v0, w0, offset_C):
+    """Velocity (W) of the point ``offset_C`` (in C, from the butt) of a club moving rigidly with
+    butt velocity v0 and angular velocity w0 (W)."""
+    return np.asarray(v0, float) + np.cross(w0, R0 @ np.asarray(offset_C, float))
+
+
+def _add_shaft(mbs, shaft, clamp: float, n_elements: int, R0, r0, load=None, v0=(0.0, 0.0, 0.0),
+               w0=(0.0, 0.0, 0.0)) -> list:
     """Nodes and beam elements of the flexible shaft from ``clamp`` to the tip, laid out along x_C of
     the pose (R0, r0) in W, each element with the section at its midpoint and, if given, the
-    mass-proportional ``load`` (3,) in W. Returns the node numbers, clamp first."""
+    mass-proportional ``load`` (3,) in W; the nodes start moving rigidly with the club frame's
+    velocity ``v0`` (the butt's) and angular velocity ``w0`` (W). Returns the node numbers, clamp first."""
     from scipy.spatial.transform import Rotation
 
     _, eu = _exudyn()
     rv0 = list(Rotation.from_matrix(R0).as_rotvec())
     s_nodes = np.linspace(clamp, shaft.length, n_elements + 1)
-    nodes = [mbs.AddNode(eu.NodeRigidBodyRotVecLG(referenceCoordinates=list(r0 + R0 @ [s, 0.0, 0.0]) + rv0))
+    w_local = list(R0.T @ np.asarray(w0, float))  # a Lie-group node's rotation velocities: local angular velocity
+    nodes = [mbs.AddNode(eu.NodeRigidBodyRotVecLG(referenceCoordinates=list(r0 + R0 @ [s, 0.0, 0.0]) + rv0,
+                                                  initialVelocities=list(_rigid_velocity(R0, v0, w0, [s, 0.0, 0.0]))
+                                                  + w_local))
              for s in s_nodes]
     for i in range(n_elements):
         beam = mbs.AddObject(eu.ObjectBeamGeometricallyExact(nodeNumbers=[nodes[i], nodes[i + 1]],
@@ -102,15 +113,18 @@ def _add_shaft(mbs, shaft, clamp: float, n_elements: int, R0, r0, load=None) -> 
     return nodes
 
 
-def _add_head(mbs, head, tip_node: int, L: float, R0, r0, load=None) -> int:
+def _add_head(mbs, head, tip_node: int, L: float, R0, r0, load=None, v0=(0.0, 0.0, 0.0), w0=(0.0, 0.0, 0.0)) -> int:
     """The head as a rigid body at its CG (body axes = C of the pose (R0, r0), inertia R_CH I R_CH^T)
-    on a rigid joint to the tip node, with the mass-proportional ``load`` (3,) in W. Returns the body."""
+    on a rigid joint to the tip node, with the mass-proportional ``load`` (3,) in W, moving rigidly
+    with the club frame (``v0``, ``w0``) at the start. Returns the body."""
     exu, eu = _exudyn()
     c = head.R_CH @ head.cg
     IC = head.R_CH @ head.inertia @ head.R_CH.T
     d = mbs.CreateRigidBody(inertia=eu.RigidBodyInertia(mass=float(head.mass), inertiaTensor=IC),
                             nodeType=exu.NodeType.RotationEulerParameters,
                             referencePosition=list(r0 + R0 @ (np.array([L, 0.0, 0.0]) + c)), referenceRotationMatrix=R0,
+                            initialVelocity=list(_rigid_velocity(R0, v0, w0, np.array([L, 0.0, 0.0]) + c)),
+                            initialAngularVelocity=list(map(float, w0)),
                             gravity=[0.0, 0.0, 0.0] if load is None else list(map(float, load)), returnDict=True)
     body = d["bodyNumber"]
     mbs.AddObject(eu.GenericJoint(markerNumbers=[mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=tip_node)),
@@ -255,11 +269,12 @@ def simulate_reference(club, motion, n_elements: int = 16, dt: float = 1e-4, t_e
     P = _axis_frame(motion, t0, t0 + T, R0)
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
-    nodes = _add_shaft(mbs, shaft, sc, n_elements, R0, r0, [0.0, 0.0, -g])
+    v0, w0 = k0.velocity[0], k0.omega[0]  # a motion that starts moving: every node moves rigidly with C
+    nodes = _add_shaft(mbs, shaft, sc, n_elements, R0, r0, [0.0, 0.0, -g], v0, w0)
     OV = exu.OutputVariableType
     if head:
         spec = club.head
-        body = _add_head(mbs, spec, nodes[-1], L, R0, r0, [0.0, 0.0, -g])
+        body = _add_head(mbs, spec, nodes[-1], L, R0, r0, [0.0, 0.0, -g], v0, w0)
         fc = list(spec.R_CH @ (spec.face_center - spec.cg))
         sensors = [mbs.AddSensor(eu.SensorBody(bodyNumber=body, localPosition=fc, outputVariableType=ov,
                                                storeInternal=True)) for ov in (OV.Position, OV.Velocity)]
