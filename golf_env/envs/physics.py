@@ -23,7 +23,6 @@ import numpy as np
 
 from golf_env.constants import BALL_RADIUS
 from golf_env.dynamics import ClubPhysics
-from golf_env.dynamics.drive import pack_frames
 from golf_env.dynamics.physics import DIVERGED, STOPPED
 from golf_env.impact import HEAD_STATE, METRICS, polish_strikes
 from golf_env.motion.robot import PendulumJoints
@@ -114,9 +113,9 @@ class SwingRobotPhysics:
         ang = self.joints.state[:, :2]
         rate = self.joints.state[:, 2:]
         z = np.zeros((self.n, 1, 2))
-        kin = self._kinematics(np.zeros((self.n, 1)), ang[:, None], rate[:, None], z, self.roll[:, None],
-                               self.roll_rate[:, None], np.zeros((self.n, 1)))
-        self.club.reset(kin, mask=sel, t0=np.zeros(self.n))
+        frames = self._frames(ang[:, None], rate[:, None], z, self.roll[:, None], self.roll_rate[:, None],
+                              np.zeros((self.n, 1)))
+        self.club.reset(frames, mask=sel, t0=np.zeros(self.n))
         face = np.concatenate([self.club.face_center(), self.club.face_velocity()], axis=1)
         self._face[sel, 0] = face[sel]
 
@@ -133,38 +132,19 @@ class SwingRobotPhysics:
             roll_rate = self.roll_rate + h * np.asarray(roll_rate, dtype=float).reshape(-1)
         else:
             ang, rate, acc = self.joints.step(hub_torque, wrist_torque, h, 2 * k)
-        s = self._stage[None, :]
-        w0 = self.roll_rate[:, None]
-        w1 = np.broadcast_to(np.asarray(roll_rate, dtype=float).reshape(-1), (self.n,))[:, None]
-        alpha = (w1 - w0) / h
-        roll = self.roll[:, None] + w0 * s + 0.5 * alpha * s * s
-        wr = w0 + alpha * s
-        ar = np.broadcast_to(alpha, roll.shape)
-        t = self.time[:, None] + s
-        kin = self._kinematics(t, ang, rate, acc, roll, wr, ar)
+        w1 = np.broadcast_to(np.asarray(roll_rate, dtype=float).reshape(-1), (self.n,))
+        roll, wr, ar = _roll_ramp(self.roll, self.roll_rate, np.ascontiguousarray(w1), self._stage, h)
+        frames = self._frames(ang, rate, acc, roll, wr, ar)
         first = live & (self.intervals == 0)
         if np.any(first):
             # the club starts in quasi-static equilibrium under gravity and the frame's acceleration at
             # the first instant, as the core's simulate() starts a swing: the acceleration is known only
             # now, from the first action (at reset the robot was at rest)
-            self.club.reset(kin, mask=first, t0=np.zeros(self.n))
-        hist = self.club.step(pack_frames(kin), history="face")
+            self.club.reset(frames, mask=first, t0=np.zeros(self.n))
+        hist = self.club.step(frames, history="face")
         # keep the joint samples and the face nodes (for the strike), then move time on
-        slot = self.intervals % _KEEP
-        rows = np.arange(self.n)
-        self._track[rows, slot, :, 0] = np.stack([ang[..., 0], rate[..., 0], acc[..., 0]], -1)
-        self._track[rows, slot, :, 1] = np.stack([ang[..., 1], rate[..., 1], acc[..., 1]], -1)
-        self._track[rows, slot, :, 2] = np.stack([roll, wr, ar], -1)
-        self._track_t0[rows, slot] = self.time
-        node0 = self.intervals * k
-        for j in range(1, k + 1):
-            ok = live & (j < hist.n_done)  # nodes this interval integrated (a member may stop inside it)
-            self._face[rows[ok], (node0[ok] + j) % _RING] = hist.face[ok, j]
-        frozen = ~live
-        self.roll = np.where(frozen, self.roll, roll[:, -1])
-        self.roll_rate = np.where(frozen, self.roll_rate, wr[:, -1])
-        self.time = np.where(frozen, self.time, self.time + h)
-        self.intervals = np.where(frozen, self.intervals, self.intervals + 1)
+        _keep_interval(live, ang, rate, acc, roll, wr, ar, hist.face, hist.n_done, k, self._track, self._track_t0,
+                       self._face, self.intervals, self.time, self.roll, self.roll_rate, h)
         self.struck |= self.club.impact_node >= 0
         done = self.struck & ~self.measured & ((self.club.status == STOPPED) | (self.club.node >= self.club.impact_node + 2))
         if np.any(done):
@@ -214,20 +194,61 @@ class SwingRobotPhysics:
         y[:, 2] = a[:, 2, 0] + a[:, 2, 1] * s[:, 0] * h + 0.5 * a[:, 2, 2] * (s[:, 0] * h) ** 2
         v[:, 2] = a[:, 2, 1] + a[:, 2, 2] * s[:, 0] * h
         acc[:, 2] = a[:, 2, 2]
-        kin = self._kinematics(ts[:, None], y[:, None, :2], v[:, None, :2], acc[:, None, :2], y[:, None, 2],
-                               v[:, None, 2], acc[:, None, 2])
-        return pack_frames(kin)[0]
+        return self._frames(y[:, None, :2], v[:, None, :2], acc[:, None, :2], y[:, None, 2], v[:, None, 2],
+                            acc[:, None, 2])[0]
 
-    def _kinematics(self, t, ang, rate, acc, roll, wr, ar):
-        """FrameKinematics (n, S) of joint samples: angles / rates / accelerations (n, S, 2) of arm and
-        club, roll (n, S) with its rate and acceleration, at times t (n, S)."""
-        n, S = t.shape
+    def _frames(self, ang, rate, acc, roll, wr, ar) -> np.ndarray:
+        """Packed club frames (S, n, 24) of joint samples: angles / rates / accelerations (n, S, 2) of arm
+        and club, roll (n, S) with its rate and acceleration (the rig's compiled forward kinematics)."""
+        return self.rig.joint_frames(ang, rate, acc, roll, wr, ar)
 
-        def flat(a):
-            a = a if a.shape == (n, S) else np.broadcast_to(a, (n, S))
-            return np.ascontiguousarray(a).reshape(-1)
 
-        kin = self.rig.kinematics(flat(t), (flat(ang[..., 0]), flat(rate[..., 0]), flat(acc[..., 0])),
-                                  (flat(ang[..., 1]), flat(rate[..., 1]), flat(acc[..., 1])),
-                                  (flat(roll), flat(wr), flat(ar)))
-        return kin.map(lambda x: x.reshape((n, S) + x.shape[1:]))
+def _roll_ramp_py(roll0, w0, w1, stage, h):
+    """The forearm roll over an interval at the stage offsets ``stage`` (S,): its rate ramped linearly
+    from w0 to w1 (n,) over h, so the angle is quadratic; (roll, rate, acceleration) (n, S) each."""
+    n, S = roll0.size, stage.size
+    roll, wr, ar = np.empty((n, S)), np.empty((n, S)), np.empty((n, S))
+    for i in range(n):
+        a = (w1[i] - w0[i]) / h
+        for j in range(S):
+            s = stage[j]
+            roll[i, j] = roll0[i] + w0[i] * s + 0.5 * a * s * s
+            wr[i, j] = w0[i] + a * s
+            ar[i, j] = a
+    return roll, wr, ar
+
+
+def _keep_interval_py(live, ang, rate, acc, roll, wr, ar, face, n_done, k, track, track_t0, ring, intervals, time,
+                      roll_now, roll_rate, h):
+    """After an interval: keep its joint samples (for the strike's exact frames) and the face nodes it
+    integrated (a member may stop inside it), and move the live members' roll, time and interval on."""
+    n, S = roll.shape
+    keep, rsz = track.shape[1], ring.shape[1]
+    for i in range(n):
+        slot = intervals[i] % keep
+        for j in range(S):
+            track[i, slot, j, 0, 0], track[i, slot, j, 0, 1], track[i, slot, j, 0, 2] = ang[i, j, 0], rate[i, j, 0], \
+                acc[i, j, 0]
+            track[i, slot, j, 1, 0], track[i, slot, j, 1, 1], track[i, slot, j, 1, 2] = ang[i, j, 1], rate[i, j, 1], \
+                acc[i, j, 1]
+            track[i, slot, j, 2, 0], track[i, slot, j, 2, 1], track[i, slot, j, 2, 2] = roll[i, j], wr[i, j], ar[i, j]
+        track_t0[i, slot] = time[i]
+        if live[i]:
+            node0 = intervals[i] * k
+            for j in range(1, k + 1):
+                if j < n_done[i]:
+                    for a in range(6):
+                        ring[i, (node0 + j) % rsz, a] = face[i, j, a]
+            roll_now[i] = roll[i, S - 1]
+            roll_rate[i] = wr[i, S - 1]
+            time[i] = time[i] + h
+            intervals[i] = intervals[i] + 1
+
+
+try:
+    import numba as _nb
+
+    _roll_ramp = _nb.njit(cache=True)(_roll_ramp_py)
+    _keep_interval = _nb.njit(cache=True)(_keep_interval_py)
+except ImportError:  # pragma: no cover
+    _roll_ramp, _keep_interval = _roll_ramp_py, _keep_interval_py

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import inspect
 from dataclasses import dataclass
+from functools import cached_property
 
 import gymnasium as gym
 import numpy as np
@@ -76,75 +77,159 @@ class SwingTask:
     target_attack_deg: float | None = None
     attack_weight: float = 0.03
 
+    @cached_property
+    def params(self) -> np.ndarray:
+        """The task's numbers for the compiled kernels (``_TASK`` order)."""
+        attack = self.target_attack_deg is not None
+        return np.array([self.target_speed, self.target_face_deg, self.target_path_deg, self.speed_weight,
+                         self.face_weight, self.path_weight, self.strike_weight, self.miss_penalty, self.shaping_weight,
+                         self.time_limit, float(attack), self.target_attack_deg if attack else 0.0, self.attack_weight])
+
     def strike_terms(self, m: dict) -> dict:
         """The reward terms of strikes with impact metrics ``m`` (name -> (n,) arrays): the speed term
         times a factor exp(-weight |error|) per aim error, so any strike earns more than any miss; the
-        terms are the factors' shares, summing to the product."""
-        off = 1e3 * np.hypot(m["impact_toe_offset_m"], m["impact_high_offset_m"])
-        v = self.speed_weight * np.nan_to_num(m["club_speed_mps"]) / self.target_speed
-        f_face = np.exp(-self.face_weight * np.abs(np.nan_to_num(m["face_angle_deg"]) - self.target_face_deg))
-        f_path = np.exp(-self.path_weight * np.abs(np.nan_to_num(m["club_path_deg"]) - self.target_path_deg))
-        f_off = np.exp(-self.strike_weight * np.nan_to_num(off))
-        f_att = (np.ones_like(v) if self.target_attack_deg is None else
-                 np.exp(-self.attack_weight * np.abs(np.nan_to_num(m["attack_angle_deg"]) - self.target_attack_deg)))
-        return {"reward_speed": v, "reward_face": v * (f_face - 1.0), "reward_path": v * f_face * (f_path - 1.0),
-                "reward_attack": v * f_face * f_path * (f_att - 1.0),
-                "reward_strike": v * f_face * f_path * f_att * (f_off - 1.0)}
+        terms are the factors' shares, summing to the product (``_strike_terms``)."""
+        n = len(np.atleast_1d(m["club_speed_mps"]))
+        M = np.column_stack([np.broadcast_to(np.asarray(m[k], dtype=float), (n,)) for k in METRICS])
+        out = np.empty((n, 5))
+        for i in range(n):
+            _strike_terms(M[i], self.params, out[i])
+        return dict(zip(TERMS[:5], out.T))
 
     def observation(self, ph: SwingRobotPhysics) -> np.ndarray:
-        """Observations (n, len(OBSERVATION)) float32."""
-        js = ph.joints.state
+        """Observations (n, len(OBSERVATION)) float32 (``_observe``)."""
         c = ph.club
-        P2 = ph.model.tip_maps()[0]
-        tip = c.q @ P2.T
-        tip_rate = c.qd @ P2.T
-        beta = js[:, 1] - js[:, 0]
-        raw = np.column_stack([np.sin(js[:, 0]), np.cos(js[:, 0]), np.sin(beta), np.cos(beta), ph.roll, js[:, 2],
-                               js[:, 3], ph.roll_rate, tip, tip_rate, c.face_center(), c.face_velocity(),
-                               ph.time / self.time_limit])
-        scale = np.array([s for _, s in OBSERVATION])
-        obs = raw / scale
-        obs = np.where(np.isfinite(obs), obs, 0.0)
-        return np.clip(obs, -OBS_LIMIT, OBS_LIMIT).astype(np.float32)
+        out = np.empty((ph.n, len(OBSERVATION)), dtype=np.float32)
+        _observe(ph.joints.state, ph.roll, ph.roll_rate, c.q, c.qd, ph.model.tip_maps()[0], c.face_center(),
+                 c.face_velocity(), ph.time, self.time_limit, _OBS_SCALE, out)
+        return out
 
     def outcome(self, ph: SwingRobotPhysics, speed_before: np.ndarray):
-        """(reward (n,), terminated (n,), reason per member ("" while running), reward terms)."""
-        n = ph.n
+        """(reward (n,), terminated (n,), reason per member ("" while running), reward terms) (``_outcome``)."""
         c = ph.club
-        m = {k: ph.strike[:, i] for i, k in enumerate(METRICS)}
-        measured = ph.struck & ph.measured
-        # a strike beyond any golf swing's speed (a free-spinning wrist whipped by a strong hub) is a failure
-        overspeed = measured & ~(np.nan_to_num(m["club_speed_mps"], nan=np.inf) <= MAX_SPEED)
-        struck = measured & ~overspeed
-        face = c.face_center()
-        diverged = c.status == DIVERGED
-        ground = face[:, 2] < GROUND_Z
-        vel = c.face_velocity()
-        missed = (face[:, 0] > PAST_BALL_X) & (face[:, 2] < MISS_HEIGHT) & (vel[:, 0] > 0) & ~ph.struck
-        wide = ph.measured & ~ph.struck  # crossed the ball's plane outside the window
-        terms = {"reward_speed": np.zeros(n), "reward_face": np.zeros(n), "reward_path": np.zeros(n),
-                 "reward_attack": np.zeros(n), "reward_strike": np.zeros(n), "reward_miss": np.zeros(n),
-                 "reward_shaping": np.zeros(n)}
-        if np.any(struck):
-            terms.update({k: np.where(struck, v, 0.0) for k, v in self.strike_terms(m).items()})
-        timeout = ph.time >= self.time_limit - 1e-9
-        fail = ~struck & (diverged | ground | missed | wide | overspeed | timeout)
-        # a swing past the ball, into the ground or out of time is penalised by how far from the ball the
-        # face centre was (half the penalty for a graze or a fat shot just behind the ball, all of it from
-        # MISS_SCALE away); a divergence or an overspeed costs all of it: the policy learns where the ball is
-        dist = np.where(missed | wide, np.hypot(face[:, 1], face[:, 2]), np.linalg.norm(face, axis=1))
-        graded = 0.5 + 0.5 * np.minimum(1.0, np.nan_to_num(dist, nan=MISS_SCALE) / MISS_SCALE)
-        full = diverged | overspeed | (timeout & ~(ground | missed | wide))  # hovering by the ball earns nothing
-        terms["reward_miss"] = np.where(fail, -self.miss_penalty * np.where(full, 1.0, graded), 0.0)
-        if self.shaping_weight:
-            # potential-based (Ng et al. 1999): phi = the face-centre speed over the target, 0 at the end,
-            # so the shaping sums to -phi(start) ~ 0 over an episode and leaves the best policy as it was
-            after = np.where(struck | fail, 0.0, np.nan_to_num(c.club_speed()))
-            terms["reward_shaping"] = self.shaping_weight * (after - np.nan_to_num(speed_before)) / self.target_speed
-        reward = sum(terms.values())
-        reason = np.where(struck, "strike", np.where(diverged, "diverged", np.where(overspeed, "overspeed", np.where(
-            ground, "ground", np.where(missed | wide, "missed", np.where(timeout, "timeout", ""))))))
-        return reward, struck | fail, reason, terms
+        n = ph.n
+        reward, done, code, terms = np.empty(n), np.empty(n, dtype=np.bool_), np.empty(n, dtype=np.int64), \
+            np.empty((n, len(TERMS)))
+        now = c.club_speed() if self.shaping_weight else _NO_SPEED
+        _outcome(ph.strike, c.face_center(), c.face_velocity(), c.status, ph.struck, ph.measured, ph.time,
+                 np.broadcast_to(now, (n,)), np.broadcast_to(np.asarray(speed_before, dtype=float), (n,)), self.params,
+                 reward, done, code, terms)
+        return reward, done, REASONS[code], dict(zip(TERMS, terms.T))
+
+
+#: the reward terms, in the kernels' order
+TERMS = ("reward_speed", "reward_face", "reward_path", "reward_attack", "reward_strike", "reward_miss",
+         "reward_shaping")
+#: how an episode ends, by the kernels' codes
+REASONS = np.array(["", "strike", "diverged", "overspeed", "ground", "missed", "timeout"])
+_OBS_SCALE = np.array([sc for _, sc in OBSERVATION])
+_NO_SPEED = np.zeros(1)  # the speeds the shaping would use, when there is no shaping
+_M = {k: i for i, k in enumerate(METRICS)}
+_SPEED, _FACE, _PATH, _ATTACK, _TOE, _HIGH = (_M["club_speed_mps"], _M["face_angle_deg"], _M["club_path_deg"],
+                                              _M["attack_angle_deg"], _M["impact_toe_offset_m"],
+                                              _M["impact_high_offset_m"])
+
+
+def _nz(x, fill=0.0):
+    return fill if x != x else x  # NaN -> fill (numba-friendly)
+
+
+def _strike_terms_py(m, p, out):
+    """The five strike terms of one strike's metrics m (METRICS order) with task numbers p (``params``)."""
+    v = p[3] * _nz(m[_SPEED]) / p[0]
+    f_face = np.exp(-p[4] * abs(_nz(m[_FACE]) - p[1]))
+    f_path = np.exp(-p[5] * abs(_nz(m[_PATH]) - p[2]))
+    off = 1e3 * np.sqrt(_nz(m[_TOE]) ** 2 + _nz(m[_HIGH]) ** 2)
+    f_off = np.exp(-p[6] * off)
+    f_att = np.exp(-p[12] * abs(_nz(m[_ATTACK]) - p[11])) if p[10] > 0.5 else 1.0
+    out[0] = v
+    out[1] = v * (f_face - 1.0)
+    out[2] = v * f_face * (f_path - 1.0)
+    out[3] = v * f_face * f_path * (f_att - 1.0)
+    out[4] = v * f_face * f_path * f_att * (f_off - 1.0)
+
+
+def _observe_py(js, roll, roll_rate, q, qd, P2, face, vel, time, time_limit, scale, out):
+    """The observation (OBSERVATION order) of every member into out (n, 19) float32: each quantity over
+    its scale, non-finite as 0, clipped to +-OBS_LIMIT."""
+    n, m = q.shape
+    raw = np.empty(len(scale))
+    for i in range(n):
+        beta = js[i, 1] - js[i, 0]
+        raw[0], raw[1], raw[2], raw[3] = np.sin(js[i, 0]), np.cos(js[i, 0]), np.sin(beta), np.cos(beta)
+        raw[4], raw[5], raw[6], raw[7] = roll[i], js[i, 2], js[i, 3], roll_rate[i]
+        for a in range(2):
+            t0, t1 = 0.0, 0.0
+            for j in range(m):
+                t0 += P2[a, j] * q[i, j]
+                t1 += P2[a, j] * qd[i, j]
+            raw[8 + a], raw[10 + a] = t0, t1
+        for a in range(3):
+            raw[12 + a], raw[15 + a] = face[i, a], vel[i, a]
+        raw[18] = time[i] / time_limit
+        for k in range(len(scale)):
+            x = raw[k] / scale[k]
+            x = x if np.isfinite(x) else 0.0
+            out[i, k] = min(OBS_LIMIT, max(-OBS_LIMIT, x))
+
+
+def _outcome_py(strike, face, vel, status, struck_any, measured, time, speed_now, speed_before, p, reward, done,
+                code, terms):
+    """Reward, end and its reason code (REASONS) and the terms (TERMS) of every member (see
+    ``SwingTask``): a strike (measured, below MAX_SPEED) earns the strike terms; a divergence, an
+    overspeed or a timeout while hovering costs the whole miss penalty; the ground, a miss past the
+    ball or a crossing outside the window cost half of it within a graze of the ball, all of it
+    MISS_SCALE away."""
+    n = len(time)
+    st = np.empty(5)
+    for i in range(n):
+        for k in range(terms.shape[1]):
+            terms[i, k] = 0.0
+        measured_strike = struck_any[i] and measured[i]
+        spd = strike[i, _SPEED]
+        overspeed = measured_strike and not (spd <= MAX_SPEED)  # NaN counts as an overspeed
+        struck = measured_strike and not overspeed
+        diverged = status[i] == DIVERGED
+        ground = face[i, 2] < GROUND_Z
+        missed = face[i, 0] > PAST_BALL_X and face[i, 2] < MISS_HEIGHT and vel[i, 0] > 0 and not struck_any[i]
+        wide = measured[i] and not struck_any[i]
+        if struck:
+            _strike_terms(strike[i], p, st)
+            for k in range(5):
+                terms[i, k] = st[k]
+        timeout = time[i] >= p[9] - 1e-9
+        fail = (not struck) and (diverged or ground or missed or wide or overspeed or timeout)
+        if missed or wide:
+            dist = np.sqrt(face[i, 1] ** 2 + face[i, 2] ** 2)
+        else:
+            dist = np.sqrt(face[i, 0] ** 2 + face[i, 1] ** 2 + face[i, 2] ** 2)
+        graded = 0.5 + 0.5 * min(1.0, _nz(dist, MISS_SCALE) / MISS_SCALE)
+        full = diverged or overspeed or (timeout and not (ground or missed or wide))
+        if fail:
+            terms[i, 5] = -p[7] * (1.0 if full else graded)
+        if p[8] != 0.0:
+            # potential-based (Ng et al. 1999): phi = the face-centre speed over the target, 0 at the end, so
+            # the shaping sums to -phi(start) ~ 0 over an episode and leaves the best policy as it was
+            after = 0.0 if (struck or fail) else _nz(speed_now[i])
+            terms[i, 6] = p[8] * (after - _nz(speed_before[i])) / p[0]
+        total = 0.0
+        for k in range(terms.shape[1]):
+            total += terms[i, k]
+        reward[i] = total
+        done[i] = struck or fail
+        code[i] = (1 if struck else 2 if diverged else 3 if overspeed else 4 if ground else 5 if (missed or wide)
+                   else 6 if timeout else 0)
+
+
+try:
+    import numba as _nb
+
+    _nz = _nb.njit(cache=True, inline="always")(_nz)
+    _strike_terms = _nb.njit(cache=True)(_strike_terms_py)
+    _observe = _nb.njit(cache=True)(_observe_py)
+    _outcome = _nb.njit(cache=True)(_outcome_py)
+except ImportError:  # pragma: no cover
+    _strike_terms, _observe, _outcome = _strike_terms_py, _observe_py, _outcome_py
 
 
 def joint_commands(action, scales, action_mode: str = "torque") -> np.ndarray:
@@ -153,11 +238,28 @@ def joint_commands(action, scales, action_mode: str = "torque") -> np.ndarray:
     (braking) to 1 of ``hub_max``, so the zero action already drives the arm down; wrist = wrist_max a1;
     roll rate = roll_max a2. ``"acceleration"``: the arm's, wrist's and roll's angular accelerations,
     each its maximum times the action."""
-    a = np.clip(np.asarray(action, dtype=float).reshape(-1, 3), -1.0, 1.0)
-    a = np.where(np.isfinite(a), a, 0.0)
-    if action_mode == "acceleration":
-        return a * np.asarray(scales, dtype=float)
-    return np.column_stack([scales[0] * (1.0 + 2.0 * a[:, 0]) / 3.0, scales[1] * a[:, 1], scales[2] * a[:, 2]])
+    a = np.ascontiguousarray(action, dtype=float).reshape(-1, 3)
+    out = np.empty_like(a)
+    _commands(a, np.asarray(scales, dtype=float), action_mode == "acceleration", out)
+    return out
+
+
+def _commands_py(a, scales, acceleration, out):
+    """``joint_commands`` of actions a (n, 3) into out (n, 3)."""
+    for i in range(a.shape[0]):
+        for k in range(3):
+            x = a[i, k]
+            x = min(1.0, max(-1.0, x)) if np.isfinite(x) else 0.0
+            if acceleration or k > 0:
+                out[i, k] = scales[k] * x
+            else:
+                out[i, k] = scales[0] * (1.0 + 2.0 * x) / 3.0
+
+
+try:
+    _commands = _nb.njit(cache=True)(_commands_py)
+except NameError:  # pragma: no cover  (no numba: see above)
+    _commands = _commands_py
 
 
 def joint_actions(hub, wrist, roll_rate, scales) -> np.ndarray:
@@ -334,10 +436,11 @@ class RobotSwingEnv(gym.Env, EzPickle):
     def step(self, action):
         a = joint_commands(action, self._scales, self.action_mode)[0]
         ph = self.physics
-        before = ph.club.club_speed().copy()
+        before = ph.club.club_speed() if self.task.shaping_weight else _NO_SPEED  # only the shaping needs it
         ph.step(a[0:1], a[1:2], a[2:3])
         reward, done, reason, terms = self.task.outcome(ph, before)
-        info = {"time_s": float(ph.time[0]), "club_speed_mps": float(np.nan_to_num(ph.club.club_speed()[0])),
+        speed = float(ph.club.club_speed()[0])
+        info = {"time_s": float(ph.time[0]), "club_speed_mps": speed if speed == speed else 0.0,
                 **{k: float(v[0]) for k, v in terms.items()}}
         if reason[0] == "strike":
             info["impact"] = {k: float(ph.strike[0, i]) for i, k in enumerate(METRICS)}

@@ -38,7 +38,7 @@ from golf_env.club.head import address_rotation
 from golf_env.constants import BALL_RADIUS, GRAVITY
 from golf_env.dynamics.basis import gauss
 from golf_env.errors import ConfigError
-from golf_env.geometry import MIRROR, cross3, mirror_matrix, rotation_about, rx, rz
+from golf_env.geometry import rotation_about, rx, rz
 from golf_env.dynamics.drive import transform_pack, unpack_frames
 from golf_env.motion.base import BatchMotion, FrameKinematics, GripMotion
 from golf_env.motion.splines import QuinticHermite, cubic_hermite_root
@@ -364,30 +364,54 @@ def rigid_club_about_butt(club, plane: SwingPlane):
     return mc, lc, float(np.sum(w * mu * s**2) + I_head)
 
 
-def _planar_two_link_py(hub, e1, e2, nrm, R0, arm, ta, wa, aa, tc, wc, ac):
-    """Butt position/velocity/acceleration and R_WC = Rot(n, tc) R0 (Rodrigues) with rates about n."""
-    n = ta.size
-    pos, vel, acc = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
-    om, al = np.empty((n, 3)), np.empty((n, 3))
-    R = np.empty((n, 3, 3))
-    K = np.array([[0.0, -nrm[2], nrm[1]], [nrm[2], 0.0, -nrm[0]], [-nrm[1], nrm[0], 0.0]])
-    KR = K @ R0
-    KKR = K @ KR
-    for p in range(n):
-        s, c = np.sin(ta[p]), np.cos(ta[p])
-        for k in range(3):
-            d = s * e1[k] - c * e2[k]
-            dd = c * e1[k] + s * e2[k]
-            pos[p, k] = hub[k] + arm * d
-            vel[p, k] = arm * wa[p] * dd
-            acc[p, k] = arm * (aa[p] * dd - wa[p] * wa[p] * d)
-            om[p, k] = wc[p] * nrm[k]
-            al[p, k] = ac[p] * nrm[k]
-        sc, cc = np.sin(tc[p]), 1.0 - np.cos(tc[p])
-        for i in range(3):
-            for j in range(3):
-                R[p, i, j] = R0[i, j] + sc * KR[i, j] + cc * KKR[i, j]
-    return pos, vel, acc, R, om, al
+def _rig_sample_py(hub, e1, e2, nrm, R0, KR, KKR, arm, left, ta, wa, aa, tc, wc, ac, rho, wr, ar, out):
+    """One sample of the rig's forward kinematics into a packed club frame out (24,) (``drive.pack_frames``
+    layout: butt position, R_WC row-major, velocity, acceleration, omega, alpha): the planar two-link
+    pose (the arm at angle ta from the hub in the plane (e1, e2), the club at Rot(n, tc) R0, rates about
+    the plane normal n), turned by the forearm roll rho about the shaft (R Rx(rho), omega + wr x_C,
+    alpha + ar x_C + wr wc n x x_C), mirrored in the XZ-plane when ``left``. KR = [n]x R0, KKR = [n]x^2 R0."""
+    s, c = np.sin(ta), np.cos(ta)
+    sc, cc = np.sin(tc), 1.0 - np.cos(tc)
+    cr, sr = np.cos(rho), np.sin(rho)
+    R = np.empty((3, 3))
+    for i in range(3):
+        for j in range(3):
+            R[i, j] = R0[i, j] + sc * KR[i, j] + cc * KKR[i, j]
+    x0, x1, x2 = R[0, 0], R[1, 0], R[2, 0]  # the shaft axis in W (the roll turns about it)
+    nx = (nrm[1] * x2 - nrm[2] * x1, nrm[2] * x0 - nrm[0] * x2, nrm[0] * x1 - nrm[1] * x0)
+    x = (x0, x1, x2)
+    for k in range(3):
+        S = -1.0 if (left and k == 1) else 1.0
+        d = s * e1[k] - c * e2[k]
+        dd = c * e1[k] + s * e2[k]
+        out[k] = S * (hub[k] + arm * d)
+        out[12 + k] = S * arm * wa * dd
+        out[15 + k] = S * arm * (aa * dd - wa * wa * d)
+        w = wc * nrm[k] + wr * x[k]
+        a = ac * nrm[k] + ar * x[k] + wr * wc * nx[k]
+        out[18 + k] = -S * w if left else w  # a pseudo-vector: mirrored with its sign flipped
+        out[21 + k] = -S * a if left else a
+        row = (R[k, 0], cr * R[k, 1] + sr * R[k, 2], -sr * R[k, 1] + cr * R[k, 2])  # R Rx(rho)
+        for j in range(3):
+            Sj = -1.0 if (left and j == 1) else 1.0
+            out[3 + 3 * k + j] = S * row[j] * Sj
+
+
+def _rig_frames_py(hub, e1, e2, nrm, R0, KR, KKR, arm, left, ta, wa, aa, tc, wc, ac, rho, wr, ar, out):
+    """``_rig_sample`` for N samples (1-D arrays) into out (N, 24)."""
+    for p in range(ta.size):
+        _rig_sample(hub, e1, e2, nrm, R0, KR, KKR, arm, left, ta[p], wa[p], aa[p], tc[p], wc[p], ac[p], rho[p],
+                    wr[p], ar[p], out[p])
+
+
+def _rig_joint_frames_py(hub, e1, e2, nrm, R0, KR, KKR, arm, left, ang, rate, acc, roll, wr, ar, out):
+    """``_rig_sample`` for the joint samples of n robots over S instants, angles / rates / accelerations
+    (n, S, 2) of arm and club and the roll (n, S), into the packed, time-major frames out (S, n, 24)."""
+    n, S = roll.shape
+    for i in range(n):
+        for j in range(S):
+            _rig_sample(hub, e1, e2, nrm, R0, KR, KKR, arm, left, ang[i, j, 0], rate[i, j, 0], acc[i, j, 0],
+                        ang[i, j, 1], rate[i, j, 1], acc[i, j, 1], roll[i, j], wr[i, j], ar[i, j], out[j, i])
 
 
 class RobotRig:
@@ -429,24 +453,41 @@ class RobotRig:
         self.placement = np.asarray(placement, dtype=float)
         self.hub = butt_T - r * (np.sin(ta_T) * pl.e1 - np.cos(ta_T) * pl.e2) + self.placement
         self.impact_pose = (ta_T, tc_T, rho_T)
+        self._args = None  # the kernels' geometry, made on first use
+
+    def _kernel_args(self):
+        pl = self.plane
+        n = pl.normal
+        K = np.array([[0.0, -n[2], n[1]], [n[2], 0.0, -n[0]], [-n[1], n[0], 0.0]])
+        KR = K @ pl.R_imp
+        return (self.hub, pl.e1, pl.e2, n, pl.R_imp, KR, K @ KR, self.arm_length, self.handedness == "left")
+
+    def frames(self, arm, club, roll) -> np.ndarray:
+        """Forward kinematics as packed club frames (n, 24) (``drive.pack_frames`` layout) for joint
+        (angle, rate, acceleration) arrays ``arm``, ``club``, ``roll``, each three (n,) arrays (rad,
+        rad/s, rad/s^2) (the compiled kernel ``_rig_frames``)."""
+        (ta, wa, aa), (tc, wc, ac), (rho, wr, ar) = arm, club, roll
+        c = lambda a: np.ascontiguousarray(a, dtype=float).reshape(-1)  # noqa: E731
+        out = np.empty((c(ta).size, 24))
+        _rig_frames(*self._kernel_args(), c(ta), c(wa), c(aa), c(tc), c(wc), c(ac), c(rho), c(wr), c(ar), out)
+        return out
+
+    def joint_frames(self, ang, rate, acc, roll, wr, ar) -> np.ndarray:
+        """Packed, time-major club frames (S, n, 24) of n robots' joint samples over S instants: arm and
+        club angles, rates and accelerations (n, S, 2), the roll with its rate and acceleration (n, S)."""
+        n, S = roll.shape
+        out = np.empty((S, n, 24))
+        if self._args is None:
+            self._args = self._kernel_args()
+        _rig_joint_frames(*self._args, ang, rate, acc, roll, wr, ar, out)
+        return out
 
     def kinematics(self, t, arm, club, roll) -> FrameKinematics:
         """Forward kinematics for joint (angle, rate, acceleration) arrays ``arm``, ``club``, ``roll``,
         each (3, n) (rad, rad/s, rad/s^2) at times t (n,)."""
-        (ta, wa, aa), (tc, wc, ac), (rho, wr, ar) = arm, club, roll
-        pl = self.plane
-        pos, vel, acc, R, om, al = _planar_two_link(self.hub, pl.e1, pl.e2, pl.normal, pl.R_imp, self.arm_length,
-                                                    ta, wa, aa, tc, wc, ac)
-        if np.any(rho != 0) or np.any(wr != 0):
-            R = R @ rx(rho)
-            x = R[:, :, 0]  # shaft axis in W
-            om = om + wr[:, None] * x
-            al = al + ar[:, None] * x + (wr * wc)[:, None] * cross3(pl.normal, x)
-        if self.handedness == "left":
-            pos, vel, acc = pos * MIRROR, vel * MIRROR, acc * MIRROR
-            R = mirror_matrix(R)
-            om, al = -om * MIRROR, -al * MIRROR
-        return FrameKinematics(t=t, position=pos, R=R, velocity=vel, acceleration=acc, omega=om, alpha=al)
+        f = self.frames(arm, club, roll)
+        return FrameKinematics(t=t, position=f[:, 0:3], R=f[:, 3:12].reshape(-1, 3, 3), velocity=f[:, 12:15],
+                               acceleration=f[:, 15:18], omega=f[:, 18:21], alpha=f[:, 21:24])
 
 
 class PendulumJoints:
@@ -678,7 +719,10 @@ try:
     _pendulum_rk4 = _nb.njit(cache=True, nogil=True)(_pendulum_rk4_py)
     law_torques = _nb.njit(cache=True)(_law_torques_py)
     _pendulum_advance = _nb.njit(cache=True)(_pendulum_advance_py)
-    _planar_two_link = _nb.njit(cache=True, nogil=True)(_planar_two_link_py)
+    _rig_sample = _nb.njit(cache=True, nogil=True)(_rig_sample_py)
+    _rig_frames = _nb.njit(cache=True, nogil=True)(_rig_frames_py)
+    _rig_joint_frames = _nb.njit(cache=True, nogil=True)(_rig_joint_frames_py)
 except ImportError:  # pragma: no cover
-    _pendulum_rk4, _pendulum_advance, _planar_two_link = _pendulum_rk4_py, _pendulum_advance_py, _planar_two_link_py
+    _pendulum_rk4, _pendulum_advance = _pendulum_rk4_py, _pendulum_advance_py
+    _rig_sample, _rig_frames, _rig_joint_frames = _rig_sample_py, _rig_frames_py, _rig_joint_frames_py
     law_torques = _law_torques_py
