@@ -2,6 +2,8 @@
 checks the reduced model passes, agrees with the independent exact static rod, and runs the same
 virtual frequency test as the reduced model (the guard against comparing different clubs)."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -204,3 +206,33 @@ def test_a_moving_start_moves_every_node_rigidly_with_the_clamp(tmp_path):
     assert np.allclose(ref.face_velocity[0], rigid, atol=1e-9)
     r = compare_swing(club, moving, n_elements=8, dt=2e-4)
     assert abs(r["metrics"]["club_speed_mps"]["difference"]) < 0.15
+
+
+def test_a_whole_recorded_swing_strikes_in_the_downswing_on_both_models():
+    """The shipped capture's grip motion from the still address through the backswing: the face passes
+    the ball's plane at address too, so the reference takes golf_env.impact's rule (the first crossing
+    after the top, near the ball); both models then strike at the same time and speed."""
+    pytest.importorskip("ezc3d")
+    from pathlib import Path
+
+    from golf_env.mocap.pipeline import process_capture
+    from golf_env.mocap.synthetic import GRIP, HEAD
+    from golf_env.validation.compare import compare_swing
+
+    data = Path(__file__).resolve().parents[1] / "examples" / "data"
+    rec, _ = process_capture(data / "synthetic_swing.c3d", get_club("driver-S"), GRIP, HEAD,
+                             data / "synthetic_calibration.c3d")
+    r = compare_swing(get_club("driver-S"), rec.grip, n_elements=8, dt=2e-4)
+    m = r["metrics"]
+    assert abs(m["time_s"]["difference"]) < 1e-3
+    assert abs(m["club_speed_mps"]["difference"]) < 0.3 and abs(m["face_angle_deg"]["difference"]) < 0.15
+
+
+def test_the_reference_refuses_what_it_cannot_model():
+    from golf_env.club.catalog import load_club
+    from golf_env.errors import ConfigError
+    from golf_env.validation.compare import frequency_test
+
+    spined = load_club(str(Path(__file__).resolve().parents[1] / "examples" / "data" / "driver-spined.yaml"))
+    with pytest.raises(ConfigError, match="spined shaft"):
+        frequency_test(spined)

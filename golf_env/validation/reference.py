@@ -30,6 +30,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from golf_env.errors import ConfigError
+
 #: shear stiffness GA as a multiple of EA (a stiff-shear Timoshenko element is a Rayleigh beam)
 SHEAR_FACTOR = 1.0
 #: least radius of gyration of a section (m): an Euler-Bernoulli test beam (no rotary inertia) gets
@@ -96,6 +98,9 @@ def _add_shaft(mbs, shaft, clamp: float, n_elements: int, R0, r0, load=None, v0=
     from scipy.spatial.transform import Rotation
 
     _, eu = _exudyn()
+    if shaft.spine_angle_deg or not _isotropic(shaft):
+        raise ConfigError("the beam-element reference does not take a spined shaft (EI_y != EI_z) yet: Exudyn's "
+                          "geometrically exact beam refuses the coupled bending block", "club", "shaft.EI_z")
     rv0 = list(Rotation.from_matrix(R0).as_rotvec())
     s_nodes = np.linspace(clamp, shaft.length, n_elements + 1)
     w_local = list(R0.T @ np.asarray(w0, float))  # a Lie-group node's rotation velocities: local angular velocity
@@ -218,15 +223,23 @@ class ReferenceSwing:
     dt: float
 
     def impact(self, club, ball_radius: float | None = None) -> dict:
-        """The face metrics at the first crossing of x = -R_b toward the target (linear in the step;
-        the metric definitions of ``golf_env.impact``), with the crossing time."""
+        """The face metrics at the strike, the first crossing of x = -R_b toward the target in the
+        downswing near the ball (``golf_env.impact``'s rule and metric definitions; linear in the step),
+        with the crossing time."""
         from golf_env.constants import BALL_RADIUS
         from golf_env.impact import face_metrics
+
+        from golf_env.constants import IMPACT_WINDOW
+        from golf_env.impact import downswing_start
 
         rb = BALL_RADIUS if ball_radius is None else ball_radius
         x, v = self.face_center, self.face_velocity
         g = x[:, 0] + rb
-        idx = np.nonzero((g[:-1] < 0) & (g[1:] >= 0) & (v[:-1, 0] > 0))[0]
+        # the rule of golf_env.impact: the first crossing in the downswing (after the top of the
+        # backswing), near the ball; a recorded swing's address and takeaway pass the plane too
+        near = np.all(np.abs(x[:-1, 1:]) < IMPACT_WINDOW, axis=1)
+        after_top = np.arange(len(g) - 1) >= downswing_start(v)
+        idx = np.nonzero((g[:-1] < 0) & (g[1:] >= 0) & (v[:-1, 0] > 0) & near & after_top)[0]
         if not idx.size:
             raise RuntimeError("reference: the face never crosses the ball's plane toward the target")
         i = int(idx[0])
@@ -236,6 +249,32 @@ class ReferenceSwing:
         vv = (1 - u) * v[i] + u * v[i + 1]
         t = (1 - u) * self.t[i] + u * self.t[i + 1]
         return {"time_s": float(t), **face_metrics(n / np.linalg.norm(n), vv)}
+
+
+#: the clamp's Tait-Bryan middle angle (deg) beyond which the reference's rotation offset is too near
+#: its singularity at 90 deg to follow the motion
+MAX_MIDDLE_ANGLE_DEG = 80.0
+
+
+def _check_clamp_angles(motion, t0: float, t1: float, R_ref, P) -> None:
+    """A ConfigError when the clamp's rotation, as the joint's intrinsic XYZ offset from ``R_ref``, comes
+    near the singular middle angle somewhere in [t0, t1] (a whole swing, backswing and downswing, turns
+    the club too far from any one reference; cut the motion to the downswing)."""
+    from scipy.spatial.transform import Rotation
+
+    tt = np.linspace(t0, t1, 800)
+    R = np.einsum("ji,njk,kl->nil", R_ref, motion.kinematics(tt).R, P)
+    middle = np.degrees(np.abs(Rotation.from_matrix(R).as_euler("XYZ")[:, 1]))
+    if middle.max() > MAX_MIDDLE_ANGLE_DEG:
+        i = int(np.argmax(middle))
+        raise ConfigError(f"turns the club too far for the beam-element reference's clamp (its rotation offset's "
+                          f"middle angle reaches {middle[i]:.0f} deg at t = {tt[i]:.3f} s, singular at 90 deg): give "
+                          "the downswing alone, from the top", motion.name, "motion")
+
+
+def _isotropic(shaft) -> bool:
+    s = np.linspace(shaft.clamp, shaft.length, 9)
+    return bool(np.allclose([shaft.EI_y(x) for x in s], [shaft.EI_z(x) for x in s], rtol=1e-9))
 
 
 def _axis_frame(motion, t0: float, t1: float, R0) -> np.ndarray:
@@ -267,6 +306,7 @@ def simulate_reference(club, motion, n_elements: int = 16, dt: float = 1e-4, t_e
     k0 = motion.kinematics(np.array([t0]))
     R0, r0 = k0.R[0], k0.position[0]
     P = _axis_frame(motion, t0, t0 + T, R0)
+    _check_clamp_angles(motion, t0, t0 + T, R0 @ P, P)
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     v0, w0 = k0.velocity[0], k0.omega[0]  # a motion that starts moving: every node moves rigidly with C
