@@ -215,7 +215,7 @@ def _cmd_validate(args) -> int:
             club = load_club(club_name.strip())
             for motion_name in args.motions.split(","):
                 motion = get_motion(motion_name.strip(), club)
-                r = compare_swing(club, motion, n_elements=args.elements, dt=args.dt)
+                r = compare_swing(club, motion, n_elements=args.elements, dt=args.dt, start=args.start)
                 plot = f"deformation-{club.name}-{motion.name}.png"
                 plot_deformation(r, out / plot)
                 plots.append(plot)
@@ -553,6 +553,10 @@ def build_parser() -> argparse.ArgumentParser:
     va.add_argument("--motions", default="default",
                     help="comma-separated motions: 'default', robot profiles or grip CSVs (default: default); both "
                          "models start undeformed, moving rigidly with the club frame")
+    va.add_argument("--start", choices=["rest", "quasi-static"], default="rest",
+                    help="how both models start: undeformed, moving rigidly with the club frame (rest, default), "
+                         "or bent in quasi-static equilibrium under gravity and the frame's acceleration (the right "
+                         "start for a motion that starts moving)")
     va.add_argument("--elements", type=number(4, 64, "elements", integer=True), default=16,
                     help="beam elements of the reference (default 16)")
     va.add_argument("--dt", type=number(0.0, 1e-3, "s", lo_open=True), default=1e-4,

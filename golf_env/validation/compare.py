@@ -7,8 +7,10 @@ rest relative to it: the reduced model's ``initial_state="rest"``, every beam no
 given the frame's rigid-body velocity field). For a motion that starts at rest at the top this is
 the club's real state; for one that starts moving (a grip CSV cut near the top, a recording) the
 real shaft is already bent and bending, and the undeformed start rings the first mode (several per
-cent of club speed against a quasi-static start: ``simulate``'s default), but it rings both models
-alike, so the comparison still compares the models. The same virtual
+cent of club speed against a quasi-static start: ``simulate``'s default). ``start="quasi-static"``
+starts both bent in equilibrium under gravity and the frame's acceleration at the first instant
+(the reference by a static solve under the rigid-body acceleration field), moving rigidly with the
+frame: the right start for a moving motion, and the one that lets the models agree there. The same virtual
 frequency test (5 in clamp, 205 g tip weight) runs on both first: their first two bending
 frequencies must agree within :data:`FREQUENCY_TOLERANCE`, or the models are not the same club.
 """
@@ -54,7 +56,7 @@ def frequency_test(club, n_elements: int = 32) -> dict:
             "relative_difference": (ref / reduced - 1).tolist()}
 
 
-def compare_swing(club, motion, n_elements: int = 16, dt: float = 1e-4) -> dict:
+def compare_swing(club, motion, n_elements: int = 16, dt: float = 1e-4, start: str = "rest") -> dict:
     """Impact metrics of both models on ``motion`` (started as the module docstring says), their wall
     times and ratio, and the frequency guard; a ConfigError when the guard fails."""
     from golf_env.validation.reference import simulate_reference
@@ -65,18 +67,20 @@ def compare_swing(club, motion, n_elements: int = 16, dt: float = 1e-4) -> dict:
         raise ConfigError(f"the two models' frequency tests differ by more than {FREQUENCY_TOLERANCE:.1%} ({guard})",
                           club.name, "club")
     model = ClubModel.build(club)
-    red = find_impact(simulate(model=model, motion=motion, initial_state="rest"))
+    state = "rest" if start == "rest" else "quasi-static"
+    red = find_impact(simulate(model=model, motion=motion, initial_state=state))
     if not red.impact:
         raise ConfigError(f"the reduced model misses the ball ({red.reason})", motion.name, "motion")
     walls = []
     for _ in range(21):
         t = time.perf_counter()
-        find_impact(simulate(model=model, motion=motion, initial_state="rest"))
+        find_impact(simulate(model=model, motion=motion, initial_state=state))
         walls.append(time.perf_counter() - t)
     t_red = float(np.median(walls))
-    ref_swing = simulate_reference(club, motion, n_elements, dt, t_end=min(motion.t_end, red["time_s"] + 0.01))
+    ref_swing = simulate_reference(club, motion, n_elements, dt, t_end=min(motion.t_end, red["time_s"] + 0.01),
+                                   start=start)
     ref = ref_swing.impact(club)
-    tracks = deformation_tracks(club, motion, model, ref_swing)
+    tracks = deformation_tracks(club, motion, model, ref_swing, state)
     tr = tracks["reference"]
     ref = {**ref, **{k: float(np.interp(ref["time_s"], tr["t"], tr[k])) for k in DEFORMATION}}
     rows = {}
@@ -86,13 +90,13 @@ def compare_swing(club, motion, n_elements: int = 16, dt: float = 1e-4) -> dict:
         rows[k] = {"reduced": red[k], "reference": ref[k], "difference": diff, "goal": GOAL[unit],
                    "within_goal": bool(abs(diff) <= GOAL[unit])}
     return {"club": club.name, "motion": motion.name, "metrics": rows, "frequency_test": guard,
-            "reference": {"n_elements": n_elements, "dt_s": dt, "wall_s": ref_swing.wall_s},
+            "reference": {"n_elements": n_elements, "dt_s": dt, "wall_s": ref_swing.wall_s}, "start": start,
             "reduced": {"modes": model.n_modes, "dt_s": 1e-3, "wall_s": t_red},
             "speed_ratio": ref_swing.wall_s / t_red, "tracks": tracks, "impact_time_s": {"reduced": red["time_s"],
                                                                                          "reference": ref["time_s"]}}
 
 
-def deformation_tracks(club, motion, model, ref_swing) -> dict:
+def deformation_tracks(club, motion, model, ref_swing, state: str = "rest") -> dict:
     """The head's deformation over the swing in both models, as the impact metrics define it
     (``golf_env.impact.deformation_series``): ``{"reduced": {...}, "reference": {...}}`` with ``t`` (s),
     ``lead_deflection_m``, ``toe_down_deflection_m``, ``loft_change_deg``, ``droop_deg``, ``closure_deg``.
@@ -102,7 +106,7 @@ def deformation_tracks(club, motion, model, ref_swing) -> dict:
 
     from golf_env.impact import deformation_series
 
-    res = simulate(model=model, motion=motion, initial_state="rest", full_history=True)
+    res = simulate(model=model, motion=motion, initial_state=state, full_history=True)
     red = {"t": res.t, **deformation_series(res.tip_rotation, res.tip_deflection, club.head.handedness)}
     kin = motion.kinematics(ref_swing.t)
     face_body = club.head.R_CH @ np.asarray(club.head.face_center)  # face offset from the tip in body (C) axes

@@ -277,6 +277,88 @@ def _isotropic(shaft) -> bool:
     return bool(np.allclose([shaft.EI_y(x) for x in s], [shaft.EI_z(x) for x in s], rtol=1e-9))
 
 
+def _rigid_acceleration(k0, offset_C):
+    """Acceleration (W) of the point ``offset_C`` (in C) of the club frame moving rigidly (k0: its
+    kinematics at one instant): a + alpha x r + omega x (omega x r)."""
+    r = k0.R[0] @ np.asarray(offset_C, float)
+    w = k0.omega[0]
+    return k0.acceleration[0] + np.cross(k0.alpha[0], r) + np.cross(w, np.cross(w, r))
+
+
+def _inertial_loads(mbs, club, k0, nodes, body, n_elements) -> list:
+    """The inertial (d'Alembert) loads of the club frame's motion at the start, for the static solve:
+    each beam element's mass times minus the rigid acceleration at its midpoint, and the head's force
+    at its CG and moment -(I alpha + omega x I omega). Returns the load numbers (zeroed after it)."""
+    _, eu = _exudyn()
+    shaft = club.shaft
+    s_nodes = np.linspace(shaft.clamp, shaft.length, n_elements + 1)
+    loads = []
+    for i in range(n_elements):
+        mid = 0.5 * (s_nodes[i] + s_nodes[i + 1])
+        a = -_rigid_acceleration(k0, [mid, 0.0, 0.0])
+        loads.append(("mass", i, a))
+    out = []
+    for kind, i, a in loads:
+        # the elements are the objects added right after the nodes, one per element, in order
+        marker = mbs.AddMarker(eu.MarkerBodyMass(bodyNumber=_beam_objects(mbs)[i]))
+        out.append(mbs.AddLoad(eu.LoadMassProportional(markerNumber=marker, loadVector=list(map(float, a)))))
+    if body is not None:
+        head = club.head
+        c = head.R_CH @ head.cg
+        marker = mbs.AddMarker(eu.MarkerBodyMass(bodyNumber=body))
+        a = -_rigid_acceleration(k0, np.array([shaft.length, 0.0, 0.0]) + c)
+        out.append(mbs.AddLoad(eu.LoadMassProportional(markerNumber=marker, loadVector=list(map(float, a)))))
+        I_W = k0.R[0] @ (head.R_CH @ head.inertia @ head.R_CH.T) @ k0.R[0].T
+        w, al = k0.omega[0], k0.alpha[0]
+        moment = -(I_W @ al + np.cross(w, I_W @ w))
+        rigid = mbs.AddMarker(eu.MarkerBodyRigid(bodyNumber=body, localPosition=[0.0, 0.0, 0.0]))
+        out.append(mbs.AddLoad(eu.LoadTorqueVector(markerNumber=rigid, loadVector=list(map(float, moment)),
+                                                   bodyFixed=False)))
+    return out
+
+
+def _beam_objects(mbs) -> list:
+    """The geometrically exact beam elements of the system, in the order they were added."""
+    out = []
+    for i in range(mbs.systemData.NumberOfObjects()):
+        if str(mbs.GetObject(i)["objectType"]).startswith("BeamGeometricallyExact"):
+            out.append(i)
+    return out
+
+
+def _quasi_static_start(exu, mbs, ss, nodes, body, k0, loads) -> None:
+    """Solve the static equilibrium under the loads (the clamp held at its start pose), zero the
+    inertial loads, and start the dynamics from it: the static coordinates, every node moving
+    rigidly with the club frame at its bent position."""
+    ss.staticSolver.newton.relativeTolerance = 1e-4  # the start to 1e-8 m as at 1e-6, in 1.5 s instead of 6
+    ss.staticSolver.numberOfLoadSteps = 10
+    ss.staticSolver.verboseMode = 0
+    mbs.SolveStatic(ss)
+    q = mbs.systemData.GetODE2Coordinates()
+    v = np.array(mbs.systemData.GetODE2Coordinates_t(configuration=exu.ConfigurationType.Initial))
+    OV = exu.OutputVariableType
+    w0, r0, v0 = k0.omega[0], k0.position[0], k0.velocity[0]
+    for nd in nodes:
+        idx = mbs.systemData.GetNodeLTGODE2(nd)
+        pos = np.asarray(mbs.GetNodeOutput(nd, OV.Position))
+        R = np.asarray(mbs.GetNodeOutput(nd, OV.RotationMatrix)).reshape(3, 3)
+        v[idx[0]: idx[0] + 3] = v0 + np.cross(w0, pos - r0)
+        v[idx[3]: idx[3] + 3] = R.T @ w0  # a Lie-group node's rotation velocities: local angular velocity
+    if body is not None:
+        from exudyn.rigidBodyUtilities import AngularVelocity2EulerParameters_t
+
+        nd = mbs.GetObjectParameter(body, "nodeNumber")
+        idx = mbs.systemData.GetNodeLTGODE2(nd)
+        pos = np.asarray(mbs.GetNodeOutput(nd, OV.Position))
+        ep = np.asarray(mbs.GetNodeOutput(nd, OV.Coordinates))[3:7] + np.asarray(mbs.GetNodeParameter(nd, "referenceCoordinates"))[3:7]
+        v[idx[0]: idx[0] + 3] = v0 + np.cross(w0, pos - r0)
+        v[idx[3]: idx[3] + 4] = AngularVelocity2EulerParameters_t(w0, ep)
+    for ld in loads:
+        mbs.SetLoadParameter(ld, "loadVector", [0.0, 0.0, 0.0])
+    mbs.systemData.SetODE2Coordinates(q, configuration=exu.ConfigurationType.Initial)
+    mbs.systemData.SetODE2Coordinates_t(list(v), configuration=exu.ConfigurationType.Initial)
+
+
 def _axis_frame(motion, t0: float, t1: float, R0) -> np.ndarray:
     """A rotation P (columns: the motion's mean rotation axis in C at t0, and two axes across it)."""
     tt = np.linspace(t0, t1, 400)
@@ -288,11 +370,17 @@ def _axis_frame(motion, t0: float, t1: float, R0) -> np.ndarray:
 
 
 def simulate_reference(club, motion, n_elements: int = 16, dt: float = 1e-4, t_end: float | None = None,
-                       gravity: float | None = None, spectral_radius: float = 0.9, head: bool = True) -> ReferenceSwing:
+                       gravity: float | None = None, spectral_radius: float = 0.9, head: bool = True,
+                       start: str = "rest") -> ReferenceSwing:
     """The club driven at the grip by ``motion`` from its t_start to ``t_end`` (default its end):
     geometrically exact beam elements with index-3 generalized-alpha at step ``dt`` (see the module
     docstring). Returns the head's track (:class:`ReferenceSwing`); with ``head=False`` the shaft is
-    bare and the track is the tip node's (position, velocity, section rotation)."""
+    bare and the track is the tip node's (position, velocity, section rotation).
+
+    ``start``: ``"rest"`` undeformed, every node moving rigidly with the club frame; ``"quasi-static"``
+    bent first by a static solve under gravity and the frame's rigid-body acceleration field at the
+    start (each element's inertial load at its midpoint, the head's force and moment), then moving
+    rigidly with the frame (the reduced model's ``simulate`` default)."""
     import time
 
     from golf_env.constants import GRAVITY
@@ -326,9 +414,13 @@ def simulate_reference(club, motion, n_elements: int = 16, dt: float = 1e-4, t_e
     ground = mbs.AddNode(eu.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
     R_ref = R0 @ P
     last = {"a": np.zeros(3)}
+    frozen = {"on": start == "quasi-static"}  # the static solve holds the clamp at its start pose
+    if start not in ("rest", "quasi-static"):
+        raise ValueError(f"start must be 'rest' or 'quasi-static', got {start!r}")
+    inertial = _inertial_loads(mbs, club, k0, nodes, body if head else None, n_elements) if frozen["on"] else []
 
     def offset(mbs_, t, item, pars):
-        k = motion.kinematics(np.array([t0 + t]))
+        k = motion.kinematics(np.array([t0 + (0.0 if frozen["on"] else t)]))
         p = k.position[0] + k.R[0] @ np.array([sc, 0.0, 0.0])
         a = np.asarray(eu.RotationMatrix2RotXYZ(R_ref.T @ k.R[0] @ P))
         a = last["a"] + (a - last["a"] + np.pi) % (2 * np.pi) - np.pi  # continuous angles
@@ -352,9 +444,13 @@ def simulate_reference(club, motion, n_elements: int = 16, dt: float = 1e-4, t_e
     ti.newton.relativeTolerance = 1e-6  # 1e-8 stalls on round-off of a 4e6 N axial stiffness
     ss.solutionSettings.writeSolutionToFile = False
     ss.solutionSettings.sensorsWritePeriod = dt
-    start = time.perf_counter()
+    clock = time.perf_counter()
+    if frozen["on"]:
+        _quasi_static_start(exu, mbs, ss, nodes, body if head else None, k0, inertial)
+        frozen["on"] = False
+        last["a"] = np.zeros(3)
     mbs.SolveDynamic(ss)
-    wall = time.perf_counter() - start
+    wall = time.perf_counter() - clock
     pos, vel, rot = (np.asarray(mbs.GetSensorStoredData(s)) for s in sensors)
     return ReferenceSwing(t=pos[:, 0] + t0, face_center=pos[:, 1:4], face_velocity=vel[:, 1:4],
                           R_body=rot[:, 1:10].reshape(-1, 3, 3), wall_s=wall, n_elements=n_elements, dt=dt)
