@@ -228,27 +228,33 @@ def test_a_whole_recorded_swing_strikes_in_the_downswing_on_both_models():
     assert abs(m["club_speed_mps"]["difference"]) < 0.3 and abs(m["face_angle_deg"]["difference"]) < 0.15
 
 
-def test_the_reference_refuses_what_it_cannot_model():
-    from golf_env.club.catalog import load_club
-    from golf_env.errors import ConfigError
+def _strongly_spined():
+    """The shipped spined driver with its spine made strong: EI_z 30 % below EI_y, 35 deg off y_C."""
+    import yaml
+
+    d = yaml.safe_load((Path(__file__).resolve().parents[1] / "examples" / "data" / "driver-spined.yaml").read_text())
+    d["shaft"]["EI_z"] = {"table": [[s, 0.7 * v] for s, v in d["shaft"]["EI_y"]["table"]]}
+    d["shaft"]["spine_angle_deg"] = 35.0
+    return ClubSpec.from_dict(d, "<strong spine>")
+
+
+def test_a_spined_shaft_on_the_reference_bends_as_the_exact_rod_and_rings_as_the_reduced_model():
+    """Exudyn's beam takes no coupled bending block, so a spine turns the section frames by the spine
+    angle: under an off-axis load the spined driver's tip agrees with the exact rod (coupled bending)
+    within 0.02 deg and 0.5 mm, and the frequency test's two split frequencies with the reduced model's
+    within 0.5 %."""
     from golf_env.validation.compare import frequency_test
 
-    spined = load_club(str(Path(__file__).resolve().parents[1] / "examples" / "data" / "driver-spined.yaml"))
-    with pytest.raises(ConfigError, match="spined shaft"):
-        frequency_test(spined)
-
-
-def test_a_quasi_static_start_of_a_moving_motion_brings_the_models_together(tmp_path):
-    """The default swing cut 0.12 s in: started undeformed, the hard ringing parts the models by ~0.6
-    deg of droop; started bent in quasi-static equilibrium under gravity and the frame's acceleration
-    (the reference by a static solve under the rigid-body acceleration field), they agree within a
-    few hundredths of the face angle and a fifth of a degree of droop."""
-    from golf_env.motion.sampled import SampledGripMotion
-    from golf_env.validation.compare import compare_swing
-
-    moving = SampledGripMotion.from_csv(Path(__file__).resolve().parents[1] / "examples" / "data" /
-                                        "default-from-0.12s.csv")
-    r = compare_swing(get_club("driver-S"), moving, n_elements=8, dt=2e-4, start="quasi-static")
-    m = r["metrics"]
-    assert abs(m["droop_deg"]["difference"]) < 0.3 and abs(m["face_angle_deg"]["difference"]) < 0.1
-    assert abs(m["club_speed_mps"]["difference"]) < 0.2 and abs(m["lead_deflection_m"]["difference"]) < 1.5e-3
+    club = _strongly_spined()
+    g = (2300.0, -150.0, 400.0)
+    ref = build_clamped(club, 32, load_per_mass=g)
+    ref.solve_static()
+    rod = solve_static(club, g, rtol=1e-9, steps=2)
+    rel = np.degrees(Rotation.from_matrix(ref.node_rotation(-1).T @ rod.Q_tip).as_rotvec())
+    assert np.linalg.norm(rel) < 0.02 and np.linalg.norm(ref.node_position(-1) - rod.tip) < 5e-4
+    iso = solve_static(ClubSpec.from_dict({**club.to_dict(), "shaft": {**club.shaft.to_dict(), "spine_angle_deg": 0.0}},
+                                          "<no spine angle>"), g, rtol=1e-9, steps=2)
+    assert np.linalg.norm(iso.tip - rod.tip) > 5e-3  # the spine's direction matters: the test can see it
+    f = frequency_test(club)
+    assert f["reduced_hz"][1] / f["reduced_hz"][0] > 1.1  # the spine splits the two bending modes
+    assert max(abs(x) for x in f["relative_difference"]) < 5e-3

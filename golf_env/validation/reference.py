@@ -58,16 +58,24 @@ def _exudyn():
 
 
 def section_stiffness(shaft, s: float) -> np.ndarray:
-    """Exudyn's 6x6 section stiffness at s: EA, GA (stiff), GJ and the bending block in the section
-    frame (curvatures about y and z), with the spine's principal axes."""
+    """Exudyn's 6x6 section stiffness at s: EA, GA (stiff), GJ and the bending stiffnesses (curvatures
+    about y and z) in the section frame, which is the spine's principal frame (``spine_frame``): EI_y
+    about y, EI_z about z; Exudyn's beam takes no coupled bending block, so a spine turns the frame."""
     GJ, EA = float(shaft.GJ(s)), float(shaft.EA(s))
-    Dvv, Dww, Dvw = (float(x) for x in shaft.bending_stiffness(s))
     K = np.zeros((6, 6))
     K[0, 0] = EA
     K[1, 1] = K[2, 2] = SHEAR_FACTOR * EA
     K[3, 3] = GJ
-    K[4:, 4:] = [[Dww, -Dvw], [-Dvw, Dvv]]
+    K[4, 4], K[5, 5] = float(shaft.EI_y(s)), float(shaft.EI_z(s))
     return K
+
+
+def spine_frame(shaft) -> np.ndarray:
+    """The section frame in C (3, 3): turned about x_C by the spine angle, so its y axis is the direction
+    of the displacements that bend against EI_z (``ShaftSpec.bending_stiffness``)."""
+    b = np.radians(shaft.spine_angle_deg)
+    c, s = np.cos(b), np.sin(b)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
 def _section(shaft, s: float):
@@ -98,12 +106,10 @@ def _add_shaft(mbs, shaft, clamp: float, n_elements: int, R0, r0, load=None, v0=
     from scipy.spatial.transform import Rotation
 
     _, eu = _exudyn()
-    if shaft.spine_angle_deg or not _isotropic(shaft):
-        raise ConfigError("the beam-element reference does not take a spined shaft (EI_y != EI_z) yet: Exudyn's "
-                          "geometrically exact beam refuses the coupled bending block", "club", "shaft.EI_z")
-    rv0 = list(Rotation.from_matrix(R0).as_rotvec())
+    Rn = R0 @ spine_frame(shaft)  # the nodes' frames are the sections' principal frames
+    rv0 = list(Rotation.from_matrix(Rn).as_rotvec())
     s_nodes = np.linspace(clamp, shaft.length, n_elements + 1)
-    w_local = list(R0.T @ np.asarray(w0, float))  # a Lie-group node's rotation velocities: local angular velocity
+    w_local = list(Rn.T @ np.asarray(w0, float))  # a Lie-group node's rotation velocities: local angular velocity
     nodes = [mbs.AddNode(eu.NodeRigidBodyRotVecLG(referenceCoordinates=list(r0 + R0 @ [s, 0.0, 0.0]) + rv0,
                                                   initialVelocities=list(_rigid_velocity(R0, v0, w0, [s, 0.0, 0.0]))
                                                   + w_local))
@@ -118,7 +124,8 @@ def _add_shaft(mbs, shaft, clamp: float, n_elements: int, R0, r0, load=None, v0=
     return nodes
 
 
-def _add_head(mbs, head, tip_node: int, L: float, R0, r0, load=None, v0=(0.0, 0.0, 0.0), w0=(0.0, 0.0, 0.0)) -> int:
+def _add_head(mbs, head, shaft, tip_node: int, L: float, R0, r0, load=None, v0=(0.0, 0.0, 0.0),
+              w0=(0.0, 0.0, 0.0)) -> int:
     """The head as a rigid body at its CG (body axes = C of the pose (R0, r0), inertia R_CH I R_CH^T)
     on a rigid joint to the tip node, with the mass-proportional ``load`` (3,) in W, moving rigidly
     with the club frame (``v0``, ``w0``) at the start. Returns the body."""
@@ -132,7 +139,8 @@ def _add_head(mbs, head, tip_node: int, L: float, R0, r0, load=None, v0=(0.0, 0.
                             initialAngularVelocity=list(map(float, w0)),
                             gravity=[0.0, 0.0, 0.0] if load is None else list(map(float, load)), returnDict=True)
     body = d["bodyNumber"]
-    mbs.AddObject(eu.GenericJoint(markerNumbers=[mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=tip_node)),
+    mbs.AddObject(eu.GenericJoint(markerNumbers=[mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=tip_node, localHT=exu.HT(
+                                                     rotation=spine_frame(shaft).T))),
                                                  mbs.AddMarker(eu.MarkerBodyRigid(bodyNumber=body, localPosition=list(-c)))]))
     return body
 
@@ -153,7 +161,8 @@ class ReferenceClub:
 
     def node_rotation(self, i: int) -> np.ndarray:
         exu, _ = _exudyn()
-        return np.asarray(self.mbs.GetNodeOutput(self.nodes[i], exu.OutputVariableType.RotationMatrix)).reshape(3, 3)
+        R = np.asarray(self.mbs.GetNodeOutput(self.nodes[i], exu.OutputVariableType.RotationMatrix)).reshape(3, 3)
+        return R @ spine_frame(self.club.shaft).T  # the section's frame turned back to C's axes
 
     def frequencies_hz(self, n: int = 8) -> np.ndarray:
         """The lowest n natural frequencies (Hz) of the clamped club (ODE2 eigenvalues)."""
@@ -193,10 +202,11 @@ def build_clamped(club, n_elements: int = 16, load_per_mass=None, tip_mass: floa
     nodes = _add_shaft(mbs, shaft, sc, n_elements, np.eye(3), np.zeros(3), load_per_mass)
     ground = mbs.AddNode(eu.NodePointGround(referenceCoordinates=[float(sc), 0.0, 0.0]))  # at the clamp node
     mbs.AddObject(eu.GenericJoint(markerNumbers=[mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=ground)),
-                                                 mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=nodes[0]))]))
+                                                 mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=nodes[0], localHT=exu.HT(
+                                                     rotation=spine_frame(shaft).T)))]))
     tip = nodes[-1]
     if tip_mass is None:
-        _add_head(mbs, club.head, tip, L, np.eye(3), np.zeros(3), load_per_mass)
+        _add_head(mbs, club.head, shaft, tip, L, np.eye(3), np.zeros(3), load_per_mass)
     elif tip_mass > 0.0:  # a point tip weight (0: a bare shaft)
         weight = mbs.AddObject(eu.MassPoint(mass=float(tip_mass),
                                             nodeNumber=mbs.AddNode(eu.NodePoint(referenceCoordinates=[L, 0, 0]))))
@@ -270,11 +280,6 @@ def _check_clamp_angles(motion, t0: float, t1: float, R_ref, P) -> None:
         raise ConfigError(f"turns the club too far for the beam-element reference's clamp (its rotation offset's "
                           f"middle angle reaches {middle[i]:.0f} deg at t = {tt[i]:.3f} s, singular at 90 deg): give "
                           "the downswing alone, from the top", motion.name, "motion")
-
-
-def _isotropic(shaft) -> bool:
-    s = np.linspace(shaft.clamp, shaft.length, 9)
-    return bool(np.allclose([shaft.EI_y(x) for x in s], [shaft.EI_z(x) for x in s], rtol=1e-9))
 
 
 def _rigid_acceleration(k0, offset_C):
@@ -402,7 +407,7 @@ def simulate_reference(club, motion, n_elements: int = 16, dt: float = 1e-4, t_e
     OV = exu.OutputVariableType
     if head:
         spec = club.head
-        body = _add_head(mbs, spec, nodes[-1], L, R0, r0, [0.0, 0.0, -g], v0, w0)
+        body = _add_head(mbs, spec, shaft, nodes[-1], L, R0, r0, [0.0, 0.0, -g], v0, w0)
         fc = list(spec.R_CH @ (spec.face_center - spec.cg))
         sensors = [mbs.AddSensor(eu.SensorBody(bodyNumber=body, localPosition=fc, outputVariableType=ov,
                                                storeInternal=True)) for ov in (OV.Position, OV.Velocity)]
@@ -429,8 +434,8 @@ def simulate_reference(club, motion, n_elements: int = 16, dt: float = 1e-4, t_e
 
     mbs.AddObject(eu.GenericJoint(markerNumbers=[mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=ground,
                                                                                   localHT=exu.HT(rotation=R_ref))),
-                                                 mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=nodes[0],
-                                                                                  localHT=exu.HT(rotation=P)))],
+                                                 mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=nodes[0], localHT=exu.HT(
+                                                     rotation=spine_frame(shaft).T @ P)))],
                                   offsetUserFunction=offset))
     mbs.Assemble()
     ss = exu.SimulationSettings()
@@ -452,5 +457,8 @@ def simulate_reference(club, motion, n_elements: int = 16, dt: float = 1e-4, t_e
     mbs.SolveDynamic(ss)
     wall = time.perf_counter() - clock
     pos, vel, rot = (np.asarray(mbs.GetSensorStoredData(s)) for s in sensors)
+    R_body = rot[:, 1:10].reshape(-1, 3, 3)
+    if not head:  # the tip node's frame is its section's: turned back to C's axes
+        R_body = R_body @ spine_frame(shaft).T
     return ReferenceSwing(t=pos[:, 0] + t0, face_center=pos[:, 1:4], face_velocity=vel[:, 1:4],
-                          R_body=rot[:, 1:10].reshape(-1, 3, 3), wall_s=wall, n_elements=n_elements, dt=dt)
+                          R_body=R_body, wall_s=wall, n_elements=n_elements, dt=dt)
