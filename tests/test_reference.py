@@ -258,3 +258,19 @@ def test_a_spined_shaft_on_the_reference_bends_as_the_exact_rod_and_rings_as_the
     f = frequency_test(club)
     assert f["reduced_hz"][1] / f["reduced_hz"][0] > 1.1  # the spine splits the two bending modes
     assert max(abs(x) for x in f["relative_difference"]) < 5e-3
+
+
+def test_a_quasi_static_start_of_a_moving_motion_brings_the_models_together():
+    """The default swing cut 0.12 s in: started undeformed, the hard ringing parts the models by ~0.6
+    deg of droop; started bent in quasi-static equilibrium under gravity and the frame's acceleration
+    (the reference by a static solve under the rigid-body acceleration field), they agree within a
+    few hundredths of the face angle and a fifth of a degree of droop."""
+    from golf_env.motion.sampled import SampledGripMotion
+    from golf_env.validation.compare import compare_swing
+
+    moving = SampledGripMotion.from_csv(Path(__file__).resolve().parents[1] / "examples" / "data" /
+                                        "default-from-0.12s.csv")
+    r = compare_swing(get_club("driver-S"), moving, n_elements=8, dt=2e-4, start="quasi-static")
+    m = r["metrics"]
+    assert abs(m["droop_deg"]["difference"]) < 0.3 and abs(m["face_angle_deg"]["difference"]) < 0.1
+    assert abs(m["club_speed_mps"]["difference"]) < 0.2 and abs(m["lead_deflection_m"]["difference"]) < 1.5e-3
