@@ -389,7 +389,9 @@ def _cmd_view(args) -> int:
 
     if not (args.html or args.video or args.serve):
         raise ConfigError("nothing to do: expected --html FILE, --video FILE or --serve", "command line", "--html")
-    outputs = [ResultFile(p, args.overwrite, f) for p, f in ((args.html, "--html"), (args.video, "--video")) if p]
+    # both files are checked (not a folder, not an existing file without --overwrite) before any work
+    html_out = ResultFile(args.html, args.overwrite, "--html") if args.html else None
+    video_out = ResultFile(args.video, args.overwrite, "--video") if args.video else None
     result, report = _swing_folder(args.result)
     window = args.window or (float(result.t[0]), float(result.t[-1]))
     t_imp = report["time_s"] if report.impact else None
@@ -403,7 +405,7 @@ def _cmd_view(args) -> int:
 
         page = swing_html(result, fps=args.fps, slowdown=args.slowdown, exaggerate=args.exaggerate, window=window,
                           impact_time=t_imp, caption=caption)
-        with outputs.pop(0) as tmp:
+        with html_out as tmp:
             tmp.write_text(page, encoding="utf-8")
         wrote.append(args.html)
     if args.video:
@@ -413,7 +415,7 @@ def _cmd_view(args) -> int:
         pose = swing_pose(result, geometry, fps=args.fps, slowdown=args.slowdown, exaggerate=args.exaggerate,
                           window=window)
         width, height = args.size
-        with outputs.pop(0) as tmp:
+        with video_out as tmp:
             n = write_video(pose, geometry, tmp, fps=args.fps, camera=args.camera, width=width, height=height)
         wrote.append(f"{args.video} ({n} frames, {n / args.fps:.1f} s)")
     if wrote:
@@ -444,8 +446,8 @@ def _cmd_plot(args) -> int:
         raise ConfigError(f"expected formats among png, svg, pdf separated by commas, got {args.formats!r}",
                           "command line", "--formats")
     out_dir = args.out or os.path.join(args.result, "plots")
+    result, report = _swing_folder(args.result)  # first: the default output folder lies inside it
     with ResultFolder(out_dir, args.overwrite) as out:
-        result, report = _swing_folder(args.result)
         paths = swing_plots(result, report, out, formats)
     print(f"wrote {len(paths)} files to {out_dir}: " + ", ".join(sorted({p.stem for p in paths})) +
           f" ({', '.join(formats)})")
@@ -668,6 +670,8 @@ def main(argv=None) -> int:
             msg = str(exc)
         elif isinstance(exc, OSError):
             msg = f"{exc.filename + ': ' if exc.filename else ''}{exc.strerror or exc}"
+        elif isinstance(exc, ImportError):  # an optional package not installed: the message names the extra
+            msg = str(exc)
         elif isinstance(exc, MemoryError):
             msg = "out of memory (an input far larger than a golf swing?)"
         else:

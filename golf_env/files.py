@@ -230,34 +230,41 @@ class ResultFolder:
 class ResultFile:
     """One output file (a page, a video) written atomically, as a :class:`ResultFolder` is.
 
-    ``with ResultFile(path, overwrite, "--html") as tmp:`` checks the target first (not a folder; an
-    existing file is replaced only with ``overwrite``; its folder exists or is created), yields a
-    hidden temporary sibling with the same suffix to write, and renames it into place when the block
-    completes; when the block raises, the temporary file goes and the target is untouched.
+    ``ResultFile(path, overwrite, "--html")`` checks the target at once (not a folder; an existing file
+    is replaced only with ``overwrite``; its nearest existing folder is a writable folder) and creates
+    nothing, so a command that fails before writing leaves no trace; ``with ... as tmp:`` creates the
+    missing folders and a hidden temporary sibling with the same suffix to write, and renames it into
+    place when the block completes; when the block raises, the temporary file goes and the target is
+    untouched.
     """
 
     def __init__(self, path, overwrite: bool = False, field: str = "--out"):
         if not str(path).strip():
             raise ConfigError("expected a file name, got an empty name", "command line", field)
         self.path = Path(path)
+        self.field = field
         src = str(self.path)
         if self.path.is_dir():
             raise ConfigError("is a folder; name a file to write", src, field)
         if self.path.exists() and not overwrite:
             raise ConfigError("already exists; pass --overwrite to replace it, or name another file", src, field)
         parent = self.path.absolute().parent
-        if parent.exists() and not parent.is_dir():
+        while not parent.exists():
+            parent = parent.parent
+        if not parent.is_dir():
             raise ConfigError(f"cannot be created: {parent} is not a folder", src, field)
-        try:
-            parent.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(prefix=f".{self.path.stem}.partial-{os.getpid()}-", suffix=self.path.suffix,
-                                       dir=parent)
-            os.close(fd)
-        except OSError as exc:
-            raise ConfigError(f"cannot be written: {exc.strerror}", src, field) from None
-        self.tmp = Path(tmp)
+        if not os.access(parent, os.W_OK | os.X_OK):
+            raise ConfigError(f"cannot be written: {parent} is not writable", src, field)
 
     def __enter__(self) -> Path:
+        try:
+            self.path.absolute().parent.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(prefix=f".{self.path.stem}.partial-{os.getpid()}-", suffix=self.path.suffix,
+                                       dir=self.path.absolute().parent)
+            os.close(fd)
+        except OSError as exc:
+            raise ConfigError(f"cannot be written: {exc.strerror}", str(self.path), self.field) from None
+        self.tmp = Path(tmp)
         return self.tmp
 
     def __exit__(self, exc_type, exc, tb) -> bool:

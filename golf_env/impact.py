@@ -48,6 +48,7 @@ from golf_env.dynamics.drive import drive_of_frame, pack_frames
 from golf_env.dynamics.integrator import SLOW_FRACTION, point_W
 from golf_env.dynamics.model import ClubModel
 from golf_env.errors import ConfigError, SimulationError
+from golf_env.files import read_text
 from golf_env.motion.splines import cubic_hermite_root, hermite_state
 from golf_env.simulate import SwingResult, simulate_batch
 
@@ -105,8 +106,6 @@ class ImpactReport:
     @classmethod
     def load(cls, path) -> "ImpactReport":
         """The report an ``impact.json`` holds (``to_json``'s layout); errors name the file and field."""
-        from golf_env.files import read_text
-
         try:
             d = json.loads(read_text(path, "an impact report", 1 << 20))
         except json.JSONDecodeError as exc:

@@ -396,3 +396,25 @@ def test_view_command_writes_a_page_and_a_video(result_dir, tmp_path, capsys):
         assert main(["view", str(result_dir), *argv]) == 2
         assert field in capsys.readouterr().err
     assert not list(page.parent.glob(".*partial*"))  # no temporary file left behind
+
+
+def test_view_fails_cleanly_on_a_missing_result_or_a_missing_extra(result_dir, tmp_path, capsys, monkeypatch):
+    """A result folder that is not there is named, and nothing is left where the page would go; a
+    base install without the viz extra gets one line naming the extra, not an internal error."""
+    import sys
+
+    from golf_env.cli import main
+
+    page = tmp_path / "out" / "swing.html"
+    assert main(["view", str(tmp_path / "nothere"), "--html", str(page)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "nothere: not found" in err[0]
+    assert not (tmp_path / "out").exists()  # no folder, no temporary file
+    assert main(["plot", str(tmp_path / "nothere")]) == 2
+    assert "nothere: not found" in capsys.readouterr().err and not (tmp_path / "nothere").exists()
+    monkeypatch.setitem(sys.modules, "imageio", None)  # as if the viz extra were not installed
+    monkeypatch.setitem(sys.modules, "imageio.v3", None)
+    assert main(["view", str(result_dir), "--video", str(tmp_path / "s.mp4")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "golf_env[viz]" in err[0] and "internal error" not in err[0]
+    assert not list(tmp_path.glob(".s.partial*"))

@@ -27,14 +27,17 @@ class EnvRenderer:
         ``golf_env.viz.render.CAMERAS`` name for ``rgb_array``.
     exaggerate : float
         Magnification of the club's deformation in the drawing (1: true).
+    trail : bool
+        Draw the face centre's path through the episode (off for a renderer that draws many members:
+        their paths would join into one).
     """
 
     def __init__(self, render_mode: str | None, width: int = 480, height: int = 360, camera: str = "down-the-line",
-                 exaggerate: float = 1.0):
+                 exaggerate: float = 1.0, trail: bool = True):
         if render_mode is not None and render_mode not in RENDER_MODES:
             raise gym.error.Error(f"render_mode {render_mode!r}: expected one of {RENDER_MODES} or None")
         self.render_mode, self.width, self.height = render_mode, width, height
-        self.camera, self.exaggerate = camera, exaggerate
+        self.camera, self.exaggerate, self.trail = camera, exaggerate, trail
         self._geometry = self._model = self._drawer = None
 
     def render(self, physics, member: int = 0, new_episode: bool = False):
@@ -76,11 +79,11 @@ class EnvRenderer:
             if self.render_mode == "rgb_array":
                 from golf_env.viz.render import Renderer
 
-                self._drawer = Renderer(self._geometry, self.width, self.height, camera=self.camera)
+                self._drawer = Renderer(self._geometry, self.width, self.height, camera=self.camera, trail=self.trail)
             else:
                 from golf_env.viz.meshcat import Viewer
 
-                self._drawer = Viewer(self._geometry)
+                self._drawer = Viewer(self._geometry, trail=self.trail)
                 print(f"golf_env: meshcat viewer at {self._drawer.url}", file=sys.stderr)
         if new_episode:
             self._drawer.clear_trail()

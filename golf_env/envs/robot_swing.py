@@ -221,6 +221,18 @@ def _outcome_py(strike, face, vel, status, struck_any, measured, time, speed_now
                    else 6 if timeout else 0)
 
 
+def _commands_py(a, scales, acceleration, out):
+    """``joint_commands`` of actions a (n, 3) into out (n, 3)."""
+    for i in range(a.shape[0]):
+        for k in range(3):
+            x = a[i, k]
+            x = min(1.0, max(-1.0, x)) if np.isfinite(x) else 0.0
+            if acceleration or k > 0:
+                out[i, k] = scales[k] * x
+            else:
+                out[i, k] = scales[0] * (1.0 + 2.0 * x) / 3.0
+
+
 try:
     import numba as _nb
 
@@ -228,8 +240,9 @@ try:
     _strike_terms = _nb.njit(cache=True)(_strike_terms_py)
     _observe = _nb.njit(cache=True)(_observe_py)
     _outcome = _nb.njit(cache=True)(_outcome_py)
+    _commands = _nb.njit(cache=True)(_commands_py)
 except ImportError:  # pragma: no cover
-    _strike_terms, _observe, _outcome = _strike_terms_py, _observe_py, _outcome_py
+    _strike_terms, _observe, _outcome, _commands = _strike_terms_py, _observe_py, _outcome_py, _commands_py
 
 
 def joint_commands(action, scales, action_mode: str = "torque") -> np.ndarray:
@@ -244,22 +257,6 @@ def joint_commands(action, scales, action_mode: str = "torque") -> np.ndarray:
     return out
 
 
-def _commands_py(a, scales, acceleration, out):
-    """``joint_commands`` of actions a (n, 3) into out (n, 3)."""
-    for i in range(a.shape[0]):
-        for k in range(3):
-            x = a[i, k]
-            x = min(1.0, max(-1.0, x)) if np.isfinite(x) else 0.0
-            if acceleration or k > 0:
-                out[i, k] = scales[k] * x
-            else:
-                out[i, k] = scales[0] * (1.0 + 2.0 * x) / 3.0
-
-
-try:
-    _commands = _nb.njit(cache=True)(_commands_py)
-except NameError:  # pragma: no cover  (no numba: see above)
-    _commands = _commands_py
 
 
 def joint_actions(hub, wrist, roll_rate, scales) -> np.ndarray:
@@ -482,7 +479,8 @@ class RobotSwingVectorEnv(gym.vector.VectorEnv):
         self._kwargs = dict(num_envs=num_envs, max_episode_steps=max_episode_steps, render_mode=render_mode,
                             **render_args, **kwargs)
         sig = inspect.signature(RobotSwingEnv.__init__).parameters
-        self._renderer = EnvRenderer(render_mode, *(render_args.get(k, sig[k].default) for k in render_keys))
+        self._renderer = EnvRenderer(render_mode, *(render_args.get(k, sig[k].default) for k in render_keys),
+                                     trail=False)  # one renderer draws every member
         self.club, self.robot, self.task, self._scales, self._noise = _arguments(**args)
         self.num_envs = int(num_envs)
         self.action_mode = args["action_mode"]

@@ -456,11 +456,14 @@ class RobotRig:
         self._args = None  # the kernels' geometry, made on first use
 
     def _kernel_args(self):
-        pl = self.plane
-        n = pl.normal
-        K = np.array([[0.0, -n[2], n[1]], [n[2], 0.0, -n[0]], [-n[1], n[0], 0.0]])
-        KR = K @ pl.R_imp
-        return (self.hub, pl.e1, pl.e2, n, pl.R_imp, KR, K @ KR, self.arm_length, self.handedness == "left")
+        """The rig's geometry as the kernels take it (made once)."""
+        if self._args is None:
+            pl = self.plane
+            n = pl.normal
+            K = np.array([[0.0, -n[2], n[1]], [n[2], 0.0, -n[0]], [-n[1], n[0], 0.0]])
+            KR = K @ pl.R_imp
+            self._args = (self.hub, pl.e1, pl.e2, n, pl.R_imp, KR, K @ KR, self.arm_length, self.handedness == "left")
+        return self._args
 
     def frames(self, arm, club, roll) -> np.ndarray:
         """Forward kinematics as packed club frames (n, 24) (``drive.pack_frames`` layout) for joint
@@ -477,9 +480,7 @@ class RobotRig:
         club angles, rates and accelerations (n, S, 2), the roll with its rate and acceleration (n, S)."""
         n, S = roll.shape
         out = np.empty((S, n, 24))
-        if self._args is None:
-            self._args = self._kernel_args()
-        _rig_joint_frames(*self._args, ang, rate, acc, roll, wr, ar, out)
+        _rig_joint_frames(*self._kernel_args(), ang, rate, acc, roll, wr, ar, out)
         return out
 
     def kinematics(self, t, arm, club, roll) -> FrameKinematics:

@@ -297,15 +297,10 @@ def _inertial_loads(mbs, club, k0, nodes, body, n_elements) -> list:
     _, eu = _exudyn()
     shaft = club.shaft
     s_nodes = np.linspace(shaft.clamp, shaft.length, n_elements + 1)
-    loads = []
-    for i in range(n_elements):
-        mid = 0.5 * (s_nodes[i] + s_nodes[i + 1])
-        a = -_rigid_acceleration(k0, [mid, 0.0, 0.0])
-        loads.append(("mass", i, a))
     out = []
-    for kind, i, a in loads:
-        # the elements are the objects added right after the nodes, one per element, in order
-        marker = mbs.AddMarker(eu.MarkerBodyMass(bodyNumber=_beam_objects(mbs)[i]))
+    for i, beam in enumerate(_beam_objects(mbs)):  # the elements in the order they were added, clamp first
+        a = -_rigid_acceleration(k0, [0.5 * (s_nodes[i] + s_nodes[i + 1]), 0.0, 0.0])
+        marker = mbs.AddMarker(eu.MarkerBodyMass(bodyNumber=beam))
         out.append(mbs.AddLoad(eu.LoadMassProportional(markerNumber=marker, loadVector=list(map(float, a)))))
     if body is not None:
         head = club.head

@@ -32,14 +32,16 @@ import weakref
 import numpy as np
 
 from golf_env.errors import GolfEnvError
+from golf_env.viz.scene import COLOURS as SCENE_COLOURS
 from golf_env.viz.scene import ClubGeometry, ClubPose
 
 HOST = "127.0.0.1"
 #: seconds a request to the server may take before the viewer gives up
 TIMEOUT_S = 20.0
 
-COLOURS = {"ground": 0x4C7A42, "ball": 0xF7F7F7, "target": 0xF2D933, "grip": 0x151515, "shaft": 0x8C9199,
-           "head": 0x262830, "face": 0xC0332A, "trail": 0x1A59D9}
+#: the scene's palette as three.js colours (0xRRGGBB)
+COLOURS = {k: int(round(255 * r)) << 16 | int(round(255 * g)) << 8 | int(round(255 * b))
+           for k, (r, g, b) in SCENE_COLOURS.items()}
 
 
 class ViewerError(GolfEnvError):

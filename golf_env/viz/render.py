@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from golf_env.errors import ConfigError
-from golf_env.viz.scene import ClubGeometry, ClubPose
+from golf_env.viz.scene import COLOURS, ClubGeometry, ClubPose
 
 
 @dataclass(frozen=True)
@@ -43,9 +43,6 @@ CAMERAS = {
 #: what a frame can draw (``Renderer(parts=...)``)
 PARTS = ("ground", "ball", "target", "grip", "shaft", "head", "trail")
 
-COLOURS = {"background": (0.86, 0.91, 0.96), "ground": (0.36, 0.58, 0.30), "ball": (0.97, 0.97, 0.97),
-           "target": (0.95, 0.85, 0.20), "grip": (0.08, 0.08, 0.08), "shaft": (0.55, 0.57, 0.62),
-           "head": (0.15, 0.16, 0.19), "face": (0.75, 0.20, 0.15), "trail": (0.10, 0.35, 0.85)}
 
 
 def _vtk():

@@ -41,6 +41,12 @@ FACE_CUT = 0.016
 HOSEL_LENGTH = 0.035
 
 
+#: the drawing's colours (RGB in [0, 1]), one palette for every renderer
+COLOURS = {"background": (0.86, 0.91, 0.96), "ground": (0.36, 0.58, 0.30), "ball": (0.97, 0.97, 0.97),
+           "target": (0.95, 0.85, 0.20), "grip": (0.08, 0.08, 0.08), "shaft": (0.55, 0.57, 0.62),
+           "head": (0.15, 0.16, 0.19), "face": (0.75, 0.20, 0.15), "trail": (0.10, 0.35, 0.85)}
+
+
 @dataclass(frozen=True)
 class HeadMesh:
     """A driver-shaped head in its own frame H (m): an ellipsoid body whose front is cut flat by the
