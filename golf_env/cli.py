@@ -7,7 +7,7 @@
     golf-env mocap SWING.c3d --grip-markers A,B,C --head-markers D,E,F [--calibration TRIAL.c3d | --marker-set M.yaml
                   | --address spec] --out DIR
     golf-env mocap SWING.c3d --list
-    golf-env validate [--clubs driver-S,driver-X] [--motions default,iron-byron] [--elements 16] --out DIR
+    golf-env validate [--clubs driver-S,driver-X] [--motions default,iron-byron] [--inertia second-order] [--elements 16] --out DIR
     golf-env robot-test [--clubs A,B] [--profiles P,Q] [--motions CSV_OR_DIR ...] [--repeats 10] --out DIR
     golf-env robot-test --recorded MOCAP_DIR_OR_C3D ... [--grip-markers ... --head-markers ...] --out DIR
     golf-env robot-test --policy MODEL.zip --env golf_env/RobotSwing-v0 [--clubs ...] --out DIR
@@ -201,6 +201,7 @@ def _cmd_validate(args) -> int:
     import json
 
     from golf_env.club.catalog import load_club
+    from golf_env.dynamics.model import ModelOptions
     from golf_env.robots import get_motion
 
     from golf_env.validation.compare import compare_swing, plot_deformation, table
@@ -215,7 +216,8 @@ def _cmd_validate(args) -> int:
             club = load_club(club_name.strip())
             for motion_name in args.motions.split(","):
                 motion = get_motion(motion_name.strip(), club)
-                r = compare_swing(club, motion, n_elements=args.elements, dt=args.dt, start=args.start)
+                r = compare_swing(club, motion, n_elements=args.elements, dt=args.dt, start=args.start,
+                                  options=ModelOptions(second_order_inertia=args.inertia == "second-order"))
                 plot = f"deformation-{club.name}-{motion.name}.png"
                 plot_deformation(r, out / plot)
                 plots.append(plot)
@@ -559,6 +561,9 @@ def build_parser() -> argparse.ArgumentParser:
                     help="how both models start: undeformed, moving rigidly with the club frame (rest, default), "
                          "or bent in quasi-static equilibrium under gravity and the frame's acceleration (the right "
                          "start for a motion that starts moving)")
+    va.add_argument("--inertia", choices=["first-order", "second-order"], default="first-order",
+                    help="the reduced model's head inertial forces: first order in the deflections (default) or "
+                         "second order (ModelOptions.second_order_inertia; README, validation)")
     va.add_argument("--elements", type=number(4, 64, "elements", integer=True), default=16,
                     help="beam elements of the reference (default 16)")
     va.add_argument("--dt", type=number(0.0, 1e-3, "s", lo_open=True), default=1e-4,

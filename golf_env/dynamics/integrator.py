@@ -30,6 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from golf_env.dynamics.drive import FRAME, N_COEFF, N_DRIVE, drive_of_frame
+from golf_env.dynamics.head_inertia import head_second_order
 
 try:  # numba is a core dependency; the fallback keeps the package importable without it
     import numba
@@ -113,9 +114,10 @@ def _stage(b0, L, kf, g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad):
             Gw[(i * m + i) * L + l] += damp[i]
 
 
-def _accel(L, q, v, w2, Aw, Gw, fw, out):
+def _accel(L, q, v, w2, Aw, Gw, fw, out, dn, hd, hs):
     """out = fw - Omega^2 q - Aw q - Gw v for every lane of the flat blocks (entry i of lane l at
-    i L + l); one member (L = 1) accumulates each row in a register."""
+    i L + l), then the head's second-order inertial forces (``head_inertia``: hd its arrays, skipped
+    when its mass hd[0] is 0; hs = (scratch, I1, I2)); one member (L = 1) accumulates each row in a register."""
     m = w2.shape[0]
     if L == 1:
         for i in range(m):
@@ -123,14 +125,16 @@ def _accel(L, q, v, w2, Aw, Gw, fw, out):
             for j in range(m):
                 a -= Aw[i * m + j] * q[j] + Gw[i * m + j] * v[j]
             out[i] = a
-        return
-    for i in range(m):
-        for l in range(L):
-            out[i * L + l] = fw[i * L + l] - w2[i] * q[i * L + l]
-        for j in range(m):
-            ij = (i * m + j) * L
+    else:
+        for i in range(m):
             for l in range(L):
-                out[i * L + l] -= Aw[ij + l] * q[j * L + l] + Gw[ij + l] * v[j * L + l]
+                out[i * L + l] = fw[i * L + l] - w2[i] * q[i * L + l]
+            for j in range(m):
+                ij = (i * m + j) * L
+                for l in range(L):
+                    out[i * L + l] -= Aw[ij + l] * q[j * L + l] + Gw[ij + l] * v[j * L + l]
+    if hd[0] > 0.0:
+        head_second_order(L, q, v, dn, hd[0], hd[1], hd[2], hd[3], hd[4], hd[5], out, hs[0], hs[1], hs[2])
 
 
 def point_W(q, v, o, st, dn, kf, kb, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, out):
@@ -308,6 +312,7 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
                fr, g, h, first,
                w2, damp, Kf, KfT, Ff, FfT, Gf, GfT,
                pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L,
+               hm, hc, hI, hP, hJ, hH,
                ball_radius, window, stop_after, strike_speed, last,
                Y, Ydd, Dn, FTr, n_done, dcur, kcur, dnorm, lanes):
     """Advance every RUNNING member by ``(S - 1) / 2`` steps: fr (S, B, 24) the packed club frames
@@ -359,6 +364,8 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
         views = (Aw.reshape((mm, L)), Gw.reshape((mm, L)), fw.reshape((m, L)), dn[: 12 * L].reshape((12, L)),
                  dn[12 * L: 15 * L].reshape((3, L)), KfT, FfT, GfT)
         face = np.empty(9)
+        hd = (hm, hc, hI, hP, hJ, hH)
+        hs = (np.empty((21 + m, m)), np.empty((3, 3)), np.empty((3, 3)))
         bad = np.zeros(L, dtype=np.bool_)
         live = np.zeros(L, dtype=np.bool_)
         nlive = 0
@@ -398,26 +405,26 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
                                 FTr[b, 0, 3 + a] = df[b, DF_V + a]
                     continue
                 _stage(b0, L, fr[0], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
-                _accel(L, q, v, w2, Aw, Gw, fw, a1)
+                _accel(L, q, v, w2, Aw, Gw, fw, a1, dn, hd, hs)
             else:
                 _stage(b0, L, fr[2 * n - 1], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
                 for p in range(m * L):
                     v2[p] = v[p] + hh * a1[p]
                     qt[p] = q[p] + hh * v[p]
-                _accel(L, qt, v2, w2, Aw, Gw, fw, a2)
+                _accel(L, qt, v2, w2, Aw, Gw, fw, a2, dn, hd, hs)
                 for p in range(m * L):
                     v3[p] = v[p] + hh * a2[p]
                     qt[p] = q[p] + hh * v2[p]
-                _accel(L, qt, v3, w2, Aw, Gw, fw, a3)
+                _accel(L, qt, v3, w2, Aw, Gw, fw, a3, dn, hd, hs)
                 _stage(b0, L, fr[2 * n], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
                 for p in range(m * L):
                     vt[p] = v[p] + h * a3[p]
                     qt[p] = q[p] + h * v3[p]
-                _accel(L, qt, vt, w2, Aw, Gw, fw, a4)
+                _accel(L, qt, vt, w2, Aw, Gw, fw, a4, dn, hd, hs)
                 for p in range(m * L):
                     q[p] += h / 6.0 * (v[p] + 2.0 * v2[p] + 2.0 * v3[p] + vt[p])
                     v[p] += h / 6.0 * (a1[p] + 2.0 * a2[p] + 2.0 * a3[p] + a4[p])
-                _accel(L, q, v, w2, Aw, Gw, fw, a1)
+                _accel(L, q, v, w2, Aw, Gw, fw, a1, dn, hd, hs)
             # per-member bookkeeping at node n of the interval (global node k0 + n)
             kn = fr[2 * n]
             for l in range(L):

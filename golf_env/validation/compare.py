@@ -24,7 +24,7 @@ import numpy as np
 
 from golf_env.club import ClubSpec
 from golf_env.constants import INCH
-from golf_env.dynamics.model import ClubModel
+from golf_env.dynamics.model import ClubModel, ModelOptions
 from golf_env.errors import ConfigError
 from golf_env.frequency import bending_frequencies_hz
 from golf_env.impact import find_impact
@@ -56,9 +56,11 @@ def frequency_test(club, n_elements: int = 32) -> dict:
             "relative_difference": (ref / reduced - 1).tolist()}
 
 
-def compare_swing(club, motion, n_elements: int = 16, dt: float = 1e-4, start: str = "rest") -> dict:
+def compare_swing(club, motion, n_elements: int = 16, dt: float = 1e-4, start: str = "rest",
+                  options: ModelOptions | None = None) -> dict:
     """Impact metrics of both models on ``motion`` (started as the module docstring says), their wall
-    times and ratio, and the frequency guard; a ConfigError when the guard fails."""
+    times and ratio, and the frequency guard; a ConfigError when the guard fails. ``options``: the
+    reduced model's (default ``ModelOptions()``)."""
     from golf_env.validation.reference import simulate_reference
 
     club = undamped(club)
@@ -66,7 +68,7 @@ def compare_swing(club, motion, n_elements: int = 16, dt: float = 1e-4, start: s
     if max(abs(x) for x in guard["relative_difference"]) > FREQUENCY_TOLERANCE:
         raise ConfigError(f"the two models' frequency tests differ by more than {FREQUENCY_TOLERANCE:.1%} ({guard})",
                           club.name, "club")
-    model = ClubModel.build(club)
+    model = ClubModel.build(club, options)
     state = "rest" if start == "rest" else "quasi-static"
     red = find_impact(simulate(model=model, motion=motion, initial_state=state))
     if not red.impact:
@@ -91,7 +93,8 @@ def compare_swing(club, motion, n_elements: int = 16, dt: float = 1e-4, start: s
                    "within_goal": bool(abs(diff) <= GOAL[unit])}
     return {"club": club.name, "motion": motion.name, "metrics": rows, "frequency_test": guard,
             "reference": {"n_elements": n_elements, "dt_s": dt, "wall_s": ref_swing.wall_s}, "start": start,
-            "reduced": {"modes": model.n_modes, "dt_s": 1e-3, "wall_s": t_red},
+            "reduced": {"modes": model.n_modes, "dt_s": 1e-3, "wall_s": t_red,
+                        "second_order_inertia": model.options.second_order_inertia},
             "speed_ratio": ref_swing.wall_s / t_red, "tracks": tracks, "impact_time_s": {"reduced": red["time_s"],
                                                                                          "reference": ref["time_s"]}}
 

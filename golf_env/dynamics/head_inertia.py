@@ -1,0 +1,333 @@
+"""The head's inertial forces to second order in the deflections (a numba kernel of the integrator).
+
+The linear model (``golf_env.dynamics.model``) keeps the head's inertial forces to first order in
+the modal coordinates: constant mass, the gyroscopic and inertial stiffness of the moving frame,
+and the geometric stiffness of its rigid-body loads acting through its second-order position. Its
+kinematics are second order (the foreshortening, the tip rotation ``phi = J q + 1/2 q^T H q``, the
+CG swung through ``exp(phi~) c``), so the consistent dynamics also keep the forces *quadratic* in
+``(q, qd, qdd)``: the Coriolis force of the head's radial (foreshortening) velocity in the
+spinning frame, the Euler and centrifugal forces on its second-order displacement, the
+configuration-dependent mass, and their rotational counterparts. This module adds them.
+
+Derivation (C frame; modal q, u = qd; the head of mass ``m``, CG offset ``c`` and inertia ``I0``
+about its CG, both in C at rest). Its CG is ``p = p0 + P q + s(q)``, ``P = P_tip - c~ J``, with
+the second-order part
+
+    s = 1/2 (q^T H_f q) e_x + phi2 x c + 1/2 phi1 x (phi1 x c),   phi1 = J q,  phi2_a = 1/2 q^T H_a q,
+
+its Jacobian ``P + S(q)`` (``S q'`` = ds/dt), its rotation ``R = exp(phi~)`` with angular velocity
+``w = J u + D2(q) u``, ``D2 u = (q^T H_a u)_a + 1/2 phi1 x J u``. d'Alembert on the rigid head,
+``Q = -(P + S)^T m a - (J + D2)^T (I_C Omega' + Omega x I_C Omega)`` with ``I_C = R I0 R^T``, expanded
+in orders of (q, u, qdd) and truncated after the second: the linear model holds orders 0 and 1, so
+the terms added are
+
+    dQ = -m (P^T a2 + S^T a1) - J^T N2 - D2^T N1,     dM = m (P^T S + S^T P) + J^T (I0 D2 + I1 J) + D2^T I0 J,
+
+with ``a1 = E P q + 2 omega x P u``, ``a2 = E s + 2 omega x s' + s''`` (``E x = alpha x x + omega x
+(omega x x)``, ``s''`` the part quadratic in u) and ``N1``, ``N2`` the first- and second-order parts
+of the head's inertial moment (``I1 = [phi1~, I0]``, ``I2`` the second-order part of ``R I0 R^T``).
+The accelerations solve ``(1 + dM) qdd = f + dQ`` by Cholesky (dM is first order in q: its norm
+reaches 0.3-0.4 of the unit modal mass on hard swings of a soft shaft). A test checks dQ and dM against the
+second-order Taylor coefficients of the exact rigid-body force on the same kinematics.
+
+Cubic terms are left out on purpose: the kinematics are exact to second order only, and keeping the
+cubic part of the head's force on them (a consistent expansion needs third-order kinematics for
+that) moves club speed 0.06-0.3 m/s further from the beam-element reference.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+try:
+    import numba
+
+    _HAVE_NUMBA = True
+except ImportError:  # pragma: no cover
+    _HAVE_NUMBA = False
+
+def _cross(a0, a1, a2, b0, b1, b2):
+    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+
+
+def _mat(I, x0, x1, x2):
+    return (I[0, 0] * x0 + I[0, 1] * x1 + I[0, 2] * x2, I[1, 0] * x0 + I[1, 1] * x1 + I[1, 2] * x2,
+            I[2, 0] * x0 + I[2, 1] * x1 + I[2, 2] * x2)
+
+
+def _comm(f0, f1, f2, I0, out):
+    """out = phi~ I0 - I0 phi~ (3, 3)."""
+    for j in range(3):
+        # phi~ (I0 e_j) - I0 (phi x e_j)
+        a0, a1, a2 = _cross(f0, f1, f2, I0[0, j], I0[1, j], I0[2, j])
+        e0 = 1.0 if j == 0 else 0.0
+        e1 = 1.0 if j == 1 else 0.0
+        e2 = 1.0 if j == 2 else 0.0
+        b0, b1, b2 = _cross(f0, f1, f2, e0, e1, e2)
+        b0, b1, b2 = _mat(I0, b0, b1, b2)
+        out[0, j] = a0 - b0
+        out[1, j] = a1 - b1
+        out[2, j] = a2 - b2
+
+
+def head_second_order(L, q, v, dn, hm, hc, hI, hP, hJ, hH, acc, scr, I1, I2):
+    """Add the head's second-order inertial forces to every lane's accelerations (in place).
+
+    q, v, acc: flat lane blocks (entry i of lane l at i L + l); acc holds the linear model's
+    accelerations f on entry and ``(1 + dM)^-1 (f + dQ)`` on exit. dn: the stage's drive (15 per lane,
+    coefficient k of lane l at k L + l): A (0:3), alpha (3:6), omega (12:15). hm (kg), hc (3,) CG
+    offset in C (m), hI (3, 3) inertia in C (kg m^2), hP (3, m) tip translation, hJ (3, m) tip
+    rotation, hH (4, m, m) foreshortening and rotation Hessians (``ClubModel.point_map(cg)``).
+    scr (``scratch(m)``), I1 and I2 (3, 3): scratch. A lane whose mass matrix is not positive definite
+    (a deflection far outside the model's range) gets NaN accelerations, which the integrator flags
+    as divergence.
+    """
+    m = hJ.shape[1]
+    c0, c1, c2 = hc[0], hc[1], hc[2]
+    for l in range(L):
+        for i in range(m):
+            scr[8, i] = q[i * L + l]
+            scr[9, i] = v[i * L + l]
+        # Hessian products: rows 0-3 H_k q, rows 4-7 H_k u (eight independent sums: no latency chain)
+        for j in range(m):
+            s0 = s1 = s2 = s3 = s4 = s5 = s6 = s7 = 0.0
+            for i in range(m):
+                qi, ui = scr[8, i], scr[9, i]
+                h0, h1, h2, h3 = hH[0, j, i], hH[1, j, i], hH[2, j, i], hH[3, j, i]
+                s0 += h0 * qi
+                s1 += h1 * qi
+                s2 += h2 * qi
+                s3 += h3 * qi
+                s4 += h0 * ui
+                s5 += h1 * ui
+                s6 += h2 * ui
+                s7 += h3 * ui
+            scr[0, j], scr[1, j], scr[2, j], scr[3, j] = s0, s1, s2, s3
+            scr[4, j], scr[5, j], scr[6, j], scr[7, j] = s4, s5, s6, s7
+        p10 = p11 = p12 = 0.0  # phi1 = J q
+        w10 = w11 = w12 = 0.0  # omega1 = J u
+        t0 = t1 = t2 = 0.0  # P_tip q
+        r0 = r1 = r2 = 0.0  # P_tip u
+        fq = fu = fuu = 0.0
+        f20 = f21 = f22 = 0.0  # phi2 = 1/2 q^T H_a q
+        g10 = g11 = g12 = 0.0  # q^T H_a u
+        g20 = g21 = g22 = 0.0  # u^T H_a u
+        for j in range(m):
+            qj, uj = scr[8, j], scr[9, j]
+            p10 += hJ[0, j] * qj
+            p11 += hJ[1, j] * qj
+            p12 += hJ[2, j] * qj
+            w10 += hJ[0, j] * uj
+            w11 += hJ[1, j] * uj
+            w12 += hJ[2, j] * uj
+            t0 += hP[0, j] * qj
+            t1 += hP[1, j] * qj
+            t2 += hP[2, j] * qj
+            r0 += hP[0, j] * uj
+            r1 += hP[1, j] * uj
+            r2 += hP[2, j] * uj
+            fq += qj * scr[0, j]
+            fu += uj * scr[0, j]
+            fuu += uj * scr[4, j]
+            f20 += 0.5 * qj * scr[1, j]
+            f21 += 0.5 * qj * scr[2, j]
+            f22 += 0.5 * qj * scr[3, j]
+            g10 += uj * scr[1, j]
+            g11 += uj * scr[2, j]
+            g12 += uj * scr[3, j]
+            g20 += uj * scr[5, j]
+            g21 += uj * scr[6, j]
+            g22 += uj * scr[7, j]
+        A0, A1, A2 = dn[0 * L + l], dn[1 * L + l], dn[2 * L + l]
+        al0, al1, al2 = dn[3 * L + l], dn[4 * L + l], dn[5 * L + l]
+        o0, o1, o2 = dn[12 * L + l], dn[13 * L + l], dn[14 * L + l]
+        # second-order CG displacement s, its rate s' and the u-quadratic part of s''
+        pc0, pc1, pc2 = _cross(p10, p11, p12, c0, c1, c2)  # phi1 x c
+        wc0, wc1, wc2 = _cross(w10, w11, w12, c0, c1, c2)  # omega1 x c
+        x0, x1, x2 = _cross(p10, p11, p12, pc0, pc1, pc2)
+        y0, y1, y2 = _cross(f20, f21, f22, c0, c1, c2)
+        s0, s1, s2 = 0.5 * fq + y0 + 0.5 * x0, y1 + 0.5 * x1, y2 + 0.5 * x2
+        x0, x1, x2 = _cross(w10, w11, w12, pc0, pc1, pc2)
+        y0, y1, y2 = _cross(p10, p11, p12, wc0, wc1, wc2)
+        z0, z1, z2 = _cross(g10, g11, g12, c0, c1, c2)
+        sd0, sd1, sd2 = fu + z0 + 0.5 * (x0 + y0), z1 + 0.5 * (x1 + y1), z2 + 0.5 * (x2 + y2)
+        x0, x1, x2 = _cross(w10, w11, w12, wc0, wc1, wc2)
+        z0, z1, z2 = _cross(g20, g21, g22, c0, c1, c2)
+        sdd0, sdd1, sdd2 = fuu + z0 + x0, z1 + x1, z2 + x2
+        # a2 = E s + 2 omega x s' + s''
+        x0, x1, x2 = _cross(o0, o1, o2, s0, s1, s2)
+        y0, y1, y2 = _cross(o0, o1, o2, x0, x1, x2)
+        z0, z1, z2 = _cross(al0, al1, al2, s0, s1, s2)
+        x0, x1, x2 = _cross(o0, o1, o2, sd0, sd1, sd2)
+        a20, a21, a22 = z0 + y0 + 2.0 * x0 + sdd0, z1 + y1 + 2.0 * x1 + sdd1, z2 + y2 + 2.0 * x2 + sdd2
+        # a1 = E (P q) + 2 omega x (P u), P q = P_tip q + phi1 x c
+        e0, e1, e2 = t0 + pc0, t1 + pc1, t2 + pc2
+        x0, x1, x2 = _cross(o0, o1, o2, e0, e1, e2)
+        y0, y1, y2 = _cross(o0, o1, o2, x0, x1, x2)
+        z0, z1, z2 = _cross(al0, al1, al2, e0, e1, e2)
+        x0, x1, x2 = _cross(o0, o1, o2, r0 + wc0, r1 + wc1, r2 + wc2)
+        a10, a11, a12 = z0 + y0 + 2.0 * x0, z1 + y1 + 2.0 * x1, z2 + y2 + 2.0 * x2
+        # the head's inertial moment, first (N1) and second (N2) order parts
+        _comm(p10, p11, p12, hI, I1)
+        _comm(f20, f21, f22, hI, I2)
+        for j in range(3):  # + 1/2 phi1~^2 I0 + 1/2 I0 phi1~^2 - phi1~ I0 phi1~, column j
+            ej0 = 1.0 if j == 0 else 0.0
+            ej1 = 1.0 if j == 1 else 0.0
+            ej2 = 1.0 if j == 2 else 0.0
+            b0, b1, b2 = _cross(p10, p11, p12, hI[0, j], hI[1, j], hI[2, j])
+            b0, b1, b2 = _cross(p10, p11, p12, b0, b1, b2)  # phi1~^2 I0 e_j
+            d0, d1, d2 = _cross(p10, p11, p12, ej0, ej1, ej2)
+            k0, k1, k2 = _cross(p10, p11, p12, d0, d1, d2)
+            k0, k1, k2 = _mat(hI, k0, k1, k2)  # I0 phi1~^2 e_j
+            n0, n1, n2 = _mat(hI, d0, d1, d2)
+            n0, n1, n2 = _cross(p10, p11, p12, n0, n1, n2)  # phi1~ I0 phi1~ e_j
+            I2[0, j] += 0.5 * (b0 + k0) - n0
+            I2[1, j] += 0.5 * (b1 + k1) - n1
+            I2[2, j] += 0.5 * (b2 + k2) - n2
+        wv0 = g10 + 0.5 * (p11 * w12 - p12 * w11)  # w2 = D2 u
+        wv1 = g11 + 0.5 * (p12 * w10 - p10 * w12)
+        wv2 = g12 + 0.5 * (p10 * w11 - p11 * w10)
+        Io0, Io1, Io2 = _mat(hI, o0, o1, o2)
+        x0, x1, x2 = _cross(o0, o1, o2, w10, w11, w12)  # omega x omega1
+        n10, n11, n12 = _mat(hI, x0, x1, x2)
+        y0, y1, y2 = _mat(I1, al0, al1, al2)
+        n10, n11, n12 = n10 + y0, n11 + y1, n12 + y2
+        z0, z1, z2 = _mat(hI, w10, w11, w12)
+        k0, k1, k2 = _mat(I1, o0, o1, o2)
+        y0, y1, y2 = _cross(o0, o1, o2, z0 + k0, z1 + k1, z2 + k2)
+        n10, n11, n12 = n10 + y0, n11 + y1, n12 + y2
+        y0, y1, y2 = _cross(w10, w11, w12, Io0, Io1, Io2)
+        n10, n11, n12 = n10 + y0, n11 + y1, n12 + y2
+        # N2 = I0 (omega x w2 + g2) + I1 (omega x omega1) + I2 alpha + omega x (I0 w2 + I1 omega1 + I2 omega)
+        #      + omega1 x (I0 omega1 + I1 omega) + w2 x I0 omega
+        y0, y1, y2 = _cross(o0, o1, o2, wv0, wv1, wv2)
+        n20, n21, n22 = _mat(hI, y0 + g20, y1 + g21, y2 + g22)
+        y0, y1, y2 = _mat(I1, x0, x1, x2)
+        n20, n21, n22 = n20 + y0, n21 + y1, n22 + y2
+        y0, y1, y2 = _mat(I2, al0, al1, al2)
+        n20, n21, n22 = n20 + y0, n21 + y1, n22 + y2
+        b0, b1, b2 = _mat(hI, wv0, wv1, wv2)
+        d0, d1, d2 = _mat(I1, w10, w11, w12)
+        e0, e1, e2 = _mat(I2, o0, o1, o2)
+        y0, y1, y2 = _cross(o0, o1, o2, b0 + d0 + e0, b1 + d1 + e1, b2 + d2 + e2)
+        n20, n21, n22 = n20 + y0, n21 + y1, n22 + y2
+        y0, y1, y2 = _cross(w10, w11, w12, z0 + k0, z1 + k1, z2 + k2)
+        n20, n21, n22 = n20 + y0, n21 + y1, n22 + y2
+        y0, y1, y2 = _cross(wv0, wv1, wv2, Io0, Io1, Io2)
+        n20, n21, n22 = n20 + y0, n21 + y1, n22 + y2
+        # dQ = -m (P^T a2 + S^T a1) - J^T N2 - D2^T N1, as coefficients of the rows of P_tip, J, H_f q, H_a q:
+        #   P^T x = P_tip^T x + J^T (c x x);  D2^T y = sum_a y_a H_a q + 1/2 J^T (y x phi1);
+        #   S^T x = x_0 H_f q + sum_a (c x x)_a H_a q + 1/2 J^T ((phi1.c) x + (phi1.x) c - 2 (c.x) phi1)
+        cp = p10 * c0 + p11 * c1 + p12 * c2
+        ca1 = c0 * a10 + c1 * a11 + c2 * a12
+        pa1 = p10 * a10 + p11 * a11 + p12 * a12
+        ta0, ta1, ta2 = _cross(c0, c1, c2, a20, a21, a22)
+        tb0, tb1, tb2 = _cross(c0, c1, c2, a10, a11, a12)
+        tn0, tn1, tn2 = _cross(n10, n11, n12, p10, p11, p12)
+        vj0 = -hm * (ta0 + 0.5 * (cp * a10 + pa1 * c0 - 2.0 * ca1 * p10)) - n20 - 0.5 * tn0
+        vj1 = -hm * (ta1 + 0.5 * (cp * a11 + pa1 * c1 - 2.0 * ca1 * p11)) - n21 - 0.5 * tn1
+        vj2 = -hm * (ta2 + 0.5 * (cp * a12 + pa1 * c2 - 2.0 * ca1 * p12)) - n22 - 0.5 * tn2
+        gf = -hm * a10
+        gh0, gh1, gh2 = -hm * tb0 - n10, -hm * tb1 - n11, -hm * tb2 - n12
+        for j in range(m):
+            scr[10, j] = acc[j * L + l] - hm * (hP[0, j] * a20 + hP[1, j] * a21 + hP[2, j] * a22) + (
+                hJ[0, j] * vj0 + hJ[1, j] * vj1 + hJ[2, j] * vj2) + scr[0, j] * gf + (
+                scr[1, j] * gh0 + scr[2, j] * gh1 + scr[3, j] * gh2)
+        # (1 + dM) qdd = f + dQ with dM = P^T X + X^T P + J^T Y + Y^T J, X = m S, Y = I0 D2 + 1/2 I1 J (columns j:
+        # P e_j = P_tip e_j + J e_j x c, S e_j, D2 e_j = H q e_j + 1/2 phi1 x J e_j), solved by Cholesky
+        for j in range(m):
+            jx0, jx1, jx2 = hJ[0, j], hJ[1, j], hJ[2, j]
+            hx, hx0, hx1, hx2 = scr[0, j], scr[1, j], scr[2, j], scr[3, j]
+            jc0, jc1, jc2 = _cross(jx0, jx1, jx2, c0, c1, c2)
+            scr[12, j], scr[13, j], scr[14, j] = hP[0, j] + jc0, hP[1, j] + jc1, hP[2, j] + jc2
+            x0, x1, x2 = _cross(jx0, jx1, jx2, pc0, pc1, pc2)
+            y0, y1, y2 = _cross(p10, p11, p12, jc0, jc1, jc2)
+            z0, z1, z2 = _cross(hx0, hx1, hx2, c0, c1, c2)
+            scr[15, j] = hm * (hx + z0 + 0.5 * (x0 + y0))
+            scr[16, j] = hm * (z1 + 0.5 * (x1 + y1))
+            scr[17, j] = hm * (z2 + 0.5 * (x2 + y2))
+            d0 = hx0 + 0.5 * (p11 * jx2 - p12 * jx1)
+            d1 = hx1 + 0.5 * (p12 * jx0 - p10 * jx2)
+            d2 = hx2 + 0.5 * (p10 * jx1 - p11 * jx0)
+            b0, b1, b2 = _mat(hI, d0, d1, d2)
+            e0, e1, e2 = _mat(I1, jx0, jx1, jx2)
+            scr[18, j], scr[19, j], scr[20, j] = b0 + 0.5 * e0, b1 + 0.5 * e1, b2 + 0.5 * e2
+        for i in range(m):
+            for j in range(i + 1):
+                x = 1.0 if i == j else 0.0
+                for k in range(3):
+                    x += (scr[12 + k, i] * scr[15 + k, j] + scr[15 + k, i] * scr[12 + k, j]
+                          + hJ[k, i] * scr[18 + k, j] + scr[18 + k, i] * hJ[k, j])
+                scr[21 + i, j] = x
+        ok = True  # Cholesky in place (lower triangle); row 11 keeps the reciprocal pivots
+        for j in range(m):
+            x = scr[21 + j, j]
+            for k in range(j):
+                x -= scr[21 + j, k] * scr[21 + j, k]
+            if not x > 0.0:  # not positive definite: the deflection is far outside the model's range
+                ok = False
+                break
+            r = 1.0 / np.sqrt(x)
+            scr[11, j] = r
+            for i in range(j + 1, m):
+                y = scr[21 + i, j]
+                for k in range(j):
+                    y -= scr[21 + i, k] * scr[21 + j, k]
+                scr[21 + i, j] = y * r
+        if not ok:
+            for j in range(m):
+                acc[j * L + l] = np.nan  # flagged as divergence by the integrator
+            continue
+        for i in range(m):  # forward and back substitution, in row 10
+            x = scr[10, i]
+            for k in range(i):
+                x -= scr[21 + i, k] * scr[10, k]
+            scr[10, i] = x * scr[11, i]
+        for i in range(m - 1, -1, -1):
+            x = scr[10, i]
+            for k in range(i + 1, m):
+                x -= scr[21 + k, i] * scr[10, k]
+            scr[10, i] = x * scr[11, i]
+        for j in range(m):
+            acc[j * L + l] = scr[10, j]
+
+
+if _HAVE_NUMBA:
+    _inline = numba.njit(cache=True, inline="always")
+    _cross = _inline(_cross)
+    _mat = _inline(_mat)
+    _comm = _inline(_comm)
+    # called once per stage and chunk of lanes, not inlined: inlined in the integrator's five stage calls
+    # of two kernels it tripled their compile time
+    head_second_order = numba.njit(cache=True)(head_second_order)
+    _head_second_order_call = head_second_order
+else:  # pragma: no cover
+    _head_second_order_call = head_second_order
+
+
+def scratch(m: int) -> np.ndarray:
+    """The kernel's scratch block for m modes."""
+    return np.zeros((21 + m, m))
+
+
+def head_arrays(model) -> tuple:
+    """(hm, hc, hI, hP, hJ, hH) of ``head_second_order`` for a ``ClubModel``; hm = 0 when the model's
+    ``second_order_inertia`` is off (the kernel then skips the head's terms)."""
+    raw = model.raw
+    cg = model.point_map(model.club.head.cg)
+    hm = float(model.club.head.mass) if model.options.second_order_inertia else 0.0
+    return (hm, cg.c, np.ascontiguousarray(raw["IC"], dtype=float), cg.P, cg.J, cg.H)
+
+
+def accelerations(model, q, qd, drive, f) -> np.ndarray:
+    """``(1 + dM)^-1 (f + dQ)`` for one state: modal q, qd (m,), drive coefficients (15,) and the
+    linear model's accelerations f (m,) (the kernel's evaluation, for tests and diagnostics)."""
+    hm, hc, hI, hP, hJ, hH = head_arrays(model)
+    acc = np.array(f, dtype=float)
+    m = acc.size
+    if hm == 0.0:  # switched off: the kernel adds nothing (integrator._accel)
+        return acc
+    _head_second_order_call(1, np.asarray(q, dtype=float), np.asarray(qd, dtype=float),
+                            np.asarray(drive, dtype=float), hm, hc, hI, hP, hJ, hH, acc, scratch(m),
+                            np.zeros((3, 3)), np.zeros((3, 3)))
+    return acc
