@@ -39,6 +39,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from golf_env.geometry import skew
+
 try:
     import numba
 
@@ -70,14 +72,15 @@ def _comm(f0, f1, f2, I0, out):
         out[2, j] = a2 - b2
 
 
-def head_second_order(L, q, v, dn, hm, hc, hI, hP, hJ, hH, acc, scr, I1, I2):
+def head_second_order(L, q, v, dn, hm, hc, hI, hP, hJ, hH, hT, acc, scr, I1, I2):
     """Add the head's second-order inertial forces to every lane's accelerations (in place).
 
     q, v, acc: flat lane blocks (entry i of lane l at i L + l); acc holds the linear model's
     accelerations f on entry and ``(1 + dM)^-1 (f + dQ)`` on exit. dn: the stage's drive (15 per lane,
-    coefficient k of lane l at k L + l): A (0:3), alpha (3:6), omega (12:15). hm (kg), hc (3,) CG
+    coefficient k of lane l at k L + l): alpha (3:6) and omega (12:15) are read. hm (kg), hc (3,) CG
     offset in C (m), hI (3, 3) inertia in C (kg m^2), hP (3, m) tip translation, hJ (3, m) tip
-    rotation, hH (4, m, m) foreshortening and rotation Hessians (``ClubModel.point_map(cg)``).
+    rotation, hH (4, m, m) foreshortening and rotation Hessians (``ClubModel.point_map(cg)``), hT
+    (m, m, m) the mass change per coordinate (``mass_tensor``).
     scr (``scratch(m)``), I1 and I2 (3, 3): scratch. A lane whose mass matrix is not positive definite
     (a deflection far outside the model's range) gets NaN accelerations, which the integrator flags
     as divergence.
@@ -138,7 +141,7 @@ def head_second_order(L, q, v, dn, hm, hc, hI, hP, hJ, hH, acc, scr, I1, I2):
             g20 += uj * scr[5, j]
             g21 += uj * scr[6, j]
             g22 += uj * scr[7, j]
-        A0, A1, A2 = dn[0 * L + l], dn[1 * L + l], dn[2 * L + l]
+        # (the frame's translational acceleration A acts only through S q: the linear model's geometric stiffness)
         al0, al1, al2 = dn[3 * L + l], dn[4 * L + l], dn[5 * L + l]
         o0, o1, o2 = dn[12 * L + l], dn[13 * L + l], dn[14 * L + l]
         # second-order CG displacement s, its rate s' and the u-quadratic part of s''
@@ -233,32 +236,16 @@ def head_second_order(L, q, v, dn, hm, hc, hI, hP, hJ, hH, acc, scr, I1, I2):
             scr[10, j] = acc[j * L + l] - hm * (hP[0, j] * a20 + hP[1, j] * a21 + hP[2, j] * a22) + (
                 hJ[0, j] * vj0 + hJ[1, j] * vj1 + hJ[2, j] * vj2) + scr[0, j] * gf + (
                 scr[1, j] * gh0 + scr[2, j] * gh1 + scr[3, j] * gh2)
-        # (1 + dM) qdd = f + dQ with dM = P^T X + X^T P + J^T Y + Y^T J, X = m S, Y = I0 D2 + 1/2 I1 J (columns j:
-        # P e_j = P_tip e_j + J e_j x c, S e_j, D2 e_j = H q e_j + 1/2 phi1 x J e_j), solved by Cholesky
-        for j in range(m):
-            jx0, jx1, jx2 = hJ[0, j], hJ[1, j], hJ[2, j]
-            hx, hx0, hx1, hx2 = scr[0, j], scr[1, j], scr[2, j], scr[3, j]
-            jc0, jc1, jc2 = _cross(jx0, jx1, jx2, c0, c1, c2)
-            scr[12, j], scr[13, j], scr[14, j] = hP[0, j] + jc0, hP[1, j] + jc1, hP[2, j] + jc2
-            x0, x1, x2 = _cross(jx0, jx1, jx2, pc0, pc1, pc2)
-            y0, y1, y2 = _cross(p10, p11, p12, jc0, jc1, jc2)
-            z0, z1, z2 = _cross(hx0, hx1, hx2, c0, c1, c2)
-            scr[15, j] = hm * (hx + z0 + 0.5 * (x0 + y0))
-            scr[16, j] = hm * (z1 + 0.5 * (x1 + y1))
-            scr[17, j] = hm * (z2 + 0.5 * (x2 + y2))
-            d0 = hx0 + 0.5 * (p11 * jx2 - p12 * jx1)
-            d1 = hx1 + 0.5 * (p12 * jx0 - p10 * jx2)
-            d2 = hx2 + 0.5 * (p10 * jx1 - p11 * jx0)
-            b0, b1, b2 = _mat(hI, d0, d1, d2)
-            e0, e1, e2 = _mat(I1, jx0, jx1, jx2)
-            scr[18, j], scr[19, j], scr[20, j] = b0 + 0.5 * e0, b1 + 0.5 * e1, b2 + 0.5 * e2
+        # (1 + dM) qdd = f + dQ: dM is linear in q, dM = sum_r q_r hT[r] (``mass_tensor``; lower triangle)
         for i in range(m):
             for j in range(i + 1):
-                x = 1.0 if i == j else 0.0
-                for k in range(3):
-                    x += (scr[12 + k, i] * scr[15 + k, j] + scr[15 + k, i] * scr[12 + k, j]
-                          + hJ[k, i] * scr[18 + k, j] + scr[18 + k, i] * hJ[k, j])
-                scr[21 + i, j] = x
+                scr[21 + i, j] = 0.0
+            scr[21 + i, i] = 1.0
+        for r in range(m):
+            qr = scr[8, r]
+            for i in range(m):
+                for j in range(i + 1):
+                    scr[21 + i, j] += qr * hT[r, i, j]
         ok = True  # Cholesky in place (lower triangle); row 11 keeps the reciprocal pivots
         for j in range(m):
             x = scr[21 + j, j]
@@ -299,7 +286,7 @@ if _HAVE_NUMBA:
     _comm = _inline(_comm)
     # called once per stage and chunk of lanes, not inlined: inlined in the integrator's five stage calls
     # of two kernels it tripled their compile time
-    head_second_order = numba.njit(cache=True)(head_second_order)
+    head_second_order = numba.njit(cache=True, fastmath={"reassoc", "contract", "arcp"})(head_second_order)
     _head_second_order_call = head_second_order
 else:  # pragma: no cover
     _head_second_order_call = head_second_order
@@ -310,24 +297,46 @@ def scratch(m: int) -> np.ndarray:
     return np.zeros((21 + m, m))
 
 
+def mass_tensor(m_h, c, I0, P_tip, J, H) -> np.ndarray:
+    """T (m, m, m) with the head's mass change ``dM(q) = sum_r q_r T[r]`` (dM is linear in q):
+    ``dM = m_h (P^T S + S^T P) + J^T Y + Y^T J``, ``Y = I0 D2 + 1/2 I1 J``, for q = e_r; P = P_tip - c~ J,
+    S e_j = (H_f q)_j e_x + h_j x c + 1/2 (J_j x (phi1 x c) + phi1 x (J_j x c)),
+    D2 e_j = h_j + 1/2 phi1 x J_j, I1 = phi1~ I0 - I0 phi1~, phi1 = J e_r, h_j = ((H_a q)_j)_a."""
+    m = J.shape[1]
+    P = P_tip + np.cross(J.T, c).T  # P e_j = P_tip e_j + J e_j x c
+    T = np.zeros((m, m, m))
+    for r in range(m):
+        f1 = J[:, r]
+        hf, hp = H[0][:, r], H[1:][:, :, r]  # (m,), (3, m)
+        pc = np.cross(f1, c)
+        S = (np.outer(np.array([1.0, 0.0, 0.0]), hf) + np.cross(hp.T, c).T
+             + 0.5 * (np.cross(J.T, pc).T + np.cross(f1, np.cross(J.T, c)).T))
+        D2 = hp + 0.5 * np.cross(f1, J.T).T
+        I1 = skew(f1) @ I0 - I0 @ skew(f1)
+        Y = I0 @ D2 + 0.5 * I1 @ J
+        T[r] = m_h * (P.T @ S + S.T @ P) + J.T @ Y + Y.T @ J
+    return T
+
+
 def head_arrays(model) -> tuple:
-    """(hm, hc, hI, hP, hJ, hH) of ``head_second_order`` for a ``ClubModel``; hm = 0 when the model's
+    """(hm, hc, hI, hP, hJ, hH, hT) of ``head_second_order`` for a ``ClubModel``; hm = 0 when the model's
     ``second_order_inertia`` is off (the kernel then skips the head's terms)."""
     raw = model.raw
     cg = model.point_map(model.club.head.cg)
     hm = float(model.club.head.mass) if model.options.second_order_inertia else 0.0
-    return (hm, cg.c, np.ascontiguousarray(raw["IC"], dtype=float), cg.P, cg.J, cg.H)
+    hI = np.ascontiguousarray(raw["IC"], dtype=float)
+    return (hm, cg.c, hI, cg.P, cg.J, cg.H, np.ascontiguousarray(mass_tensor(hm, cg.c, hI, cg.P, cg.J, cg.H)))
 
 
 def accelerations(model, q, qd, drive, f) -> np.ndarray:
     """``(1 + dM)^-1 (f + dQ)`` for one state: modal q, qd (m,), drive coefficients (15,) and the
     linear model's accelerations f (m,) (the kernel's evaluation, for tests and diagnostics)."""
-    hm, hc, hI, hP, hJ, hH = head_arrays(model)
+    hm, hc, hI, hP, hJ, hH, hT = head_arrays(model)
     acc = np.array(f, dtype=float)
     m = acc.size
     if hm == 0.0:  # switched off: the kernel adds nothing (integrator._accel)
         return acc
     _head_second_order_call(1, np.asarray(q, dtype=float), np.asarray(qd, dtype=float),
-                            np.asarray(drive, dtype=float), hm, hc, hI, hP, hJ, hH, acc, scratch(m),
+                            np.asarray(drive, dtype=float), hm, hc, hI, hP, hJ, hH, hT, acc, scratch(m),
                             np.zeros((3, 3)), np.zeros((3, 3)))
     return acc

@@ -134,7 +134,7 @@ def _accel(L, q, v, w2, Aw, Gw, fw, out, dn, hd, hs):
                 for l in range(L):
                     out[i * L + l] -= Aw[ij + l] * q[j * L + l] + Gw[ij + l] * v[j * L + l]
     if hd[0] > 0.0:
-        head_second_order(L, q, v, dn, hd[0], hd[1], hd[2], hd[3], hd[4], hd[5], out, hs[0], hs[1], hs[2])
+        head_second_order(L, q, v, dn, hd[0], hd[1], hd[2], hd[3], hd[4], hd[5], hd[6], out, hs[0], hs[1], hs[2])
 
 
 def point_W(q, v, o, st, dn, kf, kb, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, out):
@@ -312,7 +312,7 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
                fr, g, h, first,
                w2, damp, Kf, KfT, Ff, FfT, Gf, GfT,
                pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L,
-               hm, hc, hI, hP, hJ, hH,
+               hm, hc, hI, hP, hJ, hH, hT,
                ball_radius, window, stop_after, strike_speed, last,
                Y, Ydd, Dn, FTr, n_done, dcur, kcur, dnorm, lanes):
     """Advance every RUNNING member by ``(S - 1) / 2`` steps: fr (S, B, 24) the packed club frames
@@ -364,7 +364,7 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
         views = (Aw.reshape((mm, L)), Gw.reshape((mm, L)), fw.reshape((m, L)), dn[: 12 * L].reshape((12, L)),
                  dn[12 * L: 15 * L].reshape((3, L)), KfT, FfT, GfT)
         face = np.empty(9)
-        hd = (hm, hc, hI, hP, hJ, hH)
+        hd = (hm, hc, hI, hP, hJ, hH, hT)
         hs = (np.empty((21 + m, m)), np.empty((3, 3)), np.empty((3, 3)))
         bad = np.zeros(L, dtype=np.bool_)
         live = np.zeros(L, dtype=np.bool_)
