@@ -279,6 +279,26 @@ def head_second_order(L, q, v, dn, hm, hc, hI, hP, hJ, hH, hT, acc, scr, I1, I2)
             acc[j * L + l] = scr[10, j]
 
 
+def unpack(hp, m):
+    """(hm, hc, hI, hP, hJ, hH, hT) views of a ``head_pack`` for m modes (hm = 0 and empty arrays when off)."""
+    hm = hp[0]
+    k = 1 if hm > 0.0 else 0
+    sizes = (3 * k, 9 * k, 3 * m * k, 3 * m * k, 4 * m * m * k, m * m * m * k)
+    o = 1
+    c = hp[o: o + sizes[0]]
+    o += sizes[0]
+    i0 = hp[o: o + sizes[1]].reshape((3 * k, 3 * k))
+    o += sizes[1]
+    p = hp[o: o + sizes[2]].reshape((3 * k, m * k))
+    o += sizes[2]
+    j = hp[o: o + sizes[3]].reshape((3 * k, m * k))
+    o += sizes[3]
+    h = hp[o: o + sizes[4]].reshape((4 * k, m * k, m * k))
+    o += sizes[4]
+    t = hp[o: o + sizes[5]].reshape((m * k, m * k, m * k))
+    return hm, c, i0, p, j, h, t
+
+
 if _HAVE_NUMBA:
     _inline = numba.njit(cache=True, inline="always")
     _cross = _inline(_cross)
@@ -288,6 +308,7 @@ if _HAVE_NUMBA:
     # of two kernels it tripled their compile time
     head_second_order = numba.njit(cache=True, fastmath={"reassoc", "contract", "arcp"})(head_second_order)
     _head_second_order_call = head_second_order
+    unpack = numba.njit(cache=True)(unpack)
 else:  # pragma: no cover
     _head_second_order_call = head_second_order
 
@@ -326,6 +347,15 @@ def head_arrays(model) -> tuple:
     hm = float(model.club.head.mass) if model.options.second_order_inertia else 0.0
     hI = np.ascontiguousarray(raw["IC"], dtype=float)
     return (hm, cg.c, hI, cg.P, cg.J, cg.H, np.ascontiguousarray(mass_tensor(hm, cg.c, hI, cg.P, cg.J, cg.H)))
+
+
+def head_pack(model) -> np.ndarray:
+    """``head_arrays`` packed in one flat array (the integrator's argument: one array unboxes faster
+    than seven); ``unpack`` returns the views. Just [0.0] when the terms are off."""
+    a = head_arrays(model)
+    if a[0] == 0.0:
+        return np.zeros(1)
+    return np.concatenate([np.array([a[0]])] + [np.ravel(x) for x in a[1:]])
 
 
 def accelerations(model, q, qd, drive, f) -> np.ndarray:

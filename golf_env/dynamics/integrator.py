@@ -30,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from golf_env.dynamics.drive import FRAME, N_COEFF, N_DRIVE, drive_of_frame
-from golf_env.dynamics.head_inertia import head_second_order
+from golf_env.dynamics.head_inertia import head_second_order, unpack
 
 try:  # numba is a core dependency; the fallback keeps the package importable without it
     import numba
@@ -312,7 +312,7 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
                fr, g, h, first,
                w2, damp, Kf, KfT, Ff, FfT, Gf, GfT,
                pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L,
-               hm, hc, hI, hP, hJ, hH, hT,
+               hpack,
                ball_radius, window, stop_after, strike_speed, last,
                Y, Ydd, Dn, FTr, n_done, dcur, kcur, dnorm, lanes):
     """Advance every RUNNING member by ``(S - 1) / 2`` steps: fr (S, B, 24) the packed club frames
@@ -364,8 +364,9 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
         views = (Aw.reshape((mm, L)), Gw.reshape((mm, L)), fw.reshape((m, L)), dn[: 12 * L].reshape((12, L)),
                  dn[12 * L: 15 * L].reshape((3, L)), KfT, FfT, GfT)
         face = np.empty(9)
-        hd = (hm, hc, hI, hP, hJ, hH, hT)
-        hs = (np.empty((21 + m, m)), np.empty((3, 3)), np.empty((3, 3)))
+        hd = unpack(hpack, m)
+        ms = m if hpack[0] > 0.0 else 0
+        hs = (np.empty((21 + ms, ms)), np.empty((3, 3)), np.empty((3, 3)))
         bad = np.zeros(L, dtype=np.bool_)
         live = np.zeros(L, dtype=np.bool_)
         nlive = 0

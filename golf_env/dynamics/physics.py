@@ -23,7 +23,7 @@ import numpy as np
 
 from golf_env.constants import BALL_RADIUS, IMPACT_WINDOW
 from golf_env.dynamics import integrator as ig
-from golf_env.dynamics.head_inertia import head_arrays
+from golf_env.dynamics.head_inertia import head_pack
 from golf_env.dynamics.drive import FRAME, N_COEFF, N_DRIVE, FrameKinematics, drives_of_frames, pack_frames
 from golf_env.dynamics.model import ClubModel
 from golf_env.dynamics.outputs import club_energies, grip_wrench, head_rotation, shaft_centreline
@@ -110,8 +110,8 @@ class ClubPhysics:
         self.last_node = np.full(n, np.iinfo(np.int64).max, dtype=np.int64)
         # the kernel's arguments that are the same arrays at every call (updated in place)
         self._state = (self.y, self.ydd, self.node, self.status, self._di, self._df, self._yprev, self.bracket)
-        self._head = model.derived("head_arrays", lambda: head_arrays(model))
-        self._const = (*self._sys, *self._pm, *self._head, self.ball_radius, self.window)
+        self._head = model.derived("head_pack", lambda: head_pack(model))
+        self._const = (*self._sys, *self._pm, self._head, self.ball_radius, self.window)
         self._outs = (self._n_done, self._dcur, self._kcur, self._dnorm)
 
     # ---- state -----------------------------------------------------------------------------------
