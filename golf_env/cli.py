@@ -86,7 +86,7 @@ def _cmd_simulate(args) -> int:
         if hand != club.head.handedness:
             club = club.for_hand(hand)
             print(f"note: the {hand}-handed robot swings the mirror-image club {club.name}")
-        opts = ModelOptions(n_modes=args.modes)
+        opts = ModelOptions(n_modes=args.modes, second_order_inertia=args.inertia == "second-order")
         result = simulate(club, motion, dt=args.dt, options=opts, full_history=True)
         report = find_impact(result).check_physical(f"club {args.club}, motion {args.motion}")
         report.to_json(out / "impact.json")
@@ -476,6 +476,13 @@ def _size(text: str):
     return w, h
 
 
+def _inertia(parser) -> None:
+    """The model's ``--inertia`` option (``ModelOptions.second_order_inertia``)."""
+    parser.add_argument("--inertia", choices=["first-order", "second-order"], default="first-order",
+                        help="the head's inertial forces in the reduced model: first order in the deflections "
+                             "(default) or second order (ModelOptions.second_order_inertia; README, validation)")
+
+
 def _output(parser, default: str) -> None:
     """The --out / --overwrite pair of a command that writes a result folder."""
     parser.add_argument("--out", default=default, help=f"output folder (default: {default})")
@@ -501,6 +508,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"RK4 step in s, at most 1e-3 (default {DEFAULT_DT})")
     s.add_argument("--modes", type=number(1, 40, "modes", integer=True), default=9,
                    help="retained modes of the club (default 9)")
+    _inertia(s)
     s.set_defaults(func=_cmd_simulate)
     f = sub.add_parser("frequency", help="virtual shaft-frequency test (cpm)",
                        description="Clamp the butt, hang a tip weight, report the first bending frequency in cpm.")
@@ -561,9 +569,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="how both models start: undeformed, moving rigidly with the club frame (rest, default), "
                          "or bent in quasi-static equilibrium under gravity and the frame's acceleration (the right "
                          "start for a motion that starts moving)")
-    va.add_argument("--inertia", choices=["first-order", "second-order"], default="first-order",
-                    help="the reduced model's head inertial forces: first order in the deflections (default) or "
-                         "second order (ModelOptions.second_order_inertia; README, validation)")
+    _inertia(va)
     va.add_argument("--elements", type=number(4, 64, "elements", integer=True), default=16,
                     help="beam elements of the reference (default 16)")
     va.add_argument("--dt", type=number(0.0, 1e-3, "s", lo_open=True), default=1e-4,

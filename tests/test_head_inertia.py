@@ -194,3 +194,33 @@ def test_jacobi_integral_conserved_in_steady_rotation():
     assert swing > 1e-2
     assert np.max(np.abs(J - J[0])) / swing < 1e-3  # measured 2.7e-4 (RK4, 1e-4 s)
     assert np.max(np.abs(linear - linear[0])) / swing > 0.1  # measured 0.22
+
+
+def test_simulate_inertia_option_round_trips(tmp_path):
+    """``golf-env simulate --inertia second-order`` runs the second-order model, and its result folder
+    reloads with the option: on the default swing the head's second-order forces add 0.15 m/s of club
+    speed on driver-S (the beam elements' measure of what the first-order model misses: 0.11-0.2)."""
+    import json
+
+    from golf_env.cli import main
+    from golf_env.impact import find_impact
+    from golf_env.simulate import load_result
+
+    assert main(["simulate", "--inertia", "second-order", "--out", str(tmp_path / "so")]) == 0
+    assert load_result(tmp_path / "so").model.options.second_order_inertia is True
+    second = json.loads((tmp_path / "so" / "impact.json").read_text())["club_speed_mps"]
+    gain = second - find_impact(simulate(get_club("driver-S"), "default"))["club_speed_mps"]
+    assert 0.1 < gain < 0.2
+
+
+def test_beyond_range_is_a_divergence_naming_the_model():
+    """A deflection far beyond the second-order model's range (a 0.6 m tip bend) loses the mass matrix's
+    positive definiteness: the swing raises, its message naming the option, and never returns NaN."""
+    from golf_env.errors import SimulationError
+
+    model = ClubModel.build(get_club("driver-S"), ModelOptions(gravity=0.0, second_order_inertia=True))
+    q0 = model.quasi_static(np.r_[0.0, 3.0, 2.0, np.zeros(12)])
+    q0 *= 0.6 / np.linalg.norm(model.tip_displacement(q0)[0])
+    with pytest.raises(SimulationError, match="second_order_inertia"):
+        simulate(model=model, motion=HeldGripMotion(address_rotation(model.club.head.lie), duration=0.05),
+                 initial_state=np.r_[q0, np.zeros(model.n_modes)])

@@ -235,7 +235,9 @@ class ClubPhysics:
         if bad.size:
             b = int(bad[0])
             what = f"member {b} of {self.n}" if self.n > 1 else source
-            raise SimulationError(f"integration diverged ({what}; step {self.dt:g} s; reduce dt or n_modes)",
+            hint = ("; or, with second_order_inertia, the shaft bent beyond the second-order model's range (its "
+                    "mass matrix lost positive definiteness)") if self.model.options.second_order_inertia else ""
+            raise SimulationError(f"integration diverged ({what}; step {self.dt:g} s; reduce dt or n_modes{hint})",
                                   float(self.time[b] + self.dt * self._n_done[b]), float(self._dnorm[b]))
 
     # ---- accessors (current node of each member) ---------------------------------------------------
