@@ -224,3 +224,23 @@ def test_beyond_range_is_a_divergence_naming_the_model():
     with pytest.raises(SimulationError, match="second_order_inertia"):
         simulate(model=model, motion=HeldGripMotion(address_rotation(model.club.head.lie), duration=0.05),
                  initial_state=np.r_[q0, np.zeros(model.n_modes)])
+
+
+@pytest.mark.parametrize("n", [3, 12])
+def test_batch_members_equal_single_swings(n):
+    """The second-order terms per lane: members of a batch (3 lanes: loops; 12: BLAS assembly) strike
+    exactly as the same swings one at a time."""
+    from golf_env.impact import find_impact, find_impacts
+    from golf_env.motion import DefaultSwing, MotionBatch
+    from golf_env.simulate import simulate_batch
+
+    model = ClubModel.build(get_club("driver-L"), SECOND)
+    base = DefaultSwing(model.club)
+    k = n // 3
+    mb = MotionBatch(base, speed_scale=[0.97, 1.0, 1.03] * k, time_shift=[0.0, 0.001, -0.002] * k,
+                     offset=[[0, 0, 0], [0.002, -0.001, 0.0], [0.0, 0.0, 0.003]] * k)
+    reps = find_impacts(simulate_batch(model=model, motions=mb, parallel=False))
+    for b in range(3):
+        one = find_impact(simulate(model=model, motion=mb.member(b)))
+        for key in ("club_speed_mps", "face_angle_deg", "dynamic_loft_deg", "lead_deflection_m"):
+            assert reps[b][key] == pytest.approx(one[key], rel=1e-10, abs=1e-12), key
