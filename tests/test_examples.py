@@ -24,7 +24,7 @@ EXPECT = {
     "view_swing.py": "swing.mp4",
     "policy_robot_test.py": "of 3 struck",
     "swing_tuning_recorded.py": "tuned toward 110 mph",
-    "second_order_inertia.py": "second order minus first order",
+    "head_models.py": "impact metrics of each head treatment",
 }
 
 

@@ -119,6 +119,13 @@ def test_validate_command_writes_the_table_and_json(tmp_path):
     d_so, d_fo = so["metrics"]["club_speed_mps"]["difference"], m["club_speed_mps"]["difference"]
     assert abs(d_so) < 0.06 and d_so - d_fo > 0.1
     assert abs(so["metrics"]["club_path_deg"]["difference"]) < 0.05 < abs(m["club_path_deg"]["difference"])
+    # --inertia exact: the head on its exact tip pose and the shaft's exact potential meet every goal (16
+    # elements: speed -0.007 m/s, face -0.007, loft change +0.019 deg, lead -0.10 mm)
+    assert main(["validate", "--elements", "8", "--dt", "2e-4", "--inertia", "exact", "--out", str(tmp_path / "v3")]) == 0
+    ex = json.loads((tmp_path / "v3" / "comparison.json").read_text())[0]
+    assert ex["reduced"]["exact_head"] is True
+    for k, v in ex["metrics"].items():
+        assert v["within_goal"], (k, v["difference"])
 
 
 class SpinUp:

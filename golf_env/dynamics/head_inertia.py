@@ -344,7 +344,8 @@ def head_arrays(model) -> tuple:
     ``second_order_inertia`` is off (the kernel then skips the head's terms)."""
     raw = model.raw
     cg = model.point_map(model.club.head.cg)
-    hm = float(model.club.head.mass) if model.options.second_order_inertia else 0.0
+    o = model.options
+    hm = float(model.club.head.mass) if o.second_order_inertia and not o.exact_head else 0.0
     hI = np.ascontiguousarray(raw["IC"], dtype=float)
     return (hm, cg.c, hI, cg.P, cg.J, cg.H, np.ascontiguousarray(mass_tensor(hm, cg.c, hI, cg.P, cg.J, cg.H)))
 

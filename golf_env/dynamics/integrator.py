@@ -30,6 +30,8 @@ from __future__ import annotations
 import numpy as np
 
 from golf_env.dynamics.drive import FRAME, N_COEFF, N_DRIVE, drive_of_frame
+from golf_env.dynamics.exact_head import exact_head_accel, unpack_exact
+from golf_env.dynamics.exact_head import scratch as exact_scratch
 from golf_env.dynamics.head_inertia import head_second_order, unpack
 
 try:  # numba is a core dependency; the fallback keeps the package importable without it
@@ -114,10 +116,11 @@ def _stage(b0, L, kf, g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad):
             Gw[(i * m + i) * L + l] += damp[i]
 
 
-def _accel(L, q, v, w2, Aw, Gw, fw, out, dn, hd, hs):
+def _accel(L, q, v, w2, Aw, Gw, fw, out, dn, hd, hs, xp, xv, xs):
     """out = fw - Omega^2 q - Aw q - Gw v for every lane of the flat blocks (entry i of lane l at
     i L + l), then the head's second-order inertial forces (``head_inertia``: hd its arrays, skipped
-    when its mass hd[0] is 0; hs = (scratch, I1, I2)); one member (L = 1) accumulates each row in a register."""
+    when its mass hd[0] is 0; hs = (scratch, I1, I2)) or the exact head (``exact_head``: xp its packed
+    arrays, xv their views, xs its scratch); one member (L = 1) accumulates each row in a register."""
     m = w2.shape[0]
     if L == 1:
         for i in range(m):
@@ -135,6 +138,8 @@ def _accel(L, q, v, w2, Aw, Gw, fw, out, dn, hd, hs):
                     out[i * L + l] -= Aw[ij + l] * q[j * L + l] + Gw[ij + l] * v[j * L + l]
     if hd[0] > 0.0:
         head_second_order(L, q, v, dn, hd[0], hd[1], hd[2], hd[3], hd[4], hd[5], hd[6], out, hs[0], hs[1], hs[2])
+    elif xp[0] > 0.0:
+        exact_head_accel(L, q, v, dn, xv, out, xs)
 
 
 def point_W(q, v, o, st, dn, kf, kb, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, out):
@@ -312,7 +317,7 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
                fr, g, h, first,
                w2, damp, Kf, KfT, Ff, FfT, Gf, GfT,
                pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L,
-               hpack,
+               hpack, xpack,
                ball_radius, window, stop_after, strike_speed, last,
                Y, Ydd, Dn, FTr, n_done, dcur, kcur, dnorm, lanes):
     """Advance every RUNNING member by ``(S - 1) / 2`` steps: fr (S, B, 24) the packed club frames
@@ -367,6 +372,8 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
         hd = unpack(hpack, m)
         ms = m if hpack[0] > 0.0 else 0
         hs = (np.empty((21 + ms, ms)), np.empty((3, 3)), np.empty((3, 3)))
+        xs = exact_scratch(xpack, m)
+        xv = unpack_exact(xpack, m)
         bad = np.zeros(L, dtype=np.bool_)
         live = np.zeros(L, dtype=np.bool_)
         nlive = 0
@@ -406,26 +413,26 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
                                 FTr[b, 0, 3 + a] = df[b, DF_V + a]
                     continue
                 _stage(b0, L, fr[0], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
-                _accel(L, q, v, w2, Aw, Gw, fw, a1, dn, hd, hs)
+                _accel(L, q, v, w2, Aw, Gw, fw, a1, dn, hd, hs, xpack, xv, xs)
             else:
                 _stage(b0, L, fr[2 * n - 1], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
                 for p in range(m * L):
                     v2[p] = v[p] + hh * a1[p]
                     qt[p] = q[p] + hh * v[p]
-                _accel(L, qt, v2, w2, Aw, Gw, fw, a2, dn, hd, hs)
+                _accel(L, qt, v2, w2, Aw, Gw, fw, a2, dn, hd, hs, xpack, xv, xs)
                 for p in range(m * L):
                     v3[p] = v[p] + hh * a2[p]
                     qt[p] = q[p] + hh * v2[p]
-                _accel(L, qt, v3, w2, Aw, Gw, fw, a3, dn, hd, hs)
+                _accel(L, qt, v3, w2, Aw, Gw, fw, a3, dn, hd, hs, xpack, xv, xs)
                 _stage(b0, L, fr[2 * n], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
                 for p in range(m * L):
                     vt[p] = v[p] + h * a3[p]
                     qt[p] = q[p] + h * v3[p]
-                _accel(L, qt, vt, w2, Aw, Gw, fw, a4, dn, hd, hs)
+                _accel(L, qt, vt, w2, Aw, Gw, fw, a4, dn, hd, hs, xpack, xv, xs)
                 for p in range(m * L):
                     q[p] += h / 6.0 * (v[p] + 2.0 * v2[p] + 2.0 * v3[p] + vt[p])
                     v[p] += h / 6.0 * (a1[p] + 2.0 * a2[p] + 2.0 * a3[p] + a4[p])
-                _accel(L, q, v, w2, Aw, Gw, fw, a1, dn, hd, hs)
+                _accel(L, q, v, w2, Aw, Gw, fw, a1, dn, hd, hs, xpack, xv, xs)
             # per-member bookkeeping at node n of the interval (global node k0 + n)
             kn = fr[2 * n]
             for l in range(L):
@@ -516,10 +523,17 @@ else:  # pragma: no cover
 
 
 def system_arrays(model):
-    """The model's matrices in the layouts the kernel reads (both row blocks and BLAS transposes)."""
+    """The model's matrices in the layouts the kernel reads (both row blocks and BLAS transposes); with
+    ``exact_head`` those of the club without its head (the kernel adds the head)."""
     m = model.n_modes
-    Kf = np.ascontiguousarray(model.K.reshape(N_DRIVE, m * m))
-    Gf = np.ascontiguousarray(model.G.reshape(3, m * m))
-    Ff = np.ascontiguousarray(model.F)
+    if model.options.exact_head:
+        from golf_env.dynamics.exact_head import shaft_system
+
+        K, G, F = shaft_system(model)
+    else:
+        K, G, F = model.K, model.G, model.F
+    Kf = np.ascontiguousarray(K.reshape(N_DRIVE, m * m))
+    Gf = np.ascontiguousarray(G.reshape(3, m * m))
+    Ff = np.ascontiguousarray(F)
     return (np.ascontiguousarray(model.omega2), np.ascontiguousarray(model.damping), Kf, np.ascontiguousarray(Kf.T),
             Ff, np.ascontiguousarray(Ff.T), Gf, np.ascontiguousarray(Gf.T))

@@ -107,6 +107,11 @@ class ModelOptions:
         a swing that rings hard (a recording from address, 16 cm of lead-lag) it moves face angle
         0.2 deg and lead 9 mm away from them: quadratic forces without the cubic ones get the ringing
         frequency's amplitude dependence wrong (README, validation).
+    exact_head : bool
+        The head as an exact rigid body on its exact tip pose and the shaft's exact potential energy
+        (``golf_env.dynamics.exact_head``: closed form in the tip's six coordinates), the rest the linear
+        model without its head. Replaces ``second_order_inertia`` (it includes those terms and all
+        higher ones). Off by default.
     gravity : float
         Gravitational acceleration (m/s^2) along -Z_W; 0 switches gravity off.
     """
@@ -119,6 +124,7 @@ class ModelOptions:
     rotary_inertia: bool = True
     second_order_rotation: bool = True
     second_order_inertia: bool = False
+    exact_head: bool = False
     gravity: float = GRAVITY
 
 

@@ -23,6 +23,7 @@ import numpy as np
 
 from golf_env.constants import BALL_RADIUS, IMPACT_WINDOW
 from golf_env.dynamics import integrator as ig
+from golf_env.dynamics.exact_head import exact_pack
 from golf_env.dynamics.head_inertia import head_pack
 from golf_env.dynamics.drive import FRAME, N_COEFF, N_DRIVE, FrameKinematics, drives_of_frames, pack_frames
 from golf_env.dynamics.model import ClubModel
@@ -111,7 +112,8 @@ class ClubPhysics:
         # the kernel's arguments that are the same arrays at every call (updated in place)
         self._state = (self.y, self.ydd, self.node, self.status, self._di, self._df, self._yprev, self.bracket)
         self._head = model.derived("head_pack", lambda: head_pack(model))
-        self._const = (*self._sys, *self._pm, self._head, self.ball_radius, self.window)
+        self._exact = model.derived("exact_pack", lambda: exact_pack(model))
+        self._const = (*self._sys, *self._pm, self._head, self._exact, self.ball_radius, self.window)
         self._outs = (self._n_done, self._dcur, self._kcur, self._dnorm)
 
     # ---- state -----------------------------------------------------------------------------------

@@ -1,0 +1,187 @@
+"""The exact head and shaft potential (golf_env.dynamics.exact_head) against an independent evaluation:
+the tip frame by parallel transport along the Ritz tangent, Jacobians and the shaft's energy gradient
+by finite differences; the energy it conserves; batches; and the beam elements on the default swing."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from golf_env.club.catalog import get_club
+from golf_env.club.head import address_rotation
+from golf_env.dynamics.basis import ShapeBasis
+from golf_env.dynamics.exact_head import accelerations, exact_pack, unpack_exact
+from golf_env.dynamics.model import ClubModel, ModelOptions, assemble_raw
+from golf_env.motion.base import HeldGripMotion
+from golf_env.simulate import simulate
+
+EXACT = ModelOptions(exact_head=True)
+
+
+def _vee(S):
+    return 0.5 * np.array([S[2, 1] - S[1, 2], S[0, 2] - S[2, 0], S[1, 0] - S[0, 1]])
+
+
+class Transported:
+    """The head on the tip frame transported along the tangent at 2,001 stations, the shaft's exact potential
+    by 40-point quadrature, all derivatives by central differences."""
+
+    def __init__(self, model):
+        self.m, club, opt = model, model.club, model.options
+        self.Phi, self.nb = model.Phi, opt.n_bend
+        sh = club.shaft
+        self.sc, self.L = sh.clamp, sh.length
+        B, T = ShapeBasis(opt.n_bend, 2, sh.clamp, sh.length), ShapeBasis(opt.n_torsion, 1, sh.clamp, sh.length)
+        self.sf = np.linspace(sh.clamp, sh.length, 2001)
+        self.b1f = B(self.sf, 1)
+        self.bL, self.tL = B(np.array([sh.length]))[0], T(np.array([sh.length]))[0]
+        bare = assemble_raw(sh, dataclasses.replace(club.head, mass=0.0, inertia=np.zeros((3, 3))), opt)
+        self.Ms, self.N = self.Phi.T @ bare["M"] @ self.Phi, bare["tension"]
+        self.s, self.wq = bare["s"], bare["wq"]
+        self.d1, self.d2 = B(self.s, 1), B(self.s, 2)
+        Dvv, Dww, _ = sh.bending_stiffness(self.s)
+        self.EI = 0.5 * (Dvv + Dww)
+        self.mh, self.c, self.I0 = club.head.mass, model.raw["cC"], model.raw["IC"]
+
+    def fields(self, q):
+        r = self.Phi @ q
+        return r[: self.nb], r[self.nb: 2 * self.nb], r[2 * self.nb:]
+
+    def pose(self, q):
+        a, b, c3 = self.fields(q)
+        vp, wp = self.b1f @ a, self.b1f @ b
+        t = np.stack([np.sqrt(1 - vp**2 - wp**2), vp, wp], 1)
+        ax = np.cross(t[:-1], t[1:])
+        sn, cs = np.linalg.norm(ax, axis=1), np.einsum("ij,ij->i", t[:-1], t[1:])
+        F = np.eye(3)
+        for R in Rotation.from_rotvec(ax / np.maximum(sn, 1e-300)[:, None] * np.arctan2(sn, cs)[:, None]).as_matrix():
+            F = R @ F
+        F = F @ Rotation.from_rotvec([self.tL @ c3, 0.0, 0.0]).as_matrix()
+        x = self.sc + np.sum(0.5 * (t[1:, 0] + t[:-1, 0]) * np.diff(self.sf))
+        return np.array([x, self.bL @ a, self.bL @ b]) + F @ self.c, F
+
+    def head(self, q, u, d):
+        al, om, A = d[3:6], d[12:15], d[0:3]
+        p, F = self.pose(q)
+        n, h, hu = q.size, 1e-6, 1e-4
+        Jp, Jw = np.zeros((3, n)), np.zeros((3, n))
+        for j in range(n):
+            e = np.zeros(n)
+            e[j] = h
+            (pp, Fp), (pm, Fm) = self.pose(q + e), self.pose(q - e)
+            Jp[:, j], Jw[:, j] = (pp - pm) / (2 * h), _vee((Fp - Fm) / (2 * h) @ F.T)
+        (pP, FP), (pM, FM) = self.pose(q + hu * u), self.pose(q - hu * u)
+
+        def rate(qq, ff):
+            return _vee((self.pose(qq + 1e-6 * u)[1] - self.pose(qq - 1e-6 * u)[1]) / 2e-6 @ ff.T)
+
+        pdd = (pP - 2 * p + pM) / hu**2
+        wdd = (rate(q + hu * u, FP) - rate(q - hu * u, FM)) / (2 * hu)
+        w0, pd = Jw @ u, Jp @ u
+        acc = A + np.cross(al, p) + np.cross(om, np.cross(om, p)) + 2 * np.cross(om, pd) + pdd
+        IC = F @ self.I0 @ F.T
+        Om = om + w0
+        N = IC @ (al + np.cross(om, w0) + wdd) + np.cross(Om, IC @ Om)
+        return -(Jp.T @ (self.mh * acc) + Jw.T @ N), self.mh * Jp.T @ Jp + Jw.T @ IC @ Jw
+
+    def potential(self, q, d):
+        """The shaft's exact potential beyond the linear model's."""
+        a, b, _ = self.fields(q)
+        vp, vpp, wp, wpp = self.d1 @ a, self.d2 @ a, self.d1 @ b, self.d2 @ b
+        s2 = vp**2 + wp**2
+        bend = (vp * vpp + wp * wpp) ** 2 / (1 - s2)  # |t'|^2 - v''^2 - w''^2
+        return self.wq @ (0.5 * self.EI * bend + (d[:12] @ self.N) * (1 - 0.5 * s2 - np.sqrt(1 - s2)))
+
+    def potential_force(self, q, d, h=1e-6):
+        return -np.array([(self.potential(q + h * e, d) - self.potential(q - h * e, d)) / (2 * h)
+                          for e in np.eye(q.size)])
+
+    def accelerations(self, q, u, d, f):
+        Q, Mh = self.head(q, u, d)
+        return np.linalg.solve(self.Ms + Mh, f + Q + self.potential_force(q, d))
+
+
+def _state(rng, scale=1.0):
+    q = scale * rng.normal(size=9) * np.array([0.06, 0.04, 0.001, 0.003, 0.001, 0.0006, 0.0006, 0.0001, 0.0001])
+    d = np.zeros(15)
+    d[:6] = rng.normal(size=6) * [300, 300, 300, 100, 100, 100]
+    om = rng.normal(size=3) * 30
+    d[12:15] = om
+    for k, (i, j) in enumerate([(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]):
+        d[6 + k] = om[i] * om[j]
+    return q, rng.normal(size=9), d, rng.normal(size=9) * 100
+
+
+@pytest.fixture(scope="module")
+def soft():
+    club = get_club("driver-L")
+    R = Rotation.from_rotvec([0.4, -0.7, 0.3]).as_matrix()  # an anisotropic head inertia off its axes
+    club = dataclasses.replace(club, head=dataclasses.replace(club.head, inertia=R @ np.diag([2e-4, 4.5e-4, 3.2e-4]) @ R.T))
+    return ClubModel.build(club, EXACT)
+
+
+@pytest.mark.parametrize("scale", [0.5, 1.5])
+def test_kernel_is_the_transported_head_and_exact_potential(soft, scale):
+    """Accelerations at swing-sized states (up to ~15 deg of tip slope, the shaft's tension and the frame's
+    full motion): the compiled closed form against the transported frame and differenced energy."""
+    q, u, d, f = _state(np.random.default_rng(int(10 * scale)), scale)
+    ref = Transported(soft).accelerations(q, u, d, f)
+    got = accelerations(soft, q, u, d, f)
+    assert np.abs(got - ref).max() < 1e-4 * np.abs(ref).max()
+
+
+def test_energy_is_conserved_in_free_vibration():
+    """Held still and let go from a 15 cm tip bend (no gravity, no damping): the kernel's equations are
+    Lagrange's for 1/2 qd^T (M_s + M_head(q)) qd + 1/2 q^T Omega^2 q + the shaft's exact potential, which
+    they conserve to the step's accuracy."""
+    club = get_club("driver-S")
+    club = dataclasses.replace(club, shaft=dataclasses.replace(club.shaft, damping_ratio=0.0))
+    model = ClubModel.build(club, ModelOptions(gravity=0.0, exact_head=True))
+    q0 = model.quasi_static(np.r_[0.0, 3.0, 2.0, np.zeros(12)])
+    q0 *= 0.15 / np.linalg.norm(model.tip_displacement(q0)[0])
+    r = simulate(model=model, motion=HeldGripMotion(address_rotation(club.head.lie), duration=0.12), dt=2e-5,
+                 initial_state=np.r_[q0, np.zeros(model.n_modes)], full_history=True)
+    oracle, z = Transported(model), np.zeros(15)
+    E, linear = [], []
+    for q, qd in zip(r.q[::300], r.qd[::300]):
+        M = oracle.Ms + oracle.head(q, np.zeros_like(q), z)[1]
+        strain = 0.5 * np.sum(model.omega2 * q**2)
+        E.append(0.5 * qd @ M @ qd + strain + oracle.potential(q, z))
+        linear.append(0.5 * qd @ qd + strain)
+    E, linear = np.array(E), np.array(linear)
+    assert np.ptp(E) < 1e-5 * E[0]
+    assert np.ptp(linear) > 1e-2 * E[0]
+
+
+def test_batch_members_equal_single_swings():
+    from golf_env.impact import find_impact, find_impacts
+    from golf_env.motion import DefaultSwing, MotionBatch
+    from golf_env.simulate import simulate_batch
+
+    model = ClubModel.build(get_club("driver-L"), EXACT)
+    mb = MotionBatch(DefaultSwing(model.club), speed_scale=[0.97, 1.0, 1.03] * 4, time_shift=[0.0, 0.001, -0.002] * 4)
+    reps = find_impacts(simulate_batch(model=model, motions=mb, parallel=False))  # 12 lanes: BLAS assembly
+    for b in range(3):
+        one = find_impact(simulate(model=model, motion=mb.member(b)))
+        for key in ("club_speed_mps", "face_angle_deg", "lead_deflection_m"):
+            assert reps[b][key] == pytest.approx(one[key], rel=1e-10, abs=1e-12)
+
+
+def test_pack_is_empty_when_off():
+    model = ClubModel.build(get_club("driver-S"))
+    xp = exact_pack(model)
+    assert xp.shape == (1,) and unpack_exact(xp, model.n_modes)[0] == 0.0
+    f = np.arange(model.n_modes, dtype=float)
+    assert np.array_equal(accelerations(model, np.ones(9), np.ones(9), np.ones(15), f), f)
+
+
+def test_slope_beyond_ninety_degrees_is_a_divergence():
+    from golf_env.errors import SimulationError
+
+    model = ClubModel.build(get_club("driver-S"), ModelOptions(gravity=0.0, exact_head=True))
+    q0 = model.quasi_static(np.r_[0.0, 3.0, 0.0, np.zeros(12)])
+    q0 *= 1.5 / np.linalg.norm(model.tip_displacement(q0)[0])  # a 1.5 m "deflection" of a 1.1 m shaft
+    with pytest.raises(SimulationError):
+        simulate(model=model, motion=HeldGripMotion(address_rotation(model.club.head.lie), duration=0.02),
+                 initial_state=np.r_[q0, np.zeros(model.n_modes)])
