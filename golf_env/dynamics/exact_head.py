@@ -123,26 +123,33 @@ def unpack_exact(xp, m):
     return mh, c, I0, Phi, rows, wg, d1, d2, EI, N, Ms, sc, nb, nt
 
 
-def scratch(xp, m):
+def scratch(xp, m, L=1):
     """The kernel's scratch: a block (raw fields, Z (6, m), the mass matrix, vectors) and the head's
     Jacobians Jw, Jp (3, 6), frame and inertia (3, 3), M_z (6, 6), M_z Z (6, m), Q_z (6) and the Gauss
-    loop's coefficients (10, n_gauss)."""
+    loop's coefficients (10, n_gauss), and each of L lanes' Cholesky factor (m, m) with its reciprocal
+    pivots (m)."""
     on = xp[0] > 0.0
     n = int(xp[1]) if on else 0
     k = 1 if on else 0
     ng = int(xp[4]) if on else 0
     return (np.zeros(((18 + m) * k, max(n, m, 6) * k)), np.zeros((3, 6)), np.zeros((3, 6)), np.zeros((3, 3)),
-            np.zeros((3, 3)), np.zeros((6, 6)), np.zeros((6, max(m, 6) * k)), np.zeros(6), np.zeros((10, ng)))
+            np.zeros((3, 3)), np.zeros((6, 6)), np.zeros((6, max(m, 6) * k)), np.zeros(6), np.zeros((10, ng)),
+            np.zeros((L * k, m * k, m * k)), np.zeros((L * k, m * k)))
 
 
-def exact_head_accel(L, q, v, dn, xv, acc, xs):
+def exact_head_accel(L, q, v, dn, xv, acc, xs, fresh):
     """Replace every lane's accelerations (xv = ``unpack_exact(exact_pack(model), m)``): on entry acc holds the headless linear model's right-hand side
     f (flat lane blocks, entry i of lane l at i L + l); on exit ``(M_s + Z^T M_z Z)^-1 (f + dU + Z^T Q_z)``
     (module docstring). dn: the stage's drive (A 0:3, alpha 3:6, omega products 6:12, omega 12:15). A lane
-    whose mass matrix is not positive definite, or whose slope reaches 90 deg, gets NaN (divergence)."""
+    whose mass matrix is not positive definite, or whose slope reaches 90 deg, gets NaN (divergence).
+
+    ``fresh``: factor the mass matrix (Cholesky, kept per lane in xs); otherwise solve with the kept factor
+    and one step of iterative refinement against the current matrix (the mass changes by ~1e-3 over a
+    step, so the error is ~1e-6 of it): the integrator factors at every node and reuses it for the next
+    step's three stages."""
     m = acc.shape[0] // L
     mh, c, I0, Phi, rows, wg, d1, d2, EI, Nt, Ms, sc, nb, nt = xv
-    scr, Jw, Jp, Fm, IC, Mz, MZ, Qz, cf = xs
+    scr, Jw, Jp, Fm, IC, Mz, MZ, Qz, cf, fac, rec = xs
     n = Phi.shape[0]
     ng = wg.shape[0]
     c0, c1, c2 = c[0], c[1], c[2]
@@ -406,46 +413,74 @@ def exact_head_accel(L, q, v, dn, xv, acc, xs):
                 for b_ in range(6):
                     x += Mz[a_, b_] * scr[R_Z + b_, j]
                 MZ[a_, j] = x
-        for i in range(m):
-            for j in range(i + 1):
-                x = Ms[i, j]
-                for a_ in range(6):
-                    x += scr[R_Z + a_, i] * MZ[a_, j]
-                scr[R_M + i, j] = x
-        ok = True
-        for j in range(m):
-            x = scr[R_M + j, j]
-            for kk in range(j):
-                x -= scr[R_M + j, kk] * scr[R_M + j, kk]
-            if not x > 0.0:
-                ok = False
-                break
-            rr = 1.0 / np.sqrt(x)
-            scr[R_X, j] = rr
-            for i in range(j + 1, m):
-                yy = scr[R_M + i, j]
-                for kk in range(j):
-                    yy -= scr[R_M + i, kk] * scr[R_M + j, kk]
-                scr[R_M + i, j] = yy * rr
-        if not ok:
+        if fresh:
+            for i in range(m):
+                for j in range(i + 1):
+                    x = Ms[i, j]
+                    for a_ in range(6):
+                        x += scr[R_Z + a_, i] * MZ[a_, j]
+                    fac[l, i, j] = x
+            ok = True
             for j in range(m):
-                acc[j * L + l] = np.nan
-            continue
-        for i in range(m):
-            x = scr[R_F, i]
-            for kk in range(i):
-                x -= scr[R_M + i, kk] * scr[R_F, kk]
-            scr[R_F, i] = x * scr[R_X, i]
-        for i in range(m - 1, -1, -1):
-            x = scr[R_F, i]
-            for kk in range(i + 1, m):
-                x -= scr[R_M + kk, i] * scr[R_F, kk]
-            scr[R_F, i] = x * scr[R_X, i]
+                x = fac[l, j, j]
+                for kk in range(j):
+                    x -= fac[l, j, kk] * fac[l, j, kk]
+                if not x > 0.0:
+                    ok = False
+                    break
+                rr = 1.0 / np.sqrt(x)
+                rec[l, j] = rr
+                for i in range(j + 1, m):
+                    yy = fac[l, i, j]
+                    for kk in range(j):
+                        yy -= fac[l, i, kk] * fac[l, j, kk]
+                    fac[l, i, j] = yy * rr
+            if not ok:
+                for j in range(m):
+                    rec[l, j] = np.nan  # the kept factor is unusable too
+                    acc[j * L + l] = np.nan
+                continue
+            _solve(fac[l], rec[l], scr[R_F], m)
+        else:
+            for j in range(m):
+                scr[R_X, j] = scr[R_F, j]
+            _solve(fac[l], rec[l], scr[R_F], m)  # x0 with the kept factor
+            # residual r - (M_s + Z^T M_z Z) x0, solved with the same factor and added
+            for a_ in range(6):
+                x = 0.0
+                for j in range(m):
+                    x += scr[R_Z + a_, j] * scr[R_F, j]
+                Qz[a_] = x  # Z x0
+            for i in range(m):
+                x = scr[R_X, i]
+                for j in range(m):
+                    x -= Ms[i, j] * scr[R_F, j]
+                for a_ in range(6):
+                    x -= MZ[a_, i] * Qz[a_]  # (M_z Z)^T (Z x0) = Z^T M_z Z x0 (M_z symmetric)
+                scr[R_M, i] = x
+            _solve(fac[l], rec[l], scr[R_M], m)
+            for j in range(m):
+                scr[R_F, j] += scr[R_M, j]
         for j in range(m):
             acc[j * L + l] = scr[R_F, j]
 
 
+def _solve(fac, rec, b, m):
+    """b <- (F F^T)^-1 b in place for a Cholesky factor F (lower triangle of fac, reciprocal pivots rec)."""
+    for i in range(m):
+        x = b[i]
+        for kk in range(i):
+            x -= fac[i, kk] * b[kk]
+        b[i] = x * rec[i]
+    for i in range(m - 1, -1, -1):
+        x = b[i]
+        for kk in range(i + 1, m):
+            x -= fac[kk, i] * b[kk]
+        b[i] = x * rec[i]
+
+
 if _HAVE_NUMBA:
+    _solve = numba.njit(cache=True, inline="always")(_solve)
     unpack_exact = numba.njit(cache=True)(unpack_exact)
     exact_head_accel = numba.njit(cache=True)(exact_head_accel)
     scratch = numba.njit(cache=True)(scratch)
@@ -460,5 +495,5 @@ def accelerations(model, q, qd, drive, f) -> np.ndarray:
         return acc
     m = acc.size
     exact_head_accel(1, np.asarray(q, dtype=float), np.asarray(qd, dtype=float), np.asarray(drive, dtype=float),
-                     unpack_exact(xp, m), acc, scratch(xp, m))
+                     unpack_exact(xp, m), acc, scratch(xp, m), True)
     return acc

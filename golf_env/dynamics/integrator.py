@@ -116,11 +116,11 @@ def _stage(b0, L, kf, g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad):
             Gw[(i * m + i) * L + l] += damp[i]
 
 
-def _accel(L, q, v, w2, Aw, Gw, fw, out, dn, hd, hs, xp, xv, xs):
+def _accel(L, q, v, w2, Aw, Gw, fw, out, dn, hd, hs, xp, xv, xs, fresh):
     """out = fw - Omega^2 q - Aw q - Gw v for every lane of the flat blocks (entry i of lane l at
     i L + l), then the head's second-order inertial forces (``head_inertia``: hd its arrays, skipped
     when its mass hd[0] is 0; hs = (scratch, I1, I2)) or the exact head (``exact_head``: xp its packed
-    arrays, xv their views, xs its scratch); one member (L = 1) accumulates each row in a register."""
+    arrays, xv their views, xs its scratch, fresh: factor its mass matrix anew); one member (L = 1) accumulates each row in a register."""
     m = w2.shape[0]
     if L == 1:
         for i in range(m):
@@ -139,7 +139,7 @@ def _accel(L, q, v, w2, Aw, Gw, fw, out, dn, hd, hs, xp, xv, xs):
     if hd[0] > 0.0:
         head_second_order(L, q, v, dn, hd[0], hd[1], hd[2], hd[3], hd[4], hd[5], hd[6], out, hs[0], hs[1], hs[2])
     elif xp[0] > 0.0:
-        exact_head_accel(L, q, v, dn, xv, out, xs)
+        exact_head_accel(L, q, v, dn, xv, out, xs, fresh)
 
 
 def point_W(q, v, o, st, dn, kf, kb, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, out):
@@ -372,7 +372,7 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
         hd = unpack(hpack, m)
         ms = m if hpack[0] > 0.0 else 0
         hs = (np.empty((21 + ms, ms)), np.empty((3, 3)), np.empty((3, 3)))
-        xs = exact_scratch(xpack, m)
+        xs = exact_scratch(xpack, m, L)
         xv = unpack_exact(xpack, m)
         bad = np.zeros(L, dtype=np.bool_)
         live = np.zeros(L, dtype=np.bool_)
@@ -413,26 +413,26 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
                                 FTr[b, 0, 3 + a] = df[b, DF_V + a]
                     continue
                 _stage(b0, L, fr[0], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
-                _accel(L, q, v, w2, Aw, Gw, fw, a1, dn, hd, hs, xpack, xv, xs)
+                _accel(L, q, v, w2, Aw, Gw, fw, a1, dn, hd, hs, xpack, xv, xs, True)
             else:
                 _stage(b0, L, fr[2 * n - 1], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
                 for p in range(m * L):
                     v2[p] = v[p] + hh * a1[p]
                     qt[p] = q[p] + hh * v[p]
-                _accel(L, qt, v2, w2, Aw, Gw, fw, a2, dn, hd, hs, xpack, xv, xs)
+                _accel(L, qt, v2, w2, Aw, Gw, fw, a2, dn, hd, hs, xpack, xv, xs, n == 1)
                 for p in range(m * L):
                     v3[p] = v[p] + hh * a2[p]
                     qt[p] = q[p] + hh * v2[p]
-                _accel(L, qt, v3, w2, Aw, Gw, fw, a3, dn, hd, hs, xpack, xv, xs)
+                _accel(L, qt, v3, w2, Aw, Gw, fw, a3, dn, hd, hs, xpack, xv, xs, False)
                 _stage(b0, L, fr[2 * n], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
                 for p in range(m * L):
                     vt[p] = v[p] + h * a3[p]
                     qt[p] = q[p] + h * v3[p]
-                _accel(L, qt, vt, w2, Aw, Gw, fw, a4, dn, hd, hs, xpack, xv, xs)
+                _accel(L, qt, vt, w2, Aw, Gw, fw, a4, dn, hd, hs, xpack, xv, xs, False)
                 for p in range(m * L):
                     q[p] += h / 6.0 * (v[p] + 2.0 * v2[p] + 2.0 * v3[p] + vt[p])
                     v[p] += h / 6.0 * (a1[p] + 2.0 * a2[p] + 2.0 * a3[p] + a4[p])
-                _accel(L, q, v, w2, Aw, Gw, fw, a1, dn, hd, hs, xpack, xv, xs)
+                _accel(L, q, v, w2, Aw, Gw, fw, a1, dn, hd, hs, xpack, xv, xs, True)
             # per-member bookkeeping at node n of the interval (global node k0 + n)
             kn = fr[2 * n]
             for l in range(L):
