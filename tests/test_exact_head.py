@@ -11,6 +11,7 @@ from scipy.spatial.transform import Rotation
 from golf_env.club.catalog import get_club
 from golf_env.club.head import address_rotation
 from golf_env.dynamics.basis import ShapeBasis
+from golf_env.dynamics.drive import drive_coefficients
 from golf_env.dynamics.exact_head import accelerations, exact_pack, unpack_exact
 from golf_env.dynamics.model import ClubModel, ModelOptions, assemble_raw
 from golf_env.motion.base import HeldGripMotion
@@ -103,13 +104,9 @@ class Transported:
 
 
 def _state(rng, scale=1.0):
+    """A swing-sized state (modal q as at impact on a soft shaft, times scale), rates, drive and force."""
     q = scale * rng.normal(size=9) * np.array([0.06, 0.04, 0.001, 0.003, 0.001, 0.0006, 0.0006, 0.0001, 0.0001])
-    d = np.zeros(15)
-    d[:6] = rng.normal(size=6) * [300, 300, 300, 100, 100, 100]
-    om = rng.normal(size=3) * 30
-    d[12:15] = om
-    for k, (i, j) in enumerate([(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]):
-        d[6 + k] = om[i] * om[j]
+    d = drive_coefficients(rng.normal(size=3) * 300, rng.normal(size=3) * 100, rng.normal(size=3) * 30)
     return q, rng.normal(size=9), d, rng.normal(size=9) * 100
 
 

@@ -8,6 +8,7 @@ import pytest
 
 from golf_env.club.catalog import get_club
 from golf_env.club.head import address_rotation
+from golf_env.dynamics.drive import drive_coefficients
 from golf_env.dynamics.head_inertia import accelerations
 from golf_env.dynamics.model import ClubModel, ModelOptions, assemble_raw
 from golf_env.geometry import skew
@@ -76,13 +77,8 @@ class ExactHead:
 
 
 def _drive(rng):
-    d = np.zeros(15)
-    d[:6] = rng.normal(size=6) * [300, 300, 300, 100, 100, 100]
-    om = rng.normal(size=3) * 30
-    d[12:15] = om
-    for k, (i, j) in enumerate([(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]):
-        d[6 + k] = om[i] * om[j]
-    return d
+    """Drive coefficients of a swing-sized frame motion: acceleration, angular acceleration and velocity."""
+    return drive_coefficients(rng.normal(size=3) * 300, rng.normal(size=3) * 100, rng.normal(size=3) * 30)
 
 
 def _kernel_terms(model, q, u, d):

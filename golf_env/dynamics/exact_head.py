@@ -21,8 +21,8 @@ its exact position. Everything else (the shaft's inertia, gyroscopic and geometr
 model without its head, whose matrices the integrator then uses. The accelerations solve
 ``(M_shaft + Z^T M_z Z) qdd = f_shaft + dU + Z^T Q_z`` by Cholesky.
 
-``benchmarks/exact_head_dynamics.py`` holds the same in numpy (and a transported-frame version);
-``tests/test_exact_head.py`` checks this kernel against an independent transported-frame evaluation.
+``tests/test_exact_head.py`` checks this kernel against an independent transported-frame evaluation;
+``benchmarks/head_models.py`` sets it beside the first- and second-order heads against the beam elements.
 """
 
 from __future__ import annotations
@@ -30,6 +30,8 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
+
+from golf_env.dynamics.cholesky import factor, solve
 
 try:
     import numba
@@ -420,31 +422,17 @@ def exact_head_accel(L, q, v, dn, xv, acc, xs, fresh):
                     for a_ in range(6):
                         x += scr[R_Z + a_, i] * MZ[a_, j]
                     fac[l, i, j] = x
-            ok = True
-            for j in range(m):
-                x = fac[l, j, j]
-                for kk in range(j):
-                    x -= fac[l, j, kk] * fac[l, j, kk]
-                if not x > 0.0:
-                    ok = False
-                    break
-                rr = 1.0 / np.sqrt(x)
-                rec[l, j] = rr
-                for i in range(j + 1, m):
-                    yy = fac[l, i, j]
-                    for kk in range(j):
-                        yy -= fac[l, i, kk] * fac[l, j, kk]
-                    fac[l, i, j] = yy * rr
+            ok = factor(fac[l], rec[l], m)
             if not ok:
                 for j in range(m):
                     rec[l, j] = np.nan  # the kept factor is unusable too
                     acc[j * L + l] = np.nan
                 continue
-            _solve(fac[l], rec[l], scr[R_F], m)
+            solve(fac[l], rec[l], scr[R_F], m)
         else:
             for j in range(m):
                 scr[R_X, j] = scr[R_F, j]
-            _solve(fac[l], rec[l], scr[R_F], m)  # x0 with the kept factor
+            solve(fac[l], rec[l], scr[R_F], m)  # x0 with the kept factor
             # residual r - (M_s + Z^T M_z Z) x0, solved with the same factor and added
             for a_ in range(6):
                 x = 0.0
@@ -458,29 +446,14 @@ def exact_head_accel(L, q, v, dn, xv, acc, xs, fresh):
                 for a_ in range(6):
                     x -= MZ[a_, i] * Qz[a_]  # (M_z Z)^T (Z x0) = Z^T M_z Z x0 (M_z symmetric)
                 scr[R_M, i] = x
-            _solve(fac[l], rec[l], scr[R_M], m)
+            solve(fac[l], rec[l], scr[R_M], m)
             for j in range(m):
                 scr[R_F, j] += scr[R_M, j]
         for j in range(m):
             acc[j * L + l] = scr[R_F, j]
 
 
-def _solve(fac, rec, b, m):
-    """b <- (F F^T)^-1 b in place for a Cholesky factor F (lower triangle of fac, reciprocal pivots rec)."""
-    for i in range(m):
-        x = b[i]
-        for kk in range(i):
-            x -= fac[i, kk] * b[kk]
-        b[i] = x * rec[i]
-    for i in range(m - 1, -1, -1):
-        x = b[i]
-        for kk in range(i + 1, m):
-            x -= fac[kk, i] * b[kk]
-        b[i] = x * rec[i]
-
-
 if _HAVE_NUMBA:
-    _solve = numba.njit(cache=True, inline="always")(_solve)
     unpack_exact = numba.njit(cache=True)(unpack_exact)
     exact_head_accel = numba.njit(cache=True)(exact_head_accel)
     scratch = numba.njit(cache=True)(scratch)

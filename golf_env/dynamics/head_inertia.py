@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from golf_env.dynamics.cholesky import factor, solve
 from golf_env.geometry import skew
 
 try:
@@ -246,35 +247,11 @@ def head_second_order(L, q, v, dn, hm, hc, hI, hP, hJ, hH, hT, acc, scr, I1, I2)
             for i in range(m):
                 for j in range(i + 1):
                     scr[21 + i, j] += qr * hT[r, i, j]
-        ok = True  # Cholesky in place (lower triangle); row 11 keeps the reciprocal pivots
-        for j in range(m):
-            x = scr[21 + j, j]
-            for k in range(j):
-                x -= scr[21 + j, k] * scr[21 + j, k]
-            if not x > 0.0:  # not positive definite: the deflection is far outside the model's range
-                ok = False
-                break
-            r = 1.0 / np.sqrt(x)
-            scr[11, j] = r
-            for i in range(j + 1, m):
-                y = scr[21 + i, j]
-                for k in range(j):
-                    y -= scr[21 + i, k] * scr[21 + j, k]
-                scr[21 + i, j] = y * r
-        if not ok:
+        if not factor(scr[21:21 + m], scr[11], m):  # not positive definite: far outside the model's range
             for j in range(m):
                 acc[j * L + l] = np.nan  # flagged as divergence by the integrator
             continue
-        for i in range(m):  # forward and back substitution, in row 10
-            x = scr[10, i]
-            for k in range(i):
-                x -= scr[21 + i, k] * scr[10, k]
-            scr[10, i] = x * scr[11, i]
-        for i in range(m - 1, -1, -1):
-            x = scr[10, i]
-            for k in range(i + 1, m):
-                x -= scr[21 + k, i] * scr[10, k]
-            scr[10, i] = x * scr[11, i]
+        solve(scr[21:21 + m], scr[11], scr[10], m)
         for j in range(m):
             acc[j * L + l] = scr[10, j]
 

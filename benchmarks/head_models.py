@@ -1,22 +1,24 @@
-"""The head's second-order inertial forces (``ModelOptions.second_order_inertia``, the kernel in
-``golf_env.dynamics.head_inertia``) against the beam-element reference: the reduced model's impact
-metrics minus the reference's with them off (the first-order model of earlier versions) and on, and
-the reduced model's time per swing (``simulate`` + ``find_impact``).
+"""The reduced model's three head treatments against the beam-element reference: first order in the
+deflections (the default), the head's second-order inertial forces (``ModelOptions.second_order_inertia``)
+and the exact head on its exact tip pose with the shaft's exact potential (``ModelOptions.exact_head``):
+each one's impact metrics minus the reference's, and its time per swing (``simulate`` + ``find_impact``).
 
-    python benchmarks/second_order_head_dynamics.py [CLUB ...] [--motion default]   (needs .[validation])
+    python benchmarks/head_models.py [CLUB ...] [--motion default]   (needs .[validation])
 
 Both models undamped and starting undeformed at rest (``golf-env validate``'s default).
 """
 
 import argparse
 
+from golf_env.cli import INERTIA
 from golf_env.club.catalog import get_club
 from golf_env.dynamics.model import ModelOptions
 from golf_env.robots import get_motion
 from golf_env.validation.compare import compare_swing
 
 KEYS = {"club_speed_mps": ("speed", 1.0), "face_angle_deg": ("face", 1.0), "dynamic_loft_deg": ("loft", 1.0),
-        "loft_change_deg": ("loft chg", 1.0), "droop_deg": ("droop", 1.0), "lead_deflection_m": ("lead mm", 1e3)}
+        "loft_change_deg": ("loft chg", 1.0), "droop_deg": ("droop", 1.0), "closure_deg": ("closure", 1.0),
+        "lead_deflection_m": ("lead mm", 1e3), "toe_down_deflection_m": ("toe mm", 1e3)}
 
 
 def main():
@@ -28,13 +30,13 @@ def main():
     for name in args.clubs:
         club = get_club(name)
         motion = get_motion(args.motion, club)
-        for so in (False, True):
-            r = compare_swing(club, motion, options=ModelOptions(second_order_inertia=so))
-            if not so:
+        for i, (label, options) in enumerate(INERTIA.items()):
+            r = compare_swing(club, motion, options=ModelOptions(**options))
+            if i == 0:
                 print(f"{name + ' ' + motion.name:<28}" + "".join(
                     f"{r['metrics'][k]['reference'] * f:10.3f}" for k, (_, f) in KEYS.items()) + "   (reference)")
-            label = "  second order, minus ref" if so else "  first order, minus ref"
-            print(f"{label:<28}" + "".join(f"{r['metrics'][k]['difference'] * f:+10.3f}" for k, (_, f) in KEYS.items())
+            print(f"{'  ' + label + ', minus ref':<28}" + "".join(
+                f"{r['metrics'][k]['difference'] * f:+10.3f}" for k, (_, f) in KEYS.items())
                   + f"   {r['reduced']['wall_s'] * 1e3:.2f}")
 
 
