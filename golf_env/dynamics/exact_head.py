@@ -125,18 +125,48 @@ def unpack_exact(xp, m):
     return mh, c, I0, Phi, rows, wg, d1, d2, EI, N, Ms, sc, nb, nt
 
 
+def scratch_size(xp, m, L):
+    """Length of the flat scratch buffer ``scratch_views`` lays out (1 when off)."""
+    if not xp[0] > 0.0:
+        return 1
+    n, ng = int(xp[1]), int(xp[4])
+    return (18 + m) * max(n, m, 6) + 90 + 6 * max(m, 6) + 10 * ng + 6 + L * (m * m + m)
+
+
+def scratch_views(buf, xp, m, L):
+    """The kernel's scratch as views of one flat buffer: a block (raw fields, Z (6, m), the mass matrix,
+    vectors), the head's Jacobians Jw, Jp (3, 6), frame and inertia (3, 3), M_z (6, 6), M_z Z (6, m),
+    Q_z (6), the Gauss loop's coefficients (10, n_gauss), and each of L lanes' Cholesky factor (m, m)
+    with its reciprocal pivots (m)."""
+    if not xp[0] > 0.0:  # off: empty views
+        e2 = buf[:0].reshape((0, 0))
+        e3 = buf[:0].reshape((0, 0, 0))
+        return (e2, e2, e2, e2, e2, e2, e2, buf[:0], e2, e3, e2)
+    n, ng = int(xp[1]), int(xp[4])
+    w, wz, r0 = max(n, m, 6), max(m, 6), 18 + m
+    o = r0 * w
+    scr = buf[0:o].reshape((r0, w))
+    Jw = buf[o:o + 18].reshape((3, 6))
+    Jp = buf[o + 18:o + 36].reshape((3, 6))
+    Fm = buf[o + 36:o + 45].reshape((3, 3))
+    IC = buf[o + 45:o + 54].reshape((3, 3))
+    Mz = buf[o + 54:o + 90].reshape((6, 6))
+    o += 90
+    MZ = buf[o:o + 6 * wz].reshape((6, wz))
+    o += 6 * wz
+    cf = buf[o:o + 10 * ng].reshape((10, ng))
+    o += 10 * ng
+    qz = buf[o:o + 6]
+    o += 6
+    fac = buf[o:o + L * m * m].reshape((L, m, m))
+    o += L * m * m
+    rec = buf[o:o + L * m].reshape((L, m))
+    return (scr, Jw, Jp, Fm, IC, Mz, MZ, qz, cf, fac, rec)
+
+
 def scratch(xp, m, L=1):
-    """The kernel's scratch: a block (raw fields, Z (6, m), the mass matrix, vectors) and the head's
-    Jacobians Jw, Jp (3, 6), frame and inertia (3, 3), M_z (6, 6), M_z Z (6, m), Q_z (6) and the Gauss
-    loop's coefficients (10, n_gauss), and each of L lanes' Cholesky factor (m, m) with its reciprocal
-    pivots (m)."""
-    on = xp[0] > 0.0
-    n = int(xp[1]) if on else 0
-    k = 1 if on else 0
-    ng = int(xp[4]) if on else 0
-    return (np.zeros(((18 + m) * k, max(n, m, 6) * k)), np.zeros((3, 6)), np.zeros((3, 6)), np.zeros((3, 3)),
-            np.zeros((3, 3)), np.zeros((6, 6)), np.zeros((6, max(m, 6) * k)), np.zeros(6), np.zeros((10, ng)),
-            np.zeros((L * k, m * k, m * k)), np.zeros((L * k, m * k)))
+    """A fresh scratch (``scratch_views`` of a new buffer)."""
+    return scratch_views(np.zeros(scratch_size(xp, m, L)), xp, m, L)
 
 
 def exact_head_accel(L, q, v, dn, xv, acc, xs, fresh):
@@ -456,7 +486,8 @@ def exact_head_accel(L, q, v, dn, xv, acc, xs, fresh):
 if _HAVE_NUMBA:
     unpack_exact = numba.njit(cache=True)(unpack_exact)
     exact_head_accel = numba.njit(cache=True)(exact_head_accel)
-    scratch = numba.njit(cache=True)(scratch)
+    scratch_size = numba.njit(cache=True)(scratch_size)
+    scratch_views = numba.njit(cache=True)(scratch_views)
 
 
 def accelerations(model, q, qd, drive, f) -> np.ndarray:

@@ -276,6 +276,19 @@ def unpack(hp, m):
     return hm, c, i0, p, j, h, t
 
 
+def scratch_size(hp, m):
+    """Length of the flat buffer ``scratch_views`` lays out (1 when off)."""
+    return (21 + m) * m + 18 if hp[0] > 0.0 else 1
+
+
+def scratch_views(buf, m):
+    """(block (21 + m, m), I1 (3, 3), I2 (3, 3)) as views of one flat buffer."""
+    if m == 0:  # off: empty views
+        return buf[:0].reshape((21, 0)), buf[:0].reshape((0, 0)), buf[:0].reshape((0, 0))
+    o = (21 + m) * m
+    return buf[:o].reshape((21 + m, m)), buf[o:o + 9].reshape((3, 3)), buf[o + 9:o + 18].reshape((3, 3))
+
+
 if _HAVE_NUMBA:
     _inline = numba.njit(cache=True, inline="always")
     _cross = _inline(_cross)
@@ -286,6 +299,8 @@ if _HAVE_NUMBA:
     head_second_order = numba.njit(cache=True, fastmath={"reassoc", "contract", "arcp"})(head_second_order)
     _head_second_order_call = head_second_order
     unpack = numba.njit(cache=True)(unpack)
+    scratch_size = numba.njit(cache=True)(scratch_size)
+    scratch_views = numba.njit(cache=True)(scratch_views)
 else:  # pragma: no cover
     _head_second_order_call = head_second_order
 
@@ -293,6 +308,7 @@ else:  # pragma: no cover
 def scratch(m: int) -> np.ndarray:
     """The kernel's scratch block for m modes."""
     return np.zeros((21 + m, m))
+
 
 
 def mass_tensor(m_h, c, I0, P_tip, J, H) -> np.ndarray:
