@@ -10,8 +10,7 @@ import argparse
 import time
 
 from golf_env.club.catalog import list_clubs
-from golf_env.cli import INERTIA
-from golf_env.dynamics.model import ClubModel, ModelOptions
+from golf_env.dynamics.model import HEAD_MODELS, ClubModel, ModelOptions
 from golf_env.impact import find_impact
 from golf_env.motion import DefaultSwing
 from golf_env.simulate import simulate
@@ -25,16 +24,16 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--elements", type=int, nargs="+", default=[16, 32])
     ap.add_argument("--dt", type=float, default=1e-4)
-    ap.add_argument("--inertia", choices=list(INERTIA), default="first-order",
+    ap.add_argument("--inertia", choices=list(HEAD_MODELS), default="first-order",
                     help="the reduced model's head (golf-env validate --inertia)")
     args = ap.parse_args()
     swing = DefaultSwing()
-    simulate(options=ModelOptions(**INERTIA[args.inertia]))  # warm-up (numba)
+    simulate(options=ModelOptions(**HEAD_MODELS[args.inertia]))  # warm-up (numba)
     print(f"default swing, reference dt = {args.dt:g} s; reduced model 9 modes, 1 ms; differences reduced - reference")
     print(f"{'club':<9} {'elements':>8} " + " ".join(f"{k:>17}" for k in KEYS) + "   ref s  reduced ms   ratio")
     for c in list_clubs():
         club = undamped(c)
-        model = ClubModel.build(club, ModelOptions(**INERTIA[args.inertia]))  # built once (a few ms)
+        model = ClubModel.build(club, ModelOptions(**HEAD_MODELS[args.inertia]))  # built once (a few ms)
         times = []
         for _ in range(50):
             t = time.perf_counter()

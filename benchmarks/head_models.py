@@ -10,9 +10,8 @@ Both models undamped and starting undeformed at rest (``golf-env validate``'s de
 
 import argparse
 
-from golf_env.cli import INERTIA
 from golf_env.club.catalog import get_club
-from golf_env.dynamics.model import ModelOptions
+from golf_env.dynamics.model import HEAD_MODELS, ModelOptions
 from golf_env.robots import get_motion
 from golf_env.validation.compare import compare_swing
 
@@ -30,7 +29,7 @@ def main():
     for name in args.clubs:
         club = get_club(name)
         motion = get_motion(args.motion, club)
-        for i, (label, options) in enumerate(INERTIA.items()):
+        for i, (label, options) in enumerate(HEAD_MODELS.items()):
             r = compare_swing(club, motion, options=ModelOptions(**options))
             if i == 0:
                 print(f"{name + ' ' + motion.name:<28}" + "".join(

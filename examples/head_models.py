@@ -9,15 +9,14 @@ one that agrees with the beam elements on every validation case; ``golf-env vali
 import time
 
 from golf_env.club.catalog import get_club
-from golf_env.dynamics.model import ClubModel, ModelOptions
+from golf_env.dynamics.model import HEAD_MODELS, ClubModel, ModelOptions
 from golf_env.impact import find_impact
 from golf_env.simulate import simulate
 
 KEYS = ("club_speed_mps", "face_angle_deg", "club_path_deg", "loft_change_deg", "droop_deg", "lead_deflection_m")
-MODELS = {"first order": {}, "second order": {"second_order_inertia": True}, "exact": {"exact_head": True}}
 print(f"{'club':<10}{'head':<14}" + "".join(f"{k.rsplit('_', 1)[0]:>16}" for k in KEYS) + "   ms/swing")
 for name in ("driver-L", "driver-R", "driver-S", "driver-X"):
-    for label, options in MODELS.items():
+    for label, options in HEAD_MODELS.items():
         model = ClubModel.build(get_club(name), ModelOptions(**options))
         r = find_impact(simulate(model=model, motion="default"))
         t = time.perf_counter()

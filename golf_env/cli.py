@@ -74,7 +74,7 @@ def _markers(text: str):
 
 def _cmd_simulate(args) -> int:
     from golf_env.club.catalog import load_club
-    from golf_env.dynamics.model import ModelOptions
+    from golf_env.dynamics.model import HEAD_MODELS, ModelOptions
     from golf_env.impact import find_impact
     from golf_env.robots import get_motion
     from golf_env.simulate import simulate
@@ -86,7 +86,7 @@ def _cmd_simulate(args) -> int:
         if hand != club.head.handedness:
             club = club.for_hand(hand)
             print(f"note: the {hand}-handed robot swings the mirror-image club {club.name}")
-        opts = ModelOptions(n_modes=args.modes, **INERTIA[args.inertia])
+        opts = ModelOptions(n_modes=args.modes, **HEAD_MODELS[args.inertia])
         result = simulate(club, motion, dt=args.dt, options=opts, full_history=True)
         report = find_impact(result).check_physical(f"club {args.club}, motion {args.motion}")
         report.to_json(out / "impact.json")
@@ -201,7 +201,7 @@ def _cmd_validate(args) -> int:
     import json
 
     from golf_env.club.catalog import load_club
-    from golf_env.dynamics.model import ModelOptions
+    from golf_env.dynamics.model import HEAD_MODELS, ModelOptions
     from golf_env.robots import get_motion
 
     from golf_env.validation.compare import compare_swing, plot_deformation, table
@@ -217,7 +217,7 @@ def _cmd_validate(args) -> int:
             for motion_name in args.motions.split(","):
                 motion = get_motion(motion_name.strip(), club)
                 r = compare_swing(club, motion, n_elements=args.elements, dt=args.dt, start=args.start,
-                                  options=ModelOptions(**INERTIA[args.inertia]))
+                                  options=ModelOptions(**HEAD_MODELS[args.inertia]))
                 plot = f"deformation-{club.name}-{motion.name}.png"
                 plot_deformation(r, out / plot)
                 plots.append(plot)
@@ -476,13 +476,11 @@ def _size(text: str):
     return w, h
 
 
-#: ``--inertia`` choices: the ModelOptions they set
-INERTIA = {"first-order": {}, "second-order": {"second_order_inertia": True}, "exact": {"exact_head": True}}
-
-
 def _inertia(parser) -> None:
-    """The model's ``--inertia`` option (``ModelOptions.second_order_inertia``)."""
-    parser.add_argument("--inertia", choices=list(INERTIA), default="first-order",
+    """The model's ``--inertia`` option (``dynamics.model.HEAD_MODELS``)."""
+    from golf_env.dynamics.model import HEAD_MODELS
+
+    parser.add_argument("--inertia", choices=list(HEAD_MODELS), default="first-order",
                         help="the head in the reduced model: its inertial forces first order in the deflections "
                              "(default) or second order (ModelOptions.second_order_inertia), or exact: the head on "
                              "its exact tip pose and the shaft's exact potential (ModelOptions.exact_head); "

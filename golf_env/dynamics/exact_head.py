@@ -31,7 +31,9 @@ import dataclasses
 
 import numpy as np
 
+from golf_env.dynamics.basis import ShapeBasis
 from golf_env.dynamics.cholesky import factor, solve
+from golf_env.dynamics.model import assemble_raw
 
 try:
     import numba
@@ -53,9 +55,6 @@ def exact_pack(model) -> np.ndarray:
     shaft's own tension per drive coefficient (12, ng), and the shaft-only mass matrix (m, m)."""
     if not model.options.exact_head:
         return np.zeros(1)
-    from golf_env.dynamics.basis import ShapeBasis
-    from golf_env.dynamics.model import assemble_raw
-
     club, opt, raw, Phi = model.club, model.options, model.raw, model.Phi
     sh, nb, nt = club.shaft, opt.n_bend, opt.n_torsion
     bare = _bare(model)
@@ -81,8 +80,6 @@ def _massless(head):
 
 def _bare(model):
     """The raw matrices of the model's club without its head (its mass and inertia)."""
-    from golf_env.dynamics.model import assemble_raw
-
     return model.derived("bare_raw", lambda: assemble_raw(model.club.shaft, _massless(model.club.head), model.options))
 
 
@@ -368,9 +365,9 @@ def exact_head_accel(L, q, v, dn, xv, acc, xs, fresh):
         # u-quadratic accelerations: w' = t x t'' + beta' t + (beta + psi') t' (+ Jw z''_quad), p'' likewise
         cdd = -(yd * yd + zdz * zdz) / ct - (y * yd + z * zdz) ** 2 / (ct * ct * ct)
         betad = (y * zdz - z * yd) * td0 / ((1.0 + ct) * (1.0 + ct))
-        wq0 = t1 * 0.0 - t2 * 0.0 + betad * t0 + bp * td0
-        wq1 = t2 * cdd - t0 * 0.0 + betad * t1 + bp * td1
-        wq2 = t0 * 0.0 - t1 * cdd + betad * t2 + bp * td2
+        wq0 = betad * t0 + bp * td0  # t x t'' with t'' = (c'', 0, 0) has no x component
+        wq1 = t2 * cdd + betad * t1 + bp * td1
+        wq2 = -t1 * cdd + betad * t2 + bp * td2
         # + Jw z''_quad (psi'' = Omega''), and p''_quad = x'' e_x + Jp_psi Omega'' + wq x Fc + w x (w x Fc)
         wq0 += t0 * Omdd
         wq1 += t1 * Omdd

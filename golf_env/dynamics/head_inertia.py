@@ -82,7 +82,7 @@ def head_second_order(L, q, v, dn, hm, hc, hI, hP, hJ, hH, hT, acc, scr, I1, I2)
     offset in C (m), hI (3, 3) inertia in C (kg m^2), hP (3, m) tip translation, hJ (3, m) tip
     rotation, hH (4, m, m) foreshortening and rotation Hessians (``ClubModel.point_map(cg)``), hT
     (m, m, m) the mass change per coordinate (``mass_tensor``).
-    scr (``scratch(m)``), I1 and I2 (3, 3): scratch. A lane whose mass matrix is not positive definite
+    scr, I1 and I2: ``scratch_views`` (a (21 + m, m) block, two (3, 3)). A lane whose mass matrix is not positive definite
     (a deflection far outside the model's range) gets NaN accelerations, which the integrator flags
     as divergence.
     """
@@ -305,11 +305,6 @@ else:  # pragma: no cover
     _head_second_order_call = head_second_order
 
 
-def scratch(m: int) -> np.ndarray:
-    """The kernel's scratch block for m modes."""
-    return np.zeros((21 + m, m))
-
-
 
 def mass_tensor(m_h, c, I0, P_tip, J, H) -> np.ndarray:
     """T (m, m, m) with the head's mass change ``dM(q) = sum_r q_r T[r]`` (dM is linear in q):
@@ -360,7 +355,7 @@ def accelerations(model, q, qd, drive, f) -> np.ndarray:
     m = acc.size
     if hm == 0.0:  # switched off: the kernel adds nothing (integrator._accel)
         return acc
+    scr, I1, I2 = scratch_views(np.zeros((21 + m) * m + 18), m)
     _head_second_order_call(1, np.asarray(q, dtype=float), np.asarray(qd, dtype=float),
-                            np.asarray(drive, dtype=float), hm, hc, hI, hP, hJ, hH, hT, acc, scratch(m),
-                            np.zeros((3, 3)), np.zeros((3, 3)))
+                            np.asarray(drive, dtype=float), hm, hc, hI, hP, hJ, hH, hT, acc, scr, I1, I2)
     return acc

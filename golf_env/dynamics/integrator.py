@@ -30,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from golf_env.dynamics.drive import FRAME, N_COEFF, N_DRIVE, drive_of_frame
-from golf_env.dynamics.exact_head import exact_head_accel, unpack_exact
+from golf_env.dynamics.exact_head import exact_head_accel, shaft_system, unpack_exact
 from golf_env.dynamics.exact_head import scratch_size as exact_scratch_size
 from golf_env.dynamics.exact_head import scratch_views as exact_scratch_views
 from golf_env.dynamics.head_inertia import head_second_order, unpack
@@ -538,8 +538,6 @@ def system_arrays(model):
     ``exact_head`` those of the club without its head (the kernel adds the head)."""
     m = model.n_modes
     if model.options.exact_head:
-        from golf_env.dynamics.exact_head import shaft_system
-
         K, G, F = shaft_system(model)
     else:
         K, G, F = model.K, model.G, model.F

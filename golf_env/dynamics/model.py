@@ -128,6 +128,10 @@ class ModelOptions:
     gravity: float = GRAVITY
 
 
+#: the head treatments by name (``golf-env simulate|validate --inertia``): the ModelOptions fields they set
+HEAD_MODELS = {"first-order": {}, "second-order": {"second_order_inertia": True}, "exact": {"exact_head": True}}
+
+
 @dataclass
 class ClubModel:
     """Assembled, modally reduced club model. Build with ``ClubModel.build(club, options)``.

@@ -237,8 +237,10 @@ class ClubPhysics:
         if bad.size:
             b = int(bad[0])
             what = f"member {b} of {self.n}" if self.n > 1 else source
-            hint = ("; or, with second_order_inertia, the shaft bent beyond the second-order model's range (its "
-                    "mass matrix lost positive definiteness)") if self.model.options.second_order_inertia else ""
+            o = self.model.options
+            head = "exact_head" if o.exact_head else "second_order_inertia" if o.second_order_inertia else ""
+            hint = (f"; or, with {head}, the shaft bent beyond the head model's range (its mass matrix lost positive "
+                    "definiteness, or the tip slope reached 90 deg)") if head else ""
             raise SimulationError(f"integration diverged ({what}; step {self.dt:g} s; reduce dt or n_modes{hint})",
                                   float(self.time[b] + self.dt * self._n_done[b]), float(self._dnorm[b]))
 
