@@ -1,6 +1,6 @@
 """Batch throughput: 1,000 jittered swings of the default club with their impact reports.
 
-    python benchmarks/bench_batch.py [--n 1000] [--repeats 5] [--second-order-inertia]
+    python benchmarks/bench_batch.py [--n 1000] [--repeats 5] [--inertia exact]
 
 The batch is the default downswing with robot-like jitter (speed +-1 %, timing +-2 ms, set-up
 +-3 mm) as one ``MotionBatch``, simulated with ``keep="report"`` (each member stops after its
@@ -15,6 +15,7 @@ import numpy as np
 
 from golf_env.club.catalog import get_club
 from golf_env.dynamics import ClubModel, ModelOptions
+from golf_env.dynamics.model import HEAD_MODELS
 from golf_env.impact import impact_table
 from golf_env.motion import DefaultSwing, MotionBatch
 from golf_env.simulate import simulate_batch
@@ -24,12 +25,12 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--n", type=int, default=1000)
     ap.add_argument("--repeats", type=int, default=5)
-    ap.add_argument("--second-order-inertia", action="store_true",
-                    help="the head's second-order inertial forces (ModelOptions.second_order_inertia)")
+    ap.add_argument("--inertia", choices=list(HEAD_MODELS), default="first-order",
+                    help="the model's head (golf-env simulate --inertia)")
     args = ap.parse_args()
     import numba
 
-    model = ClubModel.build(get_club(), ModelOptions(second_order_inertia=args.second_order_inertia))
+    model = ClubModel.build(get_club(), ModelOptions(**HEAD_MODELS[args.inertia]))
     rng = np.random.default_rng(0)
     n = args.n
     batch = MotionBatch(DefaultSwing(model.club), speed_scale=1 + 0.01 * rng.standard_normal(n),

@@ -1,6 +1,5 @@
-"""The reduced model's three head treatments against the beam-element reference: first order in the
-deflections (the default), the head's second-order inertial forces (``ModelOptions.second_order_inertia``)
-and the exact head on its exact tip pose with the shaft's exact potential (``ModelOptions.exact_head``):
+"""The reduced model's head treatments against the beam-element reference: first order in the
+deflections and the exact head on its exact tip pose with the shaft's exact potential (``ModelOptions.exact_head``):
 each one's impact metrics minus the reference's, and its time per swing (``simulate`` + ``find_impact``).
 
     python benchmarks/head_models.py [CLUB ...] [--motion default]   (needs .[validation])

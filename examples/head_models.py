@@ -1,6 +1,5 @@
-"""The reduced model's three head treatments on the catalogue drivers' default swing, at impact:
-first order in the deflections (the default), second order (``ModelOptions.second_order_inertia``) and
-exact (``ModelOptions.exact_head``: the head on its exact tip pose and the shaft's exact potential, the
+"""The reduced model's head treatments on the catalogue drivers' default swing, at impact:
+first order in the deflections and exact (``ModelOptions.exact_head``: the head on its exact tip pose and the shaft's exact potential, the
 one that agrees with the beam elements on every validation case; ``golf-env validate --inertia exact``).
 
     python examples/head_models.py

@@ -7,7 +7,7 @@
     golf-env mocap SWING.c3d --grip-markers A,B,C --head-markers D,E,F [--calibration TRIAL.c3d | --marker-set M.yaml
                   | --address spec] --out DIR
     golf-env mocap SWING.c3d --list
-    golf-env validate [--clubs driver-S,driver-X] [--motions default,iron-byron] [--inertia second-order] [--elements 16] --out DIR
+    golf-env validate [--clubs driver-S,driver-X] [--motions default,iron-byron] [--inertia exact] [--elements 16] --out DIR
     golf-env robot-test [--clubs A,B] [--profiles P,Q] [--motions CSV_OR_DIR ...] [--repeats 10] --out DIR
     golf-env robot-test --recorded MOCAP_DIR_OR_C3D ... [--grip-markers ... --head-markers ...] --out DIR
     golf-env robot-test --policy MODEL.zip --env golf_env/RobotSwing-v0 [--clubs ...] --out DIR
@@ -482,9 +482,8 @@ def _inertia(parser) -> None:
 
     parser.add_argument("--inertia", choices=list(HEAD_MODELS), default="first-order",
                         help="the head in the reduced model: its inertial forces first order in the deflections "
-                             "(default) or second order (ModelOptions.second_order_inertia), or exact: the head on "
-                             "its exact tip pose and the shaft's exact potential (ModelOptions.exact_head); "
-                             "README, validation")
+                             "(default), or exact: the head on its exact tip pose and the shaft's exact potential "
+                             "(ModelOptions.exact_head); README, validation")
 
 
 def _output(parser, default: str) -> None:

@@ -12,7 +12,7 @@ from golf_env.club.catalog import get_club
 from golf_env.club.head import address_rotation
 from golf_env.dynamics.basis import ShapeBasis
 from golf_env.dynamics.drive import drive_coefficients
-from golf_env.dynamics.exact_head import accelerations, exact_pack, unpack_exact
+from golf_env.dynamics.exact_head import accelerations, exact_pack
 from golf_env.dynamics.model import ClubModel, ModelOptions, assemble_raw
 from golf_env.motion.base import HeldGripMotion
 from golf_env.simulate import simulate
@@ -165,10 +165,9 @@ def test_batch_members_equal_single_swings():
             assert reps[b][key] == pytest.approx(one[key], rel=1e-10, abs=1e-12)
 
 
-def test_pack_is_empty_when_off():
+def test_pack_is_none_when_off():
     model = ClubModel.build(get_club("driver-S"))
-    xp = exact_pack(model)
-    assert xp.shape == (1,) and unpack_exact(xp, model.n_modes)[0] == 0.0
+    assert exact_pack(model) is None
     f = np.arange(model.n_modes, dtype=float)
     assert np.array_equal(accelerations(model, np.ones(9), np.ones(9), np.ones(15), f), f)
 

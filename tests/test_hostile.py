@@ -137,7 +137,7 @@ CASES = [
     ("validate-unknown-club", ["validate", "--clubs", "driver-S,driver-Q", "--out", "{OUT}"], ["driver-Q", "catalogue"]),
     ("validate-moving-start", ["validate", "--motions", "{H}/grip-positions-in-mm.csv", "--out", "{OUT}"],
      ["grip-positions-in-mm.csv", "metres"]),
-    ("inertia-unknown", SIM + ["--inertia", "third-order"], ["--inertia", "third-order", "second-order"]),
+    ("inertia-unknown", SIM + ["--inertia", "third-order"], ["--inertia", "third-order", "exact"]),
     ("unknown-option", SIM + ["--speed", "fast"], ["unrecognized arguments", "--speed"]),
     ("unknown-command", ["swing"], ["invalid choice", "swing"]),
     # output folders: checked before any work

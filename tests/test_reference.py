@@ -109,16 +109,7 @@ def test_validate_command_writes_the_table_and_json(tmp_path):
         assert abs(m[k]["difference"]) < 0.3, k
     assert abs(m["toe_down_deflection_m"]["difference"]) < 2e-3 and abs(m["lead_deflection_m"]["difference"]) < 5e-3
     assert (out / "deformation-driver-S-default-swing.png").stat().st_size > 10_000
-    assert rows[0]["reduced"]["second_order_inertia"] is False
-    # --inertia second-order: the head's second-order inertial forces bring speed and path in (16 elements:
-    # speed -0.113 -> +0.032 m/s, path +0.123 -> -0.012 deg)
-    assert main(["validate", "--elements", "8", "--dt", "2e-4", "--inertia", "second-order", "--out",
-                 str(tmp_path / "v2")]) == 0
-    so = json.loads((tmp_path / "v2" / "comparison.json").read_text())[0]
-    assert so["reduced"]["second_order_inertia"] is True
-    d_so, d_fo = so["metrics"]["club_speed_mps"]["difference"], m["club_speed_mps"]["difference"]
-    assert abs(d_so) < 0.06 and d_so - d_fo > 0.1
-    assert abs(so["metrics"]["club_path_deg"]["difference"]) < 0.05 < abs(m["club_path_deg"]["difference"])
+    assert rows[0]["reduced"]["exact_head"] is False
     # --inertia exact: the head on its exact tip pose and the shaft's exact potential meet every goal (16
     # elements: speed -0.007 m/s, face -0.007, loft change +0.019 deg, lead -0.10 mm)
     assert main(["validate", "--elements", "8", "--dt", "2e-4", "--inertia", "exact", "--out", str(tmp_path / "v3")]) == 0

@@ -22,7 +22,7 @@ model without its head, whose matrices the integrator then uses. The acceleratio
 ``(M_shaft + Z^T M_z Z) qdd = f_shaft + dU + Z^T Q_z`` by Cholesky.
 
 ``tests/test_exact_head.py`` checks this kernel against an independent transported-frame evaluation;
-``benchmarks/head_models.py`` sets it beside the first- and second-order heads against the beam elements.
+``benchmarks/head_models.py`` sets it beside the linear model's head against the beam elements.
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ import dataclasses
 import numpy as np
 
 from golf_env.dynamics.basis import ShapeBasis
-from golf_env.dynamics.cholesky import factor, solve
+from golf_env.dynamics.linalg import invert_spd
 from golf_env.dynamics.model import assemble_raw
 
 try:
@@ -44,17 +44,18 @@ except ImportError:  # pragma: no cover
 
 #: Gauss points of the tip integrals and the shaft's exact potential
 N_GAUSS = 10
-# header of the packed arrays: mass, n_raw, n_bend, n_torsion, n_gauss, clamp station
-_H = 6
+# header of the packed arrays: mass, n_bend, n_torsion, n_gauss, clamp station
+_H = 5
 
 
-def exact_pack(model) -> np.ndarray:
-    """The kernel's arrays for a ``ClubModel`` in one flat array ([0.0] when ``exact_head`` is off):
-    header, CG offset c (3) and inertia (3, 3) in C, Phi (n, m), tip rows in modes (v, w, v', w', theta)
-    (5, m), Gauss weights, slopes and curvatures of the bending functions (ng, nb) x 2, EI (ng), the
-    shaft's own tension per drive coefficient (12, ng), and the shaft-only mass matrix (m, m)."""
+def exact_pack(model) -> np.ndarray | None:
+    """The kernel's arrays for a ``ClubModel`` in one flat array (None when ``exact_head`` is off):
+    header, CG offset c (3) and inertia (3, 3) in C, tip rows in modes (v, w, v', w', theta) (5, m), Gauss
+    weights (ng), the bending slopes and curvatures at the Gauss points in modes, ``D[j, k ng + p]`` for
+    k = v', v'', w', w'' (m, 4 ng), EI (ng), the shaft's own tension per drive coefficient (12, ng), and
+    the shaft-only mass matrix (m, m)."""
     if not model.options.exact_head:
-        return np.zeros(1)
+        return None
     club, opt, raw, Phi = model.club, model.options, model.raw, model.Phi
     sh, nb, nt = club.shaft, opt.n_bend, opt.n_torsion
     bare = _bare(model)
@@ -67,10 +68,12 @@ def exact_pack(model) -> np.ndarray:
     rows[2, :nb] = B(sL, 1)[0]
     rows[3, nb:2 * nb] = B(sL, 1)[0]
     rows[4, 2 * nb:] = T(sL)[0]
+    d1, d2 = B(g["s"], 1), B(g["s"], 2)  # (ng, nb)
+    D = np.concatenate([d1 @ Phi[:nb], d2 @ Phi[:nb], d1 @ Phi[nb:2 * nb], d2 @ Phi[nb:2 * nb]]).T  # (m, 4 ng)
     Dvv, Dww, _ = sh.bending_stiffness(g["s"])
-    head = np.array([club.head.mass, Phi.shape[0], nb, nt, g["s"].size, sh.clamp])
-    parts = (head, raw["cC"], raw["IC"], Phi, rows @ Phi, g["wq"], B(g["s"], 1), B(g["s"], 2), 0.5 * (Dvv + Dww),
-             g["tension"], Phi.T @ bare["M"] @ Phi)
+    head = np.array([club.head.mass, nb, nt, g["s"].size, sh.clamp])
+    parts = (head, raw["cC"], raw["IC"], rows @ Phi, g["wq"], D, 0.5 * (Dvv + Dww), g["tension"],
+             Phi.T @ bare["M"] @ Phi)
     return np.concatenate([np.ravel(np.asarray(p, dtype=float)) for p in parts])
 
 
@@ -92,139 +95,117 @@ def shaft_system(model):
 
 
 def unpack_exact(xp, m):
-    """Views of an ``exact_pack`` (empty when off): mh, c, I0, Phi, rows, wg, d1, d2, EI, N, Ms, sc, nb, nt."""
+    """Views of an ``exact_pack``: mh, c, I0, rows, wg, D, EI, N, Ms, sc."""
     mh = xp[0]
-    if not mh > 0.0:
-        z1 = xp[0:0]
-        z2 = z1.reshape((0, 0))
-        return mh, z1, z2, z2, z2, z1, z2, z2, z1, z2, z2, 0.0, 0, 0
-    n, nb, nt, ng, sc = int(xp[1]), int(xp[2]), int(xp[3]), int(xp[4]), xp[5]
+    ng, sc = int(xp[3]), xp[4]
     o = _H
     c = xp[o:o + 3]
     o += 3
     I0 = xp[o:o + 9].reshape((3, 3))
     o += 9
-    Phi = xp[o:o + n * m].reshape((n, m))
-    o += n * m
     rows = xp[o:o + 5 * m].reshape((5, m))
     o += 5 * m
     wg = xp[o:o + ng]
     o += ng
-    d1 = xp[o:o + ng * nb].reshape((ng, nb))
-    o += ng * nb
-    d2 = xp[o:o + ng * nb].reshape((ng, nb))
-    o += ng * nb
+    D = xp[o:o + 4 * ng * m].reshape((m, 4 * ng))
+    o += 4 * ng * m
     EI = xp[o:o + ng]
     o += ng
     N = xp[o:o + 12 * ng].reshape((12, ng))
     o += 12 * ng
     Ms = xp[o:o + m * m].reshape((m, m))
-    return mh, c, I0, Phi, rows, wg, d1, d2, EI, N, Ms, sc, nb, nt
+    return mh, c, I0, rows, wg, D, EI, N, Ms, sc
 
 
-def scratch_size(xp, m, L):
-    """Length of the flat scratch buffer ``scratch_views`` lays out (1 when off)."""
-    if not xp[0] > 0.0:
-        return 1
-    n, ng = int(xp[1]), int(xp[4])
-    return (18 + m) * max(n, m, 6) + 90 + 6 * max(m, 6) + 10 * ng + 6 + L * (m * m + m)
+def scratch_size(xv, m, L):
+    """Length of the flat scratch buffer ``scratch_views`` lays out (xv: ``unpack_exact``'s arrays)."""
+    ng = xv[4].shape[0]
+    return 16 * m + 90 + 6 * m + 24 * ng + m * m + m + L * m * m
 
 
-def scratch_views(buf, xp, m, L):
-    """The kernel's scratch as views of one flat buffer: a block (raw fields, Z (6, m), the mass matrix,
-    vectors), the head's Jacobians Jw, Jp (3, 6), frame and inertia (3, 3), M_z (6, 6), M_z Z (6, m),
-    Q_z (6), the Gauss loop's coefficients (10, n_gauss), and each of L lanes' Cholesky factor (m, m)
-    with its reciprocal pivots (m)."""
-    if not xp[0] > 0.0:  # off: empty views
-        e2 = buf[:0].reshape((0, 0))
-        e3 = buf[:0].reshape((0, 0, 0))
-        return (e2, e2, e2, e2, e2, e2, e2, buf[:0], e2, e3, e2)
-    n, ng = int(xp[1]), int(xp[4])
-    w, wz, r0 = max(n, m, 6), max(m, 6), 18 + m
-    o = r0 * w
-    scr = buf[0:o].reshape((r0, w))
+def scratch_views(buf, xv, m, L):
+    """The kernel's scratch as views of one flat buffer: vectors (16, m) (the rows of Z (6, m): x, v, w,
+    y, z, psi, then the shaft's exact force, the right-hand side, the solution, ...), the head's Jacobians
+    Jw, Jp (3, 6), M_z (6, 6), the frame and F I0 (6, 3), M_z Z (6, m), the Gauss points' fields and coefficients (6, 4 ng), the mass
+    matrix being factored (m, m) with its reciprocal pivots (m), and each of L lanes' inverse mass (m, m)
+    kept from its node."""
+    ng = xv[4].shape[0]
+    o = 16 * m
+    vec = buf[0:o].reshape((16, m))
     Jw = buf[o:o + 18].reshape((3, 6))
     Jp = buf[o + 18:o + 36].reshape((3, 6))
-    Fm = buf[o + 36:o + 45].reshape((3, 3))
-    IC = buf[o + 45:o + 54].reshape((3, 3))
-    Mz = buf[o + 54:o + 90].reshape((6, 6))
+    Mz = buf[o + 36:o + 72].reshape((6, 6))
+    Fm = buf[o + 72:o + 90].reshape((6, 3))
     o += 90
-    MZ = buf[o:o + 6 * wz].reshape((6, wz))
-    o += 6 * wz
-    cf = buf[o:o + 10 * ng].reshape((10, ng))
-    o += 10 * ng
-    qz = buf[o:o + 6]
-    o += 6
-    fac = buf[o:o + L * m * m].reshape((L, m, m))
-    o += L * m * m
-    rec = buf[o:o + L * m].reshape((L, m))
-    return (scr, Jw, Jp, Fm, IC, Mz, MZ, qz, cf, fac, rec)
+    MZ = buf[o:o + 6 * m].reshape((6, m))
+    o += 6 * m
+    G = buf[o:o + 24 * ng].reshape((6, 4 * ng))
+    o += 24 * ng
+    M = buf[o:o + m * m].reshape((m, m))
+    o += m * m
+    rec = buf[o:o + m]
+    o += m
+    Minv = buf[o:o + L * m * m].reshape((L, m, m))
+    return (vec, Jw, Jp, Mz, Fm, MZ, G, M, rec, Minv)
 
 
-def scratch(xp, m, L=1):
-    """A fresh scratch (``scratch_views`` of a new buffer)."""
-    return scratch_views(np.zeros(scratch_size(xp, m, L)), xp, m, L)
+def scratch(xv, m, L=1):
+    """A fresh scratch (``scratch_views`` of a new buffer, zeroed) for L lanes."""
+    return scratch_views(np.zeros(scratch_size(xv, m, L)), xv, m, L)
 
 
 def exact_head_accel(L, q, v, dn, xv, acc, xs, fresh):
-    """Replace every lane's accelerations (xv = ``unpack_exact(exact_pack(model), m)``): on entry acc holds the headless linear model's right-hand side
-    f (flat lane blocks, entry i of lane l at i L + l); on exit ``(M_s + Z^T M_z Z)^-1 (f + dU + Z^T Q_z)``
-    (module docstring). dn: the stage's drive (A 0:3, alpha 3:6, omega products 6:12, omega 12:15). A lane
-    whose mass matrix is not positive definite, or whose slope reaches 90 deg, gets NaN (divergence).
+    """Replace every lane's accelerations (xv = ``unpack_exact(exact_pack(model), m)``): on entry acc holds
+    the headless linear model's right-hand side f (flat lane blocks, entry i of lane l at i L + l); on exit
+    ``(M_s + Z^T M_z Z)^-1 (f + dU + Z^T Q_z)`` (module docstring). dn: the stage's drive (A 0:3, alpha 3:6,
+    omega products 6:12, omega 12:15). A lane whose mass matrix is not positive definite, or whose slope
+    reaches 90 deg, gets NaN (divergence).
 
-    ``fresh``: factor the mass matrix (Cholesky, kept per lane in xs); otherwise solve with the kept factor
-    and one step of iterative refinement against the current matrix (the mass changes by ~1e-3 over a
-    step, so the error is ~1e-6 of it): the integrator factors at every node and reuses it for the next
-    step's three stages."""
+    ``fresh``: form the mass matrix, factor it (Cholesky) and keep its inverse per lane in xs; otherwise
+    solve with the kept inverse and one step of iterative refinement against the current matrix (the mass
+    changes by ~1e-3 over a step, so the error is ~1e-6 of it): the integrator factors at every node and
+    reuses it for the next step's three stages."""
     m = acc.shape[0] // L
-    mh, c, I0, Phi, rows, wg, d1, d2, EI, Nt, Ms, sc, nb, nt = xv
-    scr, Jw, Jp, Fm, IC, Mz, MZ, Qz, cf, fac, rec = xs
-    n = Phi.shape[0]
+    mh, c, I0, rows, wg, D, EI, Nt, Ms, sc = xv
+    vec, Jw, Jp, Mz, Fm, MZ, G, M, rec, Minv = xs
     ng = wg.shape[0]
+    P4 = 4 * ng
     c0, c1, c2 = c[0], c[1], c[2]
-    # scratch rows: 0 a|b|c3 raw q, 1 raw u, 2 gx (raw, bending a|b), 3 gO, 4 shaft force (raw), 5-10 Z (6, m),
-    # 11 .. 11 + m the mass matrix, then rhs, solution
-    R_Z = 5
-    R_M = 11
-    R_F = 11 + m
-    R_X = 12 + m
+    # vec rows: 0-5 Z (x, v, w, y, z, psi), 6 the shaft's exact force, 7 rhs, 8 solution, 9 residual, 10 its
+    # correction; 12 q, 13 u
+    # G rows: 0 the fields (v', v'', w'', w'' at every point) of q, 1 of u, 2-4 coefficients of x, Omega, dU,
+    # 5 the shaft's own tension N (first ng)
     for l in range(L):
-        for i in range(n):
-            x = 0.0
-            y = 0.0
-            for j in range(m):
-                x += Phi[i, j] * q[j * L + l]
-                y += Phi[i, j] * v[j * L + l]
-            scr[0, i] = x
-            scr[1, i] = y
-            scr[2, i] = 0.0
-            scr[3, i] = 0.0
-            scr[4, i] = 0.0  # (the torsion entries stay 0)
+        for j in range(m):
+            vec[12, j] = q[j * L + l]
+            vec[13, j] = v[j * L + l]
+        for P in range(P4):
+            G[0, P] = 0.0
+            G[1, P] = 0.0
+        for j in range(m):  # fields at the Gauss points (columns of D, contiguous over the points)
+            qj, uj = vec[12, j], vec[13, j]
+            for P in range(P4):
+                G[0, P] += D[j, P] * qj
+                G[1, P] += D[j, P] * uj
+        for p in range(ng):  # the shaft's own tension at the points
+            G[5, p] = 0.0
+        for k in range(12):
+            dk = dn[k * L + l]
+            for p in range(ng):
+                G[5, p] += dk * Nt[k, p]
         xt = sc
         xdd = 0.0
         Om = 0.0
         Omdd = 0.0
         bad = False
         for p in range(ng):
-            V1 = V2 = W1 = W2 = 0.0
-            V1d = V2d = W1d = W2d = 0.0
-            for i in range(nb):
-                s1, s2_ = d1[p, i], d2[p, i]
-                qa, qb, ua, ub = scr[0, i], scr[0, nb + i], scr[1, i], scr[1, nb + i]
-                V1 += s1 * qa
-                V2 += s2_ * qa
-                W1 += s1 * qb
-                W2 += s2_ * qb
-                V1d += s1 * ua
-                V2d += s2_ * ua
-                W1d += s1 * ub
-                W2d += s2_ * ub
+            V1, V2, W1, W2 = G[0, p], G[0, ng + p], G[0, 2 * ng + p], G[0, 3 * ng + p]
+            V1d, V2d, W1d, W2d = G[1, p], G[1, ng + p], G[1, 2 * ng + p], G[1, 3 * ng + p]
             sl = V1 * V1 + W1 * W1
-            if not sl < 1.0:
-                bad = True
-                break
-            r = np.sqrt(1.0 - sl)
-            ir = 1.0 / r  # 1 - sl = r^2
+            ok = sl < 1.0  # (not: a slope of 90 deg, or NaN)
+            bad |= not ok
+            r = np.sqrt(1.0 - sl if ok else 1.0)
+            ir = 1.0 / r
             ir2 = ir * ir
             sd = 2.0 * (V1 * V1d + W1 * W1d)
             sdd = 2.0 * (V1d * V1d + W1d * W1d)
@@ -233,7 +214,7 @@ def exact_head_accel(L, q, v, dn, xv, acc, xs, fresh):
             xdd -= w * (0.5 * sdd + 0.25 * sd * sd * ir2) * ir
             g = 1.0 / (1.0 + r)
             g1 = 0.5 * ir * g * g
-            g2 = g1 * g1 * (1.0 + 3.0 * r) * ir / g
+            g2 = g1 * g1 * (1.0 + 3.0 * r) * ir * (1.0 + r)
             h = V1 * W2 - W1 * V2
             hd = V1d * W2 + V1 * W2d - W1d * V2 - W1 * V2d
             hdd = 2.0 * (V1d * W2d - W1d * V2d)
@@ -243,64 +224,43 @@ def exact_head_accel(L, q, v, dn, xv, acc, xs, fresh):
             # its own tension N through the foreshortening beyond second order, N (1 - s2/2 - r)
             Aq = V1 * V2 + W1 * W2
             e = w * EI[p] * ir2
-            N = 0.0
-            for k in range(12):
-                N += dn[k * L + l] * Nt[k, p]
-            tn = w * N * (ir - 1.0)
-            gV1 = e * (Aq * V2 + Aq * Aq * V1 * ir2) + tn * V1
-            gW1 = e * (Aq * W2 + Aq * Aq * W1 * ir2) + tn * W1
-            gV2 = e * Aq * V1
-            gW2 = e * Aq * W1
+            tn = w * G[5, p] * (ir - 1.0)
             wir = w * ir
-            # Jacobian rows: x (-V1 / r, -W1 / r on the slopes), Omega
-            oV1 = w * (2.0 * g1 * V1 * h + g * W2)
-            oW1 = w * (2.0 * g1 * W1 * h - g * V2)
-            oV2 = -w * g * W1
-            oW2 = w * g * V1
-            # per-point coefficients on the slope (d1) and curvature (d2) functions, projected after the loop
-            cf[0, p] = -wir * V1
-            cf[1, p] = -wir * W1
-            cf[2, p] = oV1
-            cf[3, p] = oV2
-            cf[4, p] = oW1
-            cf[5, p] = oW2
-            cf[6, p] = -gV1
-            cf[7, p] = -gV2
-            cf[8, p] = -gW1
-            cf[9, p] = -gW2
+            # coefficients on the slope and curvature fields: the Jacobian rows of x (-V1 / r, -W1 / r on the
+            # slopes) and Omega, and minus the gradient of the exact potential
+            G[2, p], G[2, ng + p], G[2, 2 * ng + p], G[2, 3 * ng + p] = -wir * V1, 0.0, -wir * W1, 0.0
+            G[3, p] = w * (2.0 * g1 * V1 * h + g * W2)
+            G[3, ng + p] = -w * g * W1
+            G[3, 2 * ng + p] = w * (2.0 * g1 * W1 * h - g * V2)
+            G[3, 3 * ng + p] = w * g * V1
+            G[4, p] = -(e * (Aq * V2 + Aq * Aq * V1 * ir2) + tn * V1)
+            G[4, ng + p] = -e * Aq * V1
+            G[4, 2 * ng + p] = -(e * (Aq * W2 + Aq * Aq * W1 * ir2) + tn * W1)
+            G[4, 3 * ng + p] = -e * Aq * W1
         if bad:
             for j in range(m):
                 acc[j * L + l] = np.nan
             continue
-        for i in range(nb):
-            x0 = x1 = x2 = x3 = x4 = x5 = 0.0
-            for p in range(ng):
-                s1, s2_ = d1[p, i], d2[p, i]
-                x0 += cf[0, p] * s1
-                x1 += cf[1, p] * s1
-                x2 += cf[2, p] * s1 + cf[3, p] * s2_
-                x3 += cf[4, p] * s1 + cf[5, p] * s2_
-                x4 += cf[6, p] * s1 + cf[7, p] * s2_
-                x5 += cf[8, p] * s1 + cf[9, p] * s2_
-            scr[2, i], scr[2, nb + i] = x0, x1
-            scr[3, i], scr[3, nb + i] = x2, x3
-            scr[4, i], scr[4, nb + i] = x4, x5
-        # Z in modes: rows x, v, w, y, z, psi; zd = Z u
+        # Z in modes: rows x, v, w, y, z, psi (v .. z constant); zd = Z u; the exact force dU
         zd0 = zd1 = zd2 = zd3 = zd4 = zd5 = 0.0
         vL = wL = yv = zw = th = 0.0
         for j in range(m):
             zx = 0.0
             zo = 0.0
-            for i in range(2 * nb):
-                zx += scr[2, i] * Phi[i, j]
-                zo += scr[3, i] * Phi[i, j]
-            scr[R_Z, j] = zx
-            scr[R_Z + 1, j] = rows[0, j]
-            scr[R_Z + 2, j] = rows[1, j]
-            scr[R_Z + 3, j] = rows[2, j]
-            scr[R_Z + 4, j] = rows[3, j]
-            scr[R_Z + 5, j] = rows[4, j] + zo
-            qj, uj = q[j * L + l], v[j * L + l]
+            fu = 0.0
+            for P in range(P4):
+                zx += D[j, P] * G[2, P]
+                zo += D[j, P] * G[3, P]
+                fu += D[j, P] * G[4, P]
+            zo += rows[4, j]
+            vec[0, j] = zx
+            vec[1, j] = rows[0, j]
+            vec[2, j] = rows[1, j]
+            vec[3, j] = rows[2, j]
+            vec[4, j] = rows[3, j]
+            vec[5, j] = zo
+            vec[6, j] = fu
+            qj, uj = vec[12, j], vec[13, j]
             vL += rows[0, j] * qj
             wL += rows[1, j] * qj
             yv += rows[2, j] * qj
@@ -311,7 +271,7 @@ def exact_head_accel(L, q, v, dn, xv, acc, xs, fresh):
             zd2 += rows[1, j] * uj
             zd3 += rows[2, j] * uj
             zd4 += rows[3, j] * uj
-            zd5 += (rows[4, j] + zo) * uj
+            zd5 += zo * uj
         psi = th + Om
         y, z = yv, zw
         cc2 = 1.0 - y * y - z * z
@@ -320,38 +280,42 @@ def exact_head_accel(L, q, v, dn, xv, acc, xs, fresh):
                 acc[j * L + l] = np.nan
             continue
         ct = np.sqrt(cc2)
+        ict = 1.0 / ct
         k = 1.0 / (1.0 + ct)
         cp, sp = np.cos(psi), np.sin(psi)
         # F = R_min R_x(psi); Fc = F c; t = first column
         r00, r01, r02 = ct, -y, -z
         r10, r11, r12 = y, 1.0 - k * y * y, -k * y * z
         r20, r21, r22 = z, -k * y * z, 1.0 - k * z * z
-        # R_x(psi) c
-        e0, e1, e2 = c0, cp * c1 - sp * c2, sp * c1 + cp * c2
-        F0 = r00 * e0 + r01 * e1 + r02 * e2
-        F1 = r10 * e0 + r11 * e1 + r12 * e2
-        F2 = r20 * e0 + r21 * e1 + r22 * e2
+        # the frame's columns 1, 2 (the first is t): F = [t, R_min (0, cp, sp), R_min (0, -sp, cp)]
+        f01, f02 = cp * r01 + sp * r02, -sp * r01 + cp * r02
+        f11, f12 = cp * r11 + sp * r12, -sp * r11 + cp * r12
+        f21, f22 = cp * r21 + sp * r22, -sp * r21 + cp * r22
+        F0 = r00 * c0 + f01 * c1 + f02 * c2
+        F1 = r10 * c0 + f11 * c1 + f12 * c2
+        F2 = r20 * c0 + f21 * c1 + f22 * c2
         t0, t1, t2 = r00, r10, r20
         p0, p1, p2 = xt + F0, vL + F1, wL + F2
         yd, zdz, psid = zd3, zd4, zd5
-        td0 = -(y * yd + z * zdz) / ct
+        td0 = -(y * yd + z * zdz) * ict
         td1, td2 = yd, zdz
-        beta = -(y * zdz - z * yd) / (1.0 + ct)
+        beta = -(y * zdz - z * yd) * k
         bp = beta + psid
         w0 = t1 * td2 - t2 * td1 + bp * t0
         w1 = t2 * td0 - t0 * td2 + bp * t1
         w2 = t0 * td1 - t1 * td0 + bp * t2
-        # angular Jacobian columns (y, z, psi) and translational Jacobian columns (x, v, w: unit; y, z, psi: Jw x Fc)
-        a0, a1, a2 = -y / ct, 1.0, 0.0
-        jy0 = t1 * a2 - t2 * a1 + z / (1.0 + ct) * t0
-        jy1 = t2 * a0 - t0 * a2 + z / (1.0 + ct) * t1
-        jy2 = t0 * a1 - t1 * a0 + z / (1.0 + ct) * t2
-        a0, a1, a2 = -z / ct, 0.0, 1.0
-        jz0 = t1 * a2 - t2 * a1 - y / (1.0 + ct) * t0
-        jz1 = t2 * a0 - t0 * a2 - y / (1.0 + ct) * t1
-        jz2 = t0 * a1 - t1 * a0 - y / (1.0 + ct) * t2
+        # angular Jacobian columns (y, z, psi): t x (dt/dy) + (z k) t, t x (dt/dz) - (y k) t, t; dt/dy = (-y/c, 1, 0)
+        a0 = -y * ict
+        jy0 = -t2 + z * k * t0
+        jy1 = t2 * a0 + z * k * t1
+        jy2 = t0 - t1 * a0 + z * k * t2
+        a0 = -z * ict
+        jz0 = t1 - y * k * t0
+        jz1 = t2 * a0 - t0 - y * k * t1
+        jz2 = -t1 * a0 - y * k * t2
+        # translational Jacobian: x, v, w unit columns; y, z, psi: Jw x Fc
         for i in range(3):
-            for jj in range(6):
+            for jj in range(3):
                 Jw[i, jj] = 0.0
                 Jp[i, jj] = 1.0 if i == jj else 0.0
         Jw[0, 3], Jw[1, 3], Jw[2, 3] = jy0, jy1, jy2
@@ -363,8 +327,8 @@ def exact_head_accel(L, q, v, dn, xv, acc, xs, fresh):
             Jp[1, jj] = u2 * F0 - u0 * F2
             Jp[2, jj] = u0 * F1 - u1 * F0
         # u-quadratic accelerations: w' = t x t'' + beta' t + (beta + psi') t' (+ Jw z''_quad), p'' likewise
-        cdd = -(yd * yd + zdz * zdz) / ct - (y * yd + z * zdz) ** 2 / (ct * ct * ct)
-        betad = (y * zdz - z * yd) * td0 / ((1.0 + ct) * (1.0 + ct))
+        cdd = -(yd * yd + zdz * zdz) * ict - (y * yd + z * zdz) ** 2 * ict * ict * ict
+        betad = (y * zdz - z * yd) * td0 * k * k
         wq0 = betad * t0 + bp * td0  # t x t'' with t'' = (c'', 0, 0) has no x component
         wq1 = t2 * cdd + betad * t1 + bp * td1
         wq2 = -t1 * cdd + betad * t2 + bp * td2
@@ -392,99 +356,110 @@ def exact_head_accel(L, q, v, dn, xv, acc, xs, fresh):
         ac0 = A0 + (al1 * p2 - al2 * p1) + (o1 * op2 - o2 * op1) + 2.0 * (o1 * pd2 - o2 * pd1) + pq0
         ac1 = A1 + (al2 * p0 - al0 * p2) + (o2 * op0 - o0 * op2) + 2.0 * (o2 * pd0 - o0 * pd2) + pq1
         ac2 = A2 + (al0 * p1 - al1 * p0) + (o0 * op1 - o1 * op0) + 2.0 * (o0 * pd1 - o1 * pd0) + pq2
-        # inertia in C: F I0 F^T, F = R_min R_x(psi)
-        Fm[0, 0], Fm[0, 1], Fm[0, 2] = r00, cp * r01 + sp * r02, -sp * r01 + cp * r02
-        Fm[1, 0], Fm[1, 1], Fm[1, 2] = r10, cp * r11 + sp * r12, -sp * r11 + cp * r12
-        Fm[2, 0], Fm[2, 1], Fm[2, 2] = r20, cp * r21 + sp * r22, -sp * r21 + cp * r22
-        for i in range(3):  # IC = Fm (I0 Fm^T), with MZ's first rows as scratch
-            for jj in range(3):
-                MZ[i, jj] = I0[i, 0] * Fm[jj, 0] + I0[i, 1] * Fm[jj, 1] + I0[i, 2] * Fm[jj, 2]
-        for i in range(3):
-            for jj in range(3):
-                IC[i, jj] = Fm[i, 0] * MZ[0, jj] + Fm[i, 1] * MZ[1, jj] + Fm[i, 2] * MZ[2, jj]
+        # inertia in C: IC = F I0 F^T (symmetric: its lower triangle), with Fm's rows the frame's rows
+        Fm[0, 0], Fm[0, 1], Fm[0, 2] = r00, f01, f02
+        Fm[1, 0], Fm[1, 1], Fm[1, 2] = r10, f11, f12
+        Fm[2, 0], Fm[2, 1], Fm[2, 2] = r20, f21, f22
+        for i in range(3):  # FI = F I0 into Fm's rows 3-5
+            for b_ in range(3):
+                Fm[3 + i, b_] = Fm[i, 0] * I0[0, b_] + Fm[i, 1] * I0[1, b_] + Fm[i, 2] * I0[2, b_]
+        ic00 = Fm[3, 0] * r00 + Fm[3, 1] * f01 + Fm[3, 2] * f02
+        ic10 = Fm[4, 0] * r00 + Fm[4, 1] * f01 + Fm[4, 2] * f02
+        ic11 = Fm[4, 0] * r10 + Fm[4, 1] * f11 + Fm[4, 2] * f12
+        ic20 = Fm[5, 0] * r00 + Fm[5, 1] * f01 + Fm[5, 2] * f02
+        ic21 = Fm[5, 0] * r10 + Fm[5, 1] * f11 + Fm[5, 2] * f12
+        ic22 = Fm[5, 0] * r20 + Fm[5, 1] * f21 + Fm[5, 2] * f22
         Om0, Om1, Om2 = o0 + w0, o1 + w1, o2 + w2
         b0 = al0 + (o1 * w2 - o2 * w1) + wq0
         b1 = al1 + (o2 * w0 - o0 * w2) + wq1
         b2 = al2 + (o0 * w1 - o1 * w0) + wq2
-        I_b0 = IC[0, 0] * b0 + IC[0, 1] * b1 + IC[0, 2] * b2
-        I_b1 = IC[1, 0] * b0 + IC[1, 1] * b1 + IC[1, 2] * b2
-        I_b2 = IC[2, 0] * b0 + IC[2, 1] * b1 + IC[2, 2] * b2
-        IO0 = IC[0, 0] * Om0 + IC[0, 1] * Om1 + IC[0, 2] * Om2
-        IO1 = IC[1, 0] * Om0 + IC[1, 1] * Om1 + IC[1, 2] * Om2
-        IO2 = IC[2, 0] * Om0 + IC[2, 1] * Om1 + IC[2, 2] * Om2
-        N0 = I_b0 + (Om1 * IO2 - Om2 * IO1)
-        N1 = I_b1 + (Om2 * IO0 - Om0 * IO2)
-        N2 = I_b2 + (Om0 * IO1 - Om1 * IO0)
-        # Q_z = -(Jp^T m a + Jw^T N), M_z = m Jp^T Jp + Jw^T IC Jw
-        for jj in range(6):
-            Qz[jj] = -(mh * (Jp[0, jj] * ac0 + Jp[1, jj] * ac1 + Jp[2, jj] * ac2)
-                       + Jw[0, jj] * N0 + Jw[1, jj] * N1 + Jw[2, jj] * N2)
-        for i in range(3):  # IC Jw into MZ's first rows (3, 6)
-            for b_ in range(6):
-                MZ[i, b_] = IC[i, 0] * Jw[0, b_] + IC[i, 1] * Jw[1, b_] + IC[i, 2] * Jw[2, b_]
-        for a_ in range(6):
-            for b_ in range(a_ + 1):
+        IO0 = ic00 * Om0 + ic10 * Om1 + ic20 * Om2
+        IO1 = ic10 * Om0 + ic11 * Om1 + ic21 * Om2
+        IO2 = ic20 * Om0 + ic21 * Om1 + ic22 * Om2
+        N0 = ic00 * b0 + ic10 * b1 + ic20 * b2 + (Om1 * IO2 - Om2 * IO1)
+        N1 = ic10 * b0 + ic11 * b1 + ic21 * b2 + (Om2 * IO0 - Om0 * IO2)
+        N2 = ic20 * b0 + ic21 * b1 + ic22 * b2 + (Om0 * IO1 - Om1 * IO0)
+        # Q_z = -(Jp^T m a + Jw^T N); the right-hand side f + dU + Z^T Q_z
+        qz0 = -mh * ac0
+        qz1 = -mh * ac1
+        qz2 = -mh * ac2
+        qz3 = -(mh * (Jp[0, 3] * ac0 + Jp[1, 3] * ac1 + Jp[2, 3] * ac2) + jy0 * N0 + jy1 * N1 + jy2 * N2)
+        qz4 = -(mh * (Jp[0, 4] * ac0 + Jp[1, 4] * ac1 + Jp[2, 4] * ac2) + jz0 * N0 + jz1 * N1 + jz2 * N2)
+        qz5 = -(mh * (Jp[0, 5] * ac0 + Jp[1, 5] * ac1 + Jp[2, 5] * ac2) + t0 * N0 + t1 * N1 + t2 * N2)
+        for j in range(m):
+            vec[7, j] = (acc[j * L + l] + vec[6, j] + vec[0, j] * qz0 + vec[1, j] * qz1 + vec[2, j] * qz2
+                         + vec[3, j] * qz3 + vec[4, j] * qz4 + vec[5, j] * qz5)
+        # M_z = m Jp^T Jp + Jw^T IC Jw (6, 6)
+        for b_ in range(6):
+            u0, u1, u2 = Jw[0, b_], Jw[1, b_], Jw[2, b_]
+            i0 = ic00 * u0 + ic10 * u1 + ic20 * u2
+            i1 = ic10 * u0 + ic11 * u1 + ic21 * u2
+            i2 = ic20 * u0 + ic21 * u1 + ic22 * u2
+            for a_ in range(b_, 6):
                 x = mh * (Jp[0, a_] * Jp[0, b_] + Jp[1, a_] * Jp[1, b_] + Jp[2, a_] * Jp[2, b_])
-                x += Jw[0, a_] * MZ[0, b_] + Jw[1, a_] * MZ[1, b_] + Jw[2, a_] * MZ[2, b_]
+                x += Jw[0, a_] * i0 + Jw[1, a_] * i1 + Jw[2, a_] * i2
                 Mz[a_, b_] = x
                 Mz[b_, a_] = x
-        # the modal system: rhs = f + dU + Z^T Q_z; M = M_s + Z^T M_z Z
-        for j in range(m):
-            x = acc[j * L + l]
-            for i in range(2 * nb):
-                x += Phi[i, j] * scr[4, i]
-            for jj in range(6):
-                x += scr[R_Z + jj, j] * Qz[jj]
-            scr[R_F, j] = x
-        for a_ in range(6):
-            for j in range(m):
-                x = 0.0
-                for b_ in range(6):
-                    x += Mz[a_, b_] * scr[R_Z + b_, j]
-                MZ[a_, j] = x
-        if fresh:
-            for i in range(m):
-                for j in range(i + 1):
-                    x = Ms[i, j]
-                    for a_ in range(6):
-                        x += scr[R_Z + a_, i] * MZ[a_, j]
-                    fac[l, i, j] = x
-            ok = factor(fac[l], rec[l], m)
-            if not ok:
-                for j in range(m):
-                    rec[l, j] = np.nan  # the kept factor is unusable too
-                    acc[j * L + l] = np.nan
-                continue
-            solve(fac[l], rec[l], scr[R_F], m)
-        else:
-            for j in range(m):
-                scr[R_X, j] = scr[R_F, j]
-            solve(fac[l], rec[l], scr[R_F], m)  # x0 with the kept factor
-            # residual r - (M_s + Z^T M_z Z) x0, solved with the same factor and added
-            for a_ in range(6):
-                x = 0.0
-                for j in range(m):
-                    x += scr[R_Z + a_, j] * scr[R_F, j]
-                Qz[a_] = x  # Z x0
-            for i in range(m):
-                x = scr[R_X, i]
-                for j in range(m):
-                    x -= Ms[i, j] * scr[R_F, j]
+        Mi = Minv[l]
+        if fresh:  # M = M_s + Z^T (M_z Z), inverted; the inverse kept for the step's stages
+            for j in range(m):  # MZ = M_z Z
+                z0, z1, z2, z3, z4, z5 = vec[0, j], vec[1, j], vec[2, j], vec[3, j], vec[4, j], vec[5, j]
                 for a_ in range(6):
-                    x -= MZ[a_, i] * Qz[a_]  # (M_z Z)^T (Z x0) = Z^T M_z Z x0 (M_z symmetric)
-                scr[R_M, i] = x
-            solve(fac[l], rec[l], scr[R_M], m)
+                    MZ[a_, j] = (Mz[a_, 0] * z0 + Mz[a_, 1] * z1 + Mz[a_, 2] * z2 + Mz[a_, 3] * z3 + Mz[a_, 4] * z4
+                                 + Mz[a_, 5] * z5)
+            for i in range(m):
+                z0, z1, z2, z3, z4, z5 = vec[0, i], vec[1, i], vec[2, i], vec[3, i], vec[4, i], vec[5, i]
+                for j in range(m):
+                    Mi[i, j] = (Ms[i, j] + z0 * MZ[0, j] + z1 * MZ[1, j] + z2 * MZ[2, j] + z3 * MZ[3, j]
+                                + z4 * MZ[4, j] + z5 * MZ[5, j])
+            if not invert_spd(Mi, m):
+                for i in range(m):
+                    Mi[i, 0] = np.nan  # the kept inverse is unusable too
+                    acc[i * L + l] = np.nan
+                continue
+            _sym_matvec(Mi, vec[7], vec[8], m)
+            for i in range(m):
+                acc[i * L + l] = vec[8, i]
+        else:  # x0 = M_kept^-1 r, then x0 + M_kept^-1 (r - M x0) with M x0 = M_s x0 + Z^T (M_z (Z x0))
+            _sym_matvec(Mi, vec[7], vec[8], m)
+            z0 = z1 = z2 = z3 = z4 = z5 = 0.0
             for j in range(m):
-                scr[R_F, j] += scr[R_M, j]
-        for j in range(m):
-            acc[j * L + l] = scr[R_F, j]
+                x = vec[8, j]
+                z0 += vec[0, j] * x
+                z1 += vec[1, j] * x
+                z2 += vec[2, j] * x
+                z3 += vec[3, j] * x
+                z4 += vec[4, j] * x
+                z5 += vec[5, j] * x
+            _sym_matvec(Ms, vec[8], vec[9], m)
+            for a_ in range(6):
+                x = Mz[a_, 0] * z0 + Mz[a_, 1] * z1 + Mz[a_, 2] * z2 + Mz[a_, 3] * z3 + Mz[a_, 4] * z4 + Mz[a_, 5] * z5
+                for i in range(m):
+                    vec[9, i] += vec[a_, i] * x
+            for i in range(m):
+                vec[9, i] = vec[7, i] - vec[9, i]
+            _sym_matvec(Mi, vec[9], vec[10], m)
+            for i in range(m):
+                acc[i * L + l] = vec[8, i] + vec[10, i]
 
+
+def _sym_matvec(A, x, out, m):
+    """out = A x for a symmetric A (m, m), as a sum of its rows (contiguous, vectorised)."""
+    for i in range(m):
+        out[i] = 0.0
+    for j in range(m):
+        y = x[j]
+        for i in range(m):
+            out[i] += A[j, i] * y
 
 if _HAVE_NUMBA:
     unpack_exact = numba.njit(cache=True)(unpack_exact)
-    exact_head_accel = numba.njit(cache=True)(exact_head_accel)
+    # reductions may be reassociated (vectorised); no finite-math assumption, so NaN checks stay
+    exact_head_accel = numba.njit(cache=True, fastmath={"reassoc", "contract"}, _nrt=False)(exact_head_accel)
     scratch_size = numba.njit(cache=True)(scratch_size)
     scratch_views = numba.njit(cache=True)(scratch_views)
+    scratch = numba.njit(cache=True)(scratch)
+    _sym_matvec = numba.njit(cache=True, inline="always")(_sym_matvec)
 
 
 def accelerations(model, q, qd, drive, f) -> np.ndarray:
@@ -492,9 +467,10 @@ def accelerations(model, q, qd, drive, f) -> np.ndarray:
     model's right-hand side f (m,) (for tests and diagnostics)."""
     xp = exact_pack(model)
     acc = np.array(f, dtype=float)
-    if not xp[0] > 0.0:
+    if xp is None:
         return acc
     m = acc.size
+    xv = unpack_exact(xp, m)
     exact_head_accel(1, np.asarray(q, dtype=float), np.asarray(qd, dtype=float), np.asarray(drive, dtype=float),
-                     unpack_exact(xp, m), acc, scratch(xp, m), True)
+                     xv, acc, scratch(xv, m), True)
     return acc

@@ -30,12 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from golf_env.dynamics.drive import FRAME, N_COEFF, N_DRIVE, drive_of_frame
-from golf_env.dynamics.exact_head import exact_head_accel, shaft_system, unpack_exact
-from golf_env.dynamics.exact_head import scratch_size as exact_scratch_size
-from golf_env.dynamics.exact_head import scratch_views as exact_scratch_views
-from golf_env.dynamics.head_inertia import head_second_order, unpack
-from golf_env.dynamics.head_inertia import scratch_size as head_scratch_size
-from golf_env.dynamics.head_inertia import scratch_views as head_scratch_views
+from golf_env.dynamics.exact_head import exact_head_accel, scratch, shaft_system, unpack_exact
 
 try:  # numba is a core dependency; the fallback keeps the package importable without it
     import numba
@@ -119,11 +114,9 @@ def _stage(b0, L, kf, g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad):
             Gw[(i * m + i) * L + l] += damp[i]
 
 
-def _accel(L, q, v, w2, Aw, Gw, fw, out, dn, hp, hb, xp, xb, fresh):
+def _accel(L, q, v, w2, Aw, Gw, fw, out):
     """out = fw - Omega^2 q - Aw q - Gw v for every lane of the flat blocks (entry i of lane l at
-    i L + l), then the head's terms when a model asks for them (``_head_terms``: hp, xp their packed
-    arrays, hb, xb their scratch buffers, fresh: factor the exact head's mass anew); one member (L = 1)
-    accumulates each row in a register."""
+    i L + l); one member (L = 1) accumulates each row in a register."""
     m = w2.shape[0]
     if L == 1:
         for i in range(m):
@@ -139,20 +132,6 @@ def _accel(L, q, v, w2, Aw, Gw, fw, out, dn, hp, hb, xp, xb, fresh):
                 ij = (i * m + j) * L
                 for l in range(L):
                     out[i * L + l] -= Aw[ij + l] * q[j * L + l] + Gw[ij + l] * v[j * L + l]
-    if hp[0] > 0.0 or xp[0] > 0.0:
-        _head_terms(L, q, v, dn, out, hp, hb, xp, xb, fresh)
-
-
-def _head_terms(L, q, v, dn, out, hp, hb, xp, xb, fresh):
-    """The head's second-order inertial forces (``head_inertia``) or the exact head (``exact_head``), with
-    their arrays unpacked here: a call of its own, so that the stage loops stay lean when neither is on."""
-    m = out.shape[0] // L
-    if hp[0] > 0.0:
-        hm, hc, hI, hP, hJ, hH, hT = unpack(hp, m)
-        scr, I1, I2 = head_scratch_views(hb, m)
-        head_second_order(L, q, v, dn, hm, hc, hI, hP, hJ, hH, hT, out, scr, I1, I2)
-    else:
-        exact_head_accel(L, q, v, dn, unpack_exact(xp, m), out, exact_scratch_views(xb, xp, m, L), fresh)
 
 
 def point_W(q, v, o, st, dn, kf, kb, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, out):
@@ -330,7 +309,7 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
                fr, g, h, first,
                w2, damp, Kf, KfT, Ff, FfT, Gf, GfT,
                pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L,
-               hpack, xpack,
+               xpack,
                ball_radius, window, stop_after, strike_speed, last,
                Y, Ydd, Dn, FTr, n_done, dcur, kcur, dnorm, lanes):
     """Advance every RUNNING member by ``(S - 1) / 2`` steps: fr (S, B, 24) the packed club frames
@@ -349,7 +328,9 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
     DIVERGED, keeps the interval's starting state in y and its diverged state's norm in dnorm.
     ``stop_after`` >= 0: a member stops that many steps after its crossing (when the crossing speed
     >= ``strike_speed``); a member is complete (stays RUNNING, integrates no further) at its node
-    ``last[b]``.
+    ``last[b]``. ``xpack``: None for the linear model's head, or the exact head's packed arrays
+    (``exact_head.exact_pack``; the matrices are then the headless club's): numba compiles one kernel
+    per case, so the default's stage loops carry none of the exact head's code.
     """
     B = y.shape[0]
     m = w2.shape[0]
@@ -382,8 +363,12 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
         views = (Aw.reshape((mm, L)), Gw.reshape((mm, L)), fw.reshape((m, L)), dn[: 12 * L].reshape((12, L)),
                  dn[12 * L: 15 * L].reshape((3, L)), KfT, FfT, GfT)
         face = np.empty(9)
-        hbuf = np.empty(head_scratch_size(hpack, m))  # the head's scratch, one allocation per chunk
-        xbuf = np.zeros(exact_scratch_size(xpack, m, L))  # (the exact head keeps each lane's mass factor here)
+        if xpack is not None:  # the exact head: its arrays unpacked and its scratch made once per chunk
+            xv = unpack_exact(xpack, m)
+            xs = scratch(xv, m, L)  # (it keeps each lane's mass factor here)
+        else:
+            xv = None
+            xs = None
         bad = np.zeros(L, dtype=np.bool_)
         live = np.zeros(L, dtype=np.bool_)
         nlive = 0
@@ -423,26 +408,34 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
                                 FTr[b, 0, 3 + a] = df[b, DF_V + a]
                     continue
                 _stage(b0, L, fr[0], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
-                _accel(L, q, v, w2, Aw, Gw, fw, a1, dn, hpack, hbuf, xpack, xbuf, True)
+                _accel(L, q, v, w2, Aw, Gw, fw, a1)
             else:
                 _stage(b0, L, fr[2 * n - 1], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
                 for p in range(m * L):
                     v2[p] = v[p] + hh * a1[p]
                     qt[p] = q[p] + hh * v[p]
-                _accel(L, qt, v2, w2, Aw, Gw, fw, a2, dn, hpack, hbuf, xpack, xbuf, n == 1)
+                _accel(L, qt, v2, w2, Aw, Gw, fw, a2)
+                if xv is not None:  # the exact head's accelerations from the headless ones (a compile-time branch)
+                    exact_head_accel(L, qt, v2, dn, xv, a2, xs, n == 1)
                 for p in range(m * L):
                     v3[p] = v[p] + hh * a2[p]
                     qt[p] = q[p] + hh * v2[p]
-                _accel(L, qt, v3, w2, Aw, Gw, fw, a3, dn, hpack, hbuf, xpack, xbuf, False)
+                _accel(L, qt, v3, w2, Aw, Gw, fw, a3)
+                if xv is not None:
+                    exact_head_accel(L, qt, v3, dn, xv, a3, xs, False)
                 _stage(b0, L, fr[2 * n], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
                 for p in range(m * L):
                     vt[p] = v[p] + h * a3[p]
                     qt[p] = q[p] + h * v3[p]
-                _accel(L, qt, vt, w2, Aw, Gw, fw, a4, dn, hpack, hbuf, xpack, xbuf, False)
+                _accel(L, qt, vt, w2, Aw, Gw, fw, a4)
+                if xv is not None:
+                    exact_head_accel(L, qt, vt, dn, xv, a4, xs, False)
                 for p in range(m * L):
                     q[p] += h / 6.0 * (v[p] + 2.0 * v2[p] + 2.0 * v3[p] + vt[p])
                     v[p] += h / 6.0 * (a1[p] + 2.0 * a2[p] + 2.0 * a3[p] + a4[p])
-                _accel(L, q, v, w2, Aw, Gw, fw, a1, dn, hpack, hbuf, xpack, xbuf, True)
+                _accel(L, q, v, w2, Aw, Gw, fw, a1)
+            if xv is not None:  # (both branches) the node's exact-head accelerations, its mass factored anew
+                exact_head_accel(L, q, v, dn, xv, a1, xs, True)
             # per-member bookkeeping at node n of the interval (global node k0 + n)
             kn = fr[2 * n]
             for l in range(L):
@@ -519,7 +512,6 @@ if _HAVE_NUMBA:
     _stage = _inline(_stage)
     _accel = _inline(_accel)
     point_W = _inline(point_W)
-    _head_terms = numba.njit(cache=True)(_head_terms)  # not inlined: its call sites stay small
     _detect_node = _inline(_detect_node)
     _put_state = _inline(_put_state)
     points_W = numba.njit(cache=True)(points_W)

@@ -98,20 +98,10 @@ class ModelOptions:
         ``1/2 int (v' w'' - w' v'') ds`` and the slope corrections ``1/2 theta v'``, ``1/2 theta w'``), in
         the head's kinematics, its outputs and the stiffness of the head's loads (the moment x slope
         twist coupling). False gives the first-order rotation ``(theta, -w', v')`` of earlier versions.
-    second_order_inertia : bool
-        The head's inertial forces to second order in the deflections, the counterpart of the
-        second-order kinematics (``golf_env.dynamics.head_inertia``: the Coriolis force of its
-        foreshortening in the spinning frame, the configuration-dependent mass, ...), added by the
-        integrator. Off by default: against the beam elements it brings club speed and path on the
-        32 robot-profile downswings within 0.1 m/s and 0.03 deg (from 0.43 m/s and 0.13 deg), but on
-        a swing that rings hard (a recording from address, 16 cm of lead-lag) it moves face angle
-        0.2 deg and lead 9 mm away from them: quadratic forces without the cubic ones get the ringing
-        frequency's amplitude dependence wrong (README, validation).
     exact_head : bool
         The head as an exact rigid body on its exact tip pose and the shaft's exact potential energy
         (``golf_env.dynamics.exact_head``: closed form in the tip's six coordinates), the rest the linear
-        model without its head. Replaces ``second_order_inertia`` (it includes those terms and all
-        higher ones). Off by default.
+        model without its head. Off by default.
     gravity : float
         Gravitational acceleration (m/s^2) along -Z_W; 0 switches gravity off.
     """
@@ -123,13 +113,12 @@ class ModelOptions:
     geometric_stiffening: bool = True
     rotary_inertia: bool = True
     second_order_rotation: bool = True
-    second_order_inertia: bool = False
     exact_head: bool = False
     gravity: float = GRAVITY
 
 
 #: the head treatments by name (``golf-env simulate|validate --inertia``): the ModelOptions fields they set
-HEAD_MODELS = {"first-order": {}, "second-order": {"second_order_inertia": True}, "exact": {"exact_head": True}}
+HEAD_MODELS = {"first-order": {}, "exact": {"exact_head": True}}
 
 
 @dataclass

@@ -24,7 +24,6 @@ import numpy as np
 from golf_env.constants import BALL_RADIUS, IMPACT_WINDOW
 from golf_env.dynamics import integrator as ig
 from golf_env.dynamics.exact_head import exact_pack
-from golf_env.dynamics.head_inertia import head_pack
 from golf_env.dynamics.drive import FRAME, N_COEFF, N_DRIVE, FrameKinematics, drives_of_frames, pack_frames
 from golf_env.dynamics.model import ClubModel
 from golf_env.dynamics.outputs import club_energies, grip_wrench, head_rotation, shaft_centreline
@@ -111,9 +110,8 @@ class ClubPhysics:
         self.last_node = np.full(n, np.iinfo(np.int64).max, dtype=np.int64)
         # the kernel's arguments that are the same arrays at every call (updated in place)
         self._state = (self.y, self.ydd, self.node, self.status, self._di, self._df, self._yprev, self.bracket)
-        self._head = model.derived("head_pack", lambda: head_pack(model))
-        self._exact = model.derived("exact_pack", lambda: exact_pack(model))
-        self._const = (*self._sys, *self._pm, self._head, self._exact, self.ball_radius, self.window)
+        self._exact = model.derived("exact_pack", lambda: exact_pack(model))  # None: the linear model's head
+        self._const = (*self._sys, *self._pm, self._exact, self.ball_radius, self.window)
         self._outs = (self._n_done, self._dcur, self._kcur, self._dnorm)
 
     # ---- state -----------------------------------------------------------------------------------
@@ -238,9 +236,8 @@ class ClubPhysics:
             b = int(bad[0])
             what = f"member {b} of {self.n}" if self.n > 1 else source
             o = self.model.options
-            head = "exact_head" if o.exact_head else "second_order_inertia" if o.second_order_inertia else ""
-            hint = (f"; or, with {head}, the shaft bent beyond the head model's range (its mass matrix lost positive "
-                    "definiteness, or the tip slope reached 90 deg)") if head else ""
+            hint = ("; or, with exact_head, the shaft bent beyond the head model's range (its mass matrix lost "
+                    "positive definiteness, or the tip slope reached 90 deg)") if o.exact_head else ""
             raise SimulationError(f"integration diverged ({what}; step {self.dt:g} s; reduce dt or n_modes{hint})",
                                   float(self.time[b] + self.dt * self._n_done[b]), float(self._dnorm[b]))
 

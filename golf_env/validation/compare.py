@@ -94,7 +94,6 @@ def compare_swing(club, motion, n_elements: int = 16, dt: float = 1e-4, start: s
     return {"club": club.name, "motion": motion.name, "metrics": rows, "frequency_test": guard,
             "reference": {"n_elements": n_elements, "dt_s": dt, "wall_s": ref_swing.wall_s}, "start": start,
             "reduced": {"modes": model.n_modes, "dt_s": 1e-3, "wall_s": t_red,
-                        "second_order_inertia": model.options.second_order_inertia,
                         "exact_head": model.options.exact_head},
             "speed_ratio": ref_swing.wall_s / t_red, "tracks": tracks, "impact_time_s": {"reduced": red["time_s"],
                                                                                          "reference": ref["time_s"]}}
