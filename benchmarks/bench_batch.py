@@ -1,6 +1,6 @@
 """Batch throughput: 1,000 jittered swings of the default club with their impact reports.
 
-    python benchmarks/bench_batch.py [--n 1000] [--repeats 5] [--inertia exact]
+    python benchmarks/bench_batch.py [--n 1000] [--repeats 5] [--inertia first-order]
 
 The batch is the default downswing with robot-like jitter (speed +-1 %, timing +-2 ms, set-up
 +-3 mm) as one ``MotionBatch``, simulated with ``keep="report"`` (each member stops after its
@@ -15,7 +15,7 @@ import numpy as np
 
 from golf_env.club.catalog import get_club
 from golf_env.dynamics import ClubModel, ModelOptions
-from golf_env.dynamics.model import HEAD_MODELS
+from golf_env.dynamics.model import DEFAULT_HEAD, HEAD_MODELS
 from golf_env.impact import impact_table
 from golf_env.motion import DefaultSwing, MotionBatch
 from golf_env.simulate import simulate_batch
@@ -25,7 +25,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--n", type=int, default=1000)
     ap.add_argument("--repeats", type=int, default=5)
-    ap.add_argument("--inertia", choices=list(HEAD_MODELS), default="first-order",
+    ap.add_argument("--inertia", choices=list(HEAD_MODELS), default=DEFAULT_HEAD,
                     help="the model's head (golf-env simulate --inertia)")
     args = ap.parse_args()
     import numba

@@ -3,14 +3,14 @@ every catalogue club (no damping in either; both start undeformed at rest): impa
 time of each model (the reduced: simulate + impact report on a built model, median of 50) and their
 ratio, with the reference at two meshes.
 
-    python benchmarks/bench_validation.py [--elements 16 32] [--dt 1e-4] [--inertia exact]
+    python benchmarks/bench_validation.py [--elements 16 32] [--dt 1e-4] [--inertia first-order]
 """
 
 import argparse
 import time
 
 from golf_env.club.catalog import list_clubs
-from golf_env.dynamics.model import HEAD_MODELS, ClubModel, ModelOptions
+from golf_env.dynamics.model import DEFAULT_HEAD, HEAD_MODELS, ClubModel, ModelOptions
 from golf_env.impact import find_impact
 from golf_env.motion import DefaultSwing
 from golf_env.simulate import simulate
@@ -24,7 +24,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--elements", type=int, nargs="+", default=[16, 32])
     ap.add_argument("--dt", type=float, default=1e-4)
-    ap.add_argument("--inertia", choices=list(HEAD_MODELS), default="first-order",
+    ap.add_argument("--inertia", choices=list(HEAD_MODELS), default=DEFAULT_HEAD,
                     help="the reduced model's head (golf-env validate --inertia)")
     args = ap.parse_args()
     swing = DefaultSwing()

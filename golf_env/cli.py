@@ -7,7 +7,7 @@
     golf-env mocap SWING.c3d --grip-markers A,B,C --head-markers D,E,F [--calibration TRIAL.c3d | --marker-set M.yaml
                   | --address spec] --out DIR
     golf-env mocap SWING.c3d --list
-    golf-env validate [--clubs driver-S,driver-X] [--motions default,iron-byron] [--inertia exact] [--elements 16] --out DIR
+    golf-env validate [--clubs driver-S,driver-X] [--motions default,iron-byron] [--inertia first-order] [--elements 16] --out DIR
     golf-env robot-test [--clubs A,B] [--profiles P,Q] [--motions CSV_OR_DIR ...] [--repeats 10] --out DIR
     golf-env robot-test --recorded MOCAP_DIR_OR_C3D ... [--grip-markers ... --head-markers ...] --out DIR
     golf-env robot-test --policy MODEL.zip --env golf_env/RobotSwing-v0 [--clubs ...] --out DIR
@@ -478,12 +478,13 @@ def _size(text: str):
 
 def _inertia(parser) -> None:
     """The model's ``--inertia`` option (``dynamics.model.HEAD_MODELS``)."""
-    from golf_env.dynamics.model import HEAD_MODELS
+    from golf_env.dynamics.model import DEFAULT_HEAD, HEAD_MODELS
 
-    parser.add_argument("--inertia", choices=list(HEAD_MODELS), default="first-order",
-                        help="the head in the reduced model: its inertial forces first order in the deflections "
-                             "(default), or exact: the head on its exact tip pose and the shaft's exact potential "
-                             "(ModelOptions.exact_head); README, validation")
+    parser.add_argument("--inertia", choices=list(HEAD_MODELS), default=DEFAULT_HEAD,
+                        help="the head in the reduced model: exact (default), the head on its exact tip pose and "
+                             "the shaft's exact potential (ModelOptions.exact_head), or first-order, its inertia "
+                             "linear in the deflections (~2.4x cheaper, face angle up to ~1 deg off); README, "
+                             "validation")
 
 
 def _output(parser, default: str) -> None:

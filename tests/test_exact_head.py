@@ -166,7 +166,7 @@ def test_batch_members_equal_single_swings():
 
 
 def test_pack_is_none_when_off():
-    model = ClubModel.build(get_club("driver-S"))
+    model = ClubModel.build(get_club("driver-S"), ModelOptions(exact_head=False))
     assert exact_pack(model) is None
     f = np.arange(model.n_modes, dtype=float)
     assert np.array_equal(accelerations(model, np.ones(9), np.ones(9), np.ones(15), f), f)

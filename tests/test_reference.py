@@ -65,11 +65,11 @@ def test_both_models_run_the_same_virtual_frequency_test(club):
 
 
 def test_the_default_swing_on_both_models():
-    """The default downswing (driver-S, no damping in either model, both starting undeformed at rest):
-    the reduced model's face angle is within 0.05 deg of the beam elements' (measured 0.018 deg with
-    16 elements, 0.024 with 32) and its dynamic loft within 0.15 deg (0.08 / 0.10); the first-order tip
-    rotation of earlier versions missed the face angle by 0.64 deg. Speed is 0.11 m/s low and path
-    0.12 deg off (the second-order dynamics still to add), asserted at 0.15 m/s and 0.2 deg."""
+    """The default downswing (driver-S, no damping in either model, both starting undeformed at rest),
+    16 elements: the reduced model (its exact head) within a third of the goals of the beam elements
+    (measured speed -0.007 m/s, face -0.007 deg, dynamic loft +0.024, path +0.003), asserted at 0.03 m/s
+    and 0.05 deg. The head linear in the deflections misses speed by 0.11 m/s and path by 0.12 deg; with
+    the first-order tip rotation of earlier versions too, face angle by 0.64 deg."""
     from golf_env.impact import find_impact
     from golf_env.motion import DefaultSwing
     from golf_env.simulate import simulate
@@ -79,18 +79,23 @@ def test_the_default_swing_on_both_models():
     club = undamped(get_club("driver-S"))
     ref = simulate_reference(club, DefaultSwing(), 16, 1e-4, t_end=0.29).impact(club)
     red = find_impact(simulate(club, DefaultSwing(), initial_state="rest"))
+    linear = find_impact(simulate(club, DefaultSwing(), initial_state="rest", options=ModelOptions(exact_head=False)))
     first = find_impact(simulate(club, DefaultSwing(), initial_state="rest",
-                                 options=ModelOptions(second_order_rotation=False)))
+                                 options=ModelOptions(exact_head=False, second_order_rotation=False)))
     assert red["time_s"] == pytest.approx(ref["time_s"], abs=5e-4)
-    assert red["face_angle_deg"] == pytest.approx(ref["face_angle_deg"], abs=0.05)
-    assert red["dynamic_loft_deg"] == pytest.approx(ref["dynamic_loft_deg"], abs=0.15)
-    assert red["club_speed_mps"] == pytest.approx(ref["club_speed_mps"], abs=0.15)
-    assert red["club_path_deg"] == pytest.approx(ref["club_path_deg"], abs=0.2)
+    for k, tol in (("club_speed_mps", 0.03), ("face_angle_deg", 0.05), ("dynamic_loft_deg", 0.05),
+                   ("club_path_deg", 0.05), ("attack_angle_deg", 0.05)):
+        assert red[k] == pytest.approx(ref[k], abs=tol), k
+    assert abs(linear["club_speed_mps"] - ref["club_speed_mps"]) > 0.08
+    assert abs(linear["club_path_deg"] - ref["club_path_deg"]) > 0.08
     assert abs(first["face_angle_deg"] - ref["face_angle_deg"]) > 0.5
 
 
 def test_validate_command_writes_the_table_and_json(tmp_path):
-    """The short CI case of ``golf-env validate``: one club, the default swing, 8 elements at 2e-4 s."""
+    """The short CI case of ``golf-env validate``: one club, the default swing, 8 elements at 2e-4 s. The
+    reduced model (its exact head, the default) meets every goal (16 elements: speed -0.007 m/s, face
+    -0.007, loft change +0.019 deg, lead -0.10 mm); ``--inertia first-order`` (the head linear in the
+    deflections) misses speed and path."""
     import json
 
     from golf_env.cli import main
@@ -99,24 +104,24 @@ def test_validate_command_writes_the_table_and_json(tmp_path):
     assert main(["validate", "--elements", "8", "--dt", "2e-4", "--out", str(out)]) == 0
     rows = json.loads((out / "comparison.json").read_text())
     m = rows[0]["metrics"]
-    assert abs(m["face_angle_deg"]["difference"]) < 0.1 and abs(m["club_speed_mps"]["difference"]) < 0.2
-    assert rows[0]["speed_ratio"] > 100  # 8 coarse elements; 16 at 1e-4 s give ~3,500x
+    assert rows[0]["reduced"]["exact_head"] is True
+    for k, v in m.items():
+        assert v["within_goal"], (k, v["difference"])
+    assert rows[0]["speed_ratio"] > 100  # 8 coarse elements; 16 at 1e-4 s give ~1,400x
     assert max(abs(x) for x in rows[0]["frequency_test"]["relative_difference"]) < 5e-3
     assert "| face_angle_deg |" in (out / "table.md").read_text() and "| droop_deg |" in (out / "table.md").read_text()
-    # the overlaid deformation: both models' head rotations at impact within a few tenths of a degree
-    # (the reference's from its head's pose, the reduced model's from its modal state) and the plot written
-    for k in ("droop_deg", "closure_deg", "loft_change_deg"):
-        assert abs(m[k]["difference"]) < 0.3, k
-    assert abs(m["toe_down_deflection_m"]["difference"]) < 2e-3 and abs(m["lead_deflection_m"]["difference"]) < 5e-3
     assert (out / "deformation-driver-S-default-swing.png").stat().st_size > 10_000
-    assert rows[0]["reduced"]["exact_head"] is False
-    # --inertia exact: the head on its exact tip pose and the shaft's exact potential meet every goal (16
-    # elements: speed -0.007 m/s, face -0.007, loft change +0.019 deg, lead -0.10 mm)
-    assert main(["validate", "--elements", "8", "--dt", "2e-4", "--inertia", "exact", "--out", str(tmp_path / "v3")]) == 0
-    ex = json.loads((tmp_path / "v3" / "comparison.json").read_text())[0]
-    assert ex["reduced"]["exact_head"] is True
-    for k, v in ex["metrics"].items():
-        assert v["within_goal"], (k, v["difference"])
+    # the head linear in the deflections: its head rotations at impact within a few tenths of a degree of
+    # the beam elements', speed 0.1 m/s and path 0.1 deg off
+    assert main(["validate", "--elements", "8", "--dt", "2e-4", "--inertia", "first-order", "--out",
+                 str(tmp_path / "v1")]) == 0
+    lin = json.loads((tmp_path / "v1" / "comparison.json").read_text())[0]
+    assert lin["reduced"]["exact_head"] is False
+    lm = lin["metrics"]
+    for k in ("droop_deg", "closure_deg", "loft_change_deg"):
+        assert abs(lm[k]["difference"]) < 0.3, k
+    assert abs(lm["club_speed_mps"]["difference"]) > 0.08 and not lm["club_speed_mps"]["within_goal"]
+    assert abs(lm["club_path_deg"]["difference"]) > 0.08
 
 
 class SpinUp:

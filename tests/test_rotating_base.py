@@ -123,9 +123,10 @@ def test_energy_conserved_with_base_held_still_under_gravity():
 
 
 def test_jacobi_integral_conserved_in_steady_rotation():
-    """Steady spin at 40 rad/s about the swing-plane normal: the Jacobi integral is constant
-    (symmetric stiffness, skew gyroscopic matrix)."""
-    model = undamped_default_model(gravity=0.0)
+    """Steady spin at 40 rad/s about the swing-plane normal: the linear model's Jacobi integral is
+    constant (symmetric stiffness, skew gyroscopic matrix). (The exact head's equations are Lagrange's
+    for its exact energy: ``tests/test_exact_head.py``.)"""
+    model = undamped_default_model(gravity=0.0, exact_head=False)
     R = address_rotation(np.radians(58.0))
     axis = -R[:, 1]  # normal of the plane holding the shaft and the target line
     r = simulate(motion=HeldGripMotion(R, duration=0.3, omega=40.0 * axis), model=model, dt=1e-4,

@@ -19,7 +19,11 @@ shaft's potential is exact too: its bending energy ``1/2 EI |t'|^2`` (the linear
 w''^2) and its own axial tension's work through the exact foreshortening; the head's load acts through
 its exact position. Everything else (the shaft's inertia, gyroscopic and geometric terms) is the linear
 model without its head, whose matrices the integrator then uses. The accelerations solve
-``(M_shaft + Z^T M_z Z) qdd = f_shaft + dU + Z^T Q_z`` by Cholesky.
+``(M_shaft + Z^T M_z Z) qdd = f_shaft + dU + Z^T Q_z`` with the inverse mass kept from each node.
+
+The kernel works in modes throughout (the slope and curvature fields at the Gauss points are one matrix
+product of the modal state) and without reference counting (it allocates nothing): its cost is ~2x the
+linear model's per swing (README, validation).
 
 ``tests/test_exact_head.py`` checks this kernel against an independent transported-frame evaluation;
 ``benchmarks/head_models.py`` sets it beside the linear model's head against the beam elements.
@@ -117,18 +121,17 @@ def unpack_exact(xp, m):
     return mh, c, I0, rows, wg, D, EI, N, Ms, sc
 
 
-def scratch_size(xv, m, L):
+def scratch_size(xv, m):
     """Length of the flat scratch buffer ``scratch_views`` lays out (xv: ``unpack_exact``'s arrays)."""
     ng = xv[4].shape[0]
-    return 16 * m + 90 + 6 * m + 24 * ng + m * m + m + L * m * m
+    return 16 * m + 90 + 6 * m + 24 * ng
 
 
-def scratch_views(buf, xv, m, L):
+def scratch_views(buf, xv, m, Minv):
     """The kernel's scratch as views of one flat buffer: vectors (16, m) (the rows of Z (6, m): x, v, w,
     y, z, psi, then the shaft's exact force, the right-hand side, the solution, ...), the head's Jacobians
-    Jw, Jp (3, 6), M_z (6, 6), the frame and F I0 (6, 3), M_z Z (6, m), the Gauss points' fields and coefficients (6, 4 ng), the mass
-    matrix being factored (m, m) with its reciprocal pivots (m), and each of L lanes' inverse mass (m, m)
-    kept from its node."""
+    Jw, Jp (3, 6), M_z (6, 6), the frame and F I0 (6, 3), M_z Z (6, m), and the Gauss points' fields and coefficients (6, 4 ng);
+    with Minv (L, m, m), each lane's inverse mass matrix, kept from its node (the integrator's state)."""
     ng = xv[4].shape[0]
     o = 16 * m
     vec = buf[0:o].reshape((16, m))
@@ -140,18 +143,12 @@ def scratch_views(buf, xv, m, L):
     MZ = buf[o:o + 6 * m].reshape((6, m))
     o += 6 * m
     G = buf[o:o + 24 * ng].reshape((6, 4 * ng))
-    o += 24 * ng
-    M = buf[o:o + m * m].reshape((m, m))
-    o += m * m
-    rec = buf[o:o + m]
-    o += m
-    Minv = buf[o:o + L * m * m].reshape((L, m, m))
-    return (vec, Jw, Jp, Mz, Fm, MZ, G, M, rec, Minv)
+    return (vec, Jw, Jp, Mz, Fm, MZ, G, Minv)
 
 
-def scratch(xv, m, L=1):
-    """A fresh scratch (``scratch_views`` of a new buffer, zeroed) for L lanes."""
-    return scratch_views(np.zeros(scratch_size(xv, m, L)), xv, m, L)
+def scratch(xv, m, Minv):
+    """A fresh scratch (``scratch_views`` of a new buffer, zeroed) for the lanes of Minv (L, m, m)."""
+    return scratch_views(np.zeros(scratch_size(xv, m)), xv, m, Minv)
 
 
 def exact_head_accel(L, q, v, dn, xv, acc, xs, fresh):
@@ -161,19 +158,19 @@ def exact_head_accel(L, q, v, dn, xv, acc, xs, fresh):
     omega products 6:12, omega 12:15). A lane whose mass matrix is not positive definite, or whose slope
     reaches 90 deg, gets NaN (divergence).
 
-    ``fresh``: form the mass matrix, factor it (Cholesky) and keep its inverse per lane in xs; otherwise
-    solve with the kept inverse and one step of iterative refinement against the current matrix (the mass
-    changes by ~1e-3 over a step, so the error is ~1e-6 of it): the integrator factors at every node and
-    reuses it for the next step's three stages."""
+    ``fresh``: form the mass matrix, invert it (Gauss-Jordan, which also checks positive definiteness) and
+    keep the inverse per lane in xs; otherwise solve with the kept inverse and one step of iterative
+    refinement against the current matrix (the mass changes by ~1e-3 over a step, so the error is ~1e-6
+    of it): the integrator inverts at every node and reuses it for the next step's three stages."""
     m = acc.shape[0] // L
     mh, c, I0, rows, wg, D, EI, Nt, Ms, sc = xv
-    vec, Jw, Jp, Mz, Fm, MZ, G, M, rec, Minv = xs
+    vec, Jw, Jp, Mz, Fm, MZ, G, Minv = xs
     ng = wg.shape[0]
     P4 = 4 * ng
     c0, c1, c2 = c[0], c[1], c[2]
     # vec rows: 0-5 Z (x, v, w, y, z, psi), 6 the shaft's exact force, 7 rhs, 8 solution, 9 residual, 10 its
     # correction; 12 q, 13 u
-    # G rows: 0 the fields (v', v'', w'', w'' at every point) of q, 1 of u, 2-4 coefficients of x, Omega, dU,
+    # G rows: 0 the fields (v', v'', w', w'' at every point) of q, 1 of u, 2-4 coefficients of x, Omega, dU,
     # 5 the shaft's own tension N (first ng)
     for l in range(L):
         for j in range(m):
@@ -472,5 +469,5 @@ def accelerations(model, q, qd, drive, f) -> np.ndarray:
     m = acc.size
     xv = unpack_exact(xp, m)
     exact_head_accel(1, np.asarray(q, dtype=float), np.asarray(qd, dtype=float), np.asarray(drive, dtype=float),
-                     xv, acc, scratch(xv, m), True)
+                     xv, acc, scratch(xv, m, np.zeros((1, m, m))), True)
     return acc

@@ -305,7 +305,7 @@ def _put_state(q, v, a, l, L, out, b, j):
         out[b, j, 2 * m + i] = a[i * L + l]
 
 
-def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
+def _integrate(y, ydd, minv, k0, status, di, df, yprev, Yc,
                fr, g, h, first,
                w2, damp, Kf, KfT, Ff, FfT, Gf, GfT,
                pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L,
@@ -316,7 +316,8 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
     (``drive.FRAME``) of every member at the S stage samples (time-major: one sample of all members
     is contiguous).
 
-    State (in/out, per member b): y (B, 2m) [q, qd], ydd (B, m) modal accelerations, k0 (B,) node
+    State (in/out, per member b): y (B, 2m) [q, qd], ydd (B, m) modal accelerations, minv (B, m, m) the
+    exact head's inverse mass at the current node ((0, m, m) without it), k0 (B,) node
     counter, status (B,), detector di (B, 4) / df (B, 9), yprev (B, 2, 3m) the last two nodes'
     [q, qd, qdd] (node k at k mod 2), Yc (B, 4, 3m) the nodes n - 1 .. n + 2 around the recorded
     crossing (from node n to n + 1). ``first`` (reset): sample 0 is the initial node (its
@@ -365,7 +366,7 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
         face = np.empty(9)
         if xpack is not None:  # the exact head: its arrays unpacked and its scratch made once per chunk
             xv = unpack_exact(xpack, m)
-            xs = scratch(xv, m, L)  # (it keeps each lane's mass factor here)
+            xs = scratch(xv, m, minv[b0:b0 + L])  # (with the lanes' inverse masses, kept from node to node)
         else:
             xv = None
             xs = None
@@ -416,7 +417,7 @@ def _integrate(y, ydd, k0, status, di, df, yprev, Yc,
                     qt[p] = q[p] + hh * v[p]
                 _accel(L, qt, v2, w2, Aw, Gw, fw, a2)
                 if xv is not None:  # the exact head's accelerations from the headless ones (a compile-time branch)
-                    exact_head_accel(L, qt, v2, dn, xv, a2, xs, n == 1)
+                    exact_head_accel(L, qt, v2, dn, xv, a2, xs, False)
                 for p in range(m * L):
                     v3[p] = v[p] + hh * a2[p]
                     qt[p] = q[p] + hh * v2[p]

@@ -98,10 +98,14 @@ class ModelOptions:
         ``1/2 int (v' w'' - w' v'') ds`` and the slope corrections ``1/2 theta v'``, ``1/2 theta w'``), in
         the head's kinematics, its outputs and the stiffness of the head's loads (the moment x slope
         twist coupling). False gives the first-order rotation ``(theta, -w', v')`` of earlier versions.
+        (With ``exact_head`` the dynamics take the exact pose; this switch then sets the output maps.)
     exact_head : bool
         The head as an exact rigid body on its exact tip pose and the shaft's exact potential energy
         (``golf_env.dynamics.exact_head``: closed form in the tip's six coordinates), the rest the linear
-        model without its head. Off by default.
+        model without its head. On by default: it agrees with the beam elements within 0.1 deg, 1 mm and
+        0.1 m/s on every validation case (README, validation). False gives the head's inertia linear
+        in the deflections of earlier versions (~2.4x cheaper per swing; its closure, so face angle, is
+        up to ~1 deg off at 8-13 deg of tip bend).
     gravity : float
         Gravitational acceleration (m/s^2) along -Z_W; 0 switches gravity off.
     """
@@ -113,12 +117,14 @@ class ModelOptions:
     geometric_stiffening: bool = True
     rotary_inertia: bool = True
     second_order_rotation: bool = True
-    exact_head: bool = False
+    exact_head: bool = True
     gravity: float = GRAVITY
 
 
 #: the head treatments by name (``golf-env simulate|validate --inertia``): the ModelOptions fields they set
-HEAD_MODELS = {"first-order": {}, "exact": {"exact_head": True}}
+HEAD_MODELS = {"exact": {"exact_head": True}, "first-order": {"exact_head": False}}
+#: the name of ``ModelOptions()``'s head treatment
+DEFAULT_HEAD = "exact"
 
 
 @dataclass

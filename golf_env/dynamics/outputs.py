@@ -118,7 +118,9 @@ def grip_wrench(model, kin, q, qd, qdd):
 
 
 def club_energies(model, kin, q, qd):
-    """Absolute kinetic, strain and gravitational potential energy (J) at each node."""
+    """Absolute kinetic, strain and gravitational potential energy (J) at each node, to second order in
+    the deflections (the linear model's energies: with ``exact_head`` the energy its equations conserve
+    differs from their sum at third order, ``tests/test_exact_head.py``)."""
     raw = model.raw
     el = _elements(model, q, qd)
     n = q.shape[0]

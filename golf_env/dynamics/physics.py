@@ -109,8 +109,11 @@ class ClubPhysics:
         #: node (from reset) at which each member's motion ends; it integrates no further
         self.last_node = np.full(n, np.iinfo(np.int64).max, dtype=np.int64)
         # the kernel's arguments that are the same arrays at every call (updated in place)
-        self._state = (self.y, self.ydd, self.node, self.status, self._di, self._df, self._yprev, self.bracket)
         self._exact = model.derived("exact_pack", lambda: exact_pack(model))  # None: the linear model's head
+        #: the exact head's inverse mass matrix at each member's current node (kept for its next step)
+        self._minv = np.zeros((n, m, m) if self._exact is not None else (0, m, m))
+        self._state = (self.y, self.ydd, self._minv, self.node, self.status, self._di, self._df, self._yprev,
+                       self.bracket)
         self._const = (*self._sys, *self._pm, self._exact, self.ball_radius, self.window)
         self._outs = (self._n_done, self._dcur, self._kcur, self._dnorm)
 

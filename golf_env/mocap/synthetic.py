@@ -120,11 +120,14 @@ class Waggle(GripMotion):
 
 class FollowThrough(GripMotion):
     """A base motion until ``t1``, then a follow-through that brakes it: the club frame's angular and
-    linear velocity at t1 decay exponentially (time constant ``tau`` s) about a fixed axis until
-    ``t_end`` (position and velocity continuous at t1). The robot's own torque law, left on past
-    impact, would whip the club round ever faster; a golfer's follow-through slows it."""
+    linear velocity at t1 fall as ``f(d) = (1 + d / tau) exp(-d / tau)`` (d = t - t1, time constant
+    ``tau`` s) about a fixed axis until ``t_end``: position and velocity continuous at t1, the braking
+    growing from zero (f'(0) = 0) to its peak at d = tau. The robot's own torque law, left on past impact,
+    would whip the club round ever faster; a golfer's follow-through slows it. (A braking that starts at
+    full strength, exp(-d / tau) with tau = 0.08 s, is a 60 g step on the head that bends a driver's shaft
+    to 75 deg of tip slope, far beyond anything a swing does.)"""
 
-    def __init__(self, base: GripMotion, t1: float, t_end: float, tau: float = 0.08):
+    def __init__(self, base: GripMotion, t1: float, t_end: float, tau: float = 0.15):
         self.base, self.t1, self.tau = base, float(t1), float(tau)
         self.t_start, self.t_end, self.t_impact_hint = base.t_start, float(t_end), base.t_impact_hint
         self.name, self.handedness = base.name, base.handedness
@@ -137,16 +140,18 @@ class FollowThrough(GripMotion):
         k = self.base.kinematics(np.minimum(t, self.t1))
         late = t > self.t1
         if np.any(late):
-            d = t[late] - self.t1
-            decay = np.exp(-d / self.tau)
-            travel = self.tau * (1.0 - decay)  # integral of the decay: s
+            x = (t[late] - self.t1) / self.tau
+            e = np.exp(-x)
+            f = (1.0 + x) * e  # the velocity's fraction
+            travel = self.tau * (2.0 - (2.0 + x) * e)  # its integral (s)
+            df = -x * e / self.tau  # its rate (1/s)
             k1 = self.k1
             k.position[late] = k1.position + np.outer(travel, k1.velocity[0])
-            k.velocity[late] = np.outer(decay, k1.velocity[0])
-            k.acceleration[late] = np.outer(-decay / self.tau, k1.velocity[0])
+            k.velocity[late] = np.outer(f, k1.velocity[0])
+            k.acceleration[late] = np.outer(df, k1.velocity[0])
             k.R[late] = Rotation.from_rotvec(np.outer(travel, k1.omega[0])).as_matrix() @ k1.R[0]
-            k.omega[late] = np.outer(decay, k1.omega[0])
-            k.alpha[late] = np.outer(-decay / self.tau, k1.omega[0])
+            k.omega[late] = np.outer(f, k1.omega[0])
+            k.alpha[late] = np.outer(df, k1.omega[0])
             k.t[late] = t[late]
         return k
 
