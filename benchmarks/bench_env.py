@@ -1,7 +1,7 @@
 """Environment throughput: golf_env/RobotSwing-v0 steps per second, one env and vectorised (one batch
 of N robots and clubs), and the share of a PPO training run spent in the environment.
 
-    python benchmarks/bench_env.py [--steps 2000] [--ppo-steps 32768]
+    python benchmarks/bench_env.py [--steps 2000] [--ppo-steps 32768] [--head-model exact first-order]
 
 Each env step is one 2 ms control interval: the robot's joints (RK4 at 0.1 ms), the rig's forward
 kinematics at the club's 5 stage times, two RK4 steps of the flexible club, the observation, the
@@ -15,13 +15,14 @@ import gymnasium as gym
 import numpy as np
 
 import golf_env  # noqa: F401
+from golf_env.dynamics.model import DEFAULT_HEAD, HEAD_MODELS
 
 ID = "golf_env/RobotSwing-v0"
 ACTION = np.array([0.2, 0.3, 0.0], dtype=np.float32)  # a swing that strikes the ball
 
 
-def single(steps: int) -> float:
-    env = gym.make(ID).unwrapped
+def single(steps: int, head: str) -> float:
+    env = gym.make(ID, head_model=head).unwrapped
     env.reset(seed=0)
     for _ in range(50):
         env.step(ACTION)
@@ -34,8 +35,8 @@ def single(steps: int) -> float:
     return steps / (time.perf_counter() - t0)
 
 
-def vector(n: int, steps: int) -> float:
-    env = gym.make_vec(ID, num_envs=n)
+def vector(n: int, steps: int, head: str) -> float:
+    env = gym.make_vec(ID, num_envs=n, head_model=head)
     env.reset(seed=0)
     a = np.tile(ACTION, (n, 1))
     for _ in range(5):
@@ -46,7 +47,7 @@ def vector(n: int, steps: int) -> float:
     return n * steps / (time.perf_counter() - t0)
 
 
-def ppo_share(total: int) -> tuple:
+def ppo_share(total: int, head: str) -> tuple:
     from stable_baselines3 import PPO
 
     from golf_env.envs.sb3 import Sb3VecEnv
@@ -60,7 +61,7 @@ def ppo_share(total: int) -> tuple:
             Timed.spent += time.perf_counter() - t0
             return out
 
-    venv = Timed(gym.make_vec(ID, num_envs=32))
+    venv = Timed(gym.make_vec(ID, num_envs=32, head_model=head))
     model = PPO("MlpPolicy", venv, n_steps=128, batch_size=1024, n_epochs=10, seed=0, verbose=0, device="cpu")
     t0 = time.perf_counter()
     model.learn(total_timesteps=total)
@@ -71,17 +72,20 @@ def ppo_share(total: int) -> tuple:
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--steps", type=int, default=2000)
-    ap.add_argument("--ppo-steps", type=int, default=32768)
+    ap.add_argument("--ppo-steps", type=int, default=32768, help="0 skips the PPO run")
+    ap.add_argument("--head-model", nargs="+", default=[DEFAULT_HEAD], choices=list(HEAD_MODELS),
+                    help="the club model's head (the env's head_model); several are measured interleaved")
     args = ap.parse_args()
     import numba
 
     print(f"{ID}: 2 ms control steps, driver-S on iron-byron's robot, numba threads {numba.get_num_threads()}")
-    print(f"  single env:        {single(args.steps):9.0f} steps/s")
-    for n in (64, 256, 1024):
-        print(f"  vector, {n:5d} envs: {vector(n, max(20, args.steps // n * 4)):9.0f} steps/s")
-    wall, share, rate = ppo_share(args.ppo_steps)
-    print(f"  PPO (32 envs, n_steps 128, 10 epochs): {args.ppo_steps} steps in {wall:.1f} s ({rate:.0f} steps/s), "
-          f"{100 * share:.0f} % of it in the environment")
+    for label, fn in [("single env:       ", lambda h: single(args.steps, h))] + [
+            (f"vector, {n:5d} envs:", lambda h, n=n: vector(n, max(20, args.steps // n * 4), h)) for n in (64, 256, 1024)]:
+        print(f"  {label} " + "   ".join(f"{fn(h):9.0f} steps/s ({h})" for h in args.head_model))
+    for h in args.head_model if args.ppo_steps else ():
+        wall, share, rate = ppo_share(args.ppo_steps, h)
+        print(f"  PPO (32 envs, n_steps 128, 10 epochs, {h}): {args.ppo_steps} steps in {wall:.1f} s ({rate:.0f} steps/s), "
+              f"{100 * share:.0f} % of it in the environment")
 
 
 if __name__ == "__main__":

@@ -1,20 +1,20 @@
 """The reduced model against the geometrically exact beam-element reference on the default swing of
 every catalogue club (no damping in either; both start undeformed at rest): impact metrics, wall
-time of each model (the reduced: simulate + impact report on a built model, median of 50) and their
+time of each model (the reduced: simulate + impact report on a built model, the median of 11 swings
+in the quietest of 5 windows 0.2 s apart, ``compare.reduced_wall``) and their
 ratio, with the reference at two meshes.
 
     python benchmarks/bench_validation.py [--elements 16 32] [--dt 1e-4] [--inertia first-order]
 """
 
 import argparse
-import time
 
 from golf_env.club.catalog import list_clubs
 from golf_env.dynamics.model import DEFAULT_HEAD, HEAD_MODELS, ClubModel, ModelOptions
 from golf_env.impact import find_impact
 from golf_env.motion import DefaultSwing
 from golf_env.simulate import simulate
-from golf_env.validation.compare import undamped
+from golf_env.validation.compare import reduced_wall, undamped
 from golf_env.validation.reference import simulate_reference
 
 KEYS = ("club_speed_mps", "face_angle_deg", "dynamic_loft_deg", "club_path_deg", "attack_angle_deg")
@@ -34,12 +34,8 @@ def main():
     for c in list_clubs():
         club = undamped(c)
         model = ClubModel.build(club, ModelOptions(**HEAD_MODELS[args.inertia]))  # built once (a few ms)
-        times = []
-        for _ in range(50):
-            t = time.perf_counter()
-            red = find_impact(simulate(model=model, motion=swing, initial_state="rest"))
-            times.append(time.perf_counter() - t)
-        t_red = sorted(times)[len(times) // 2]
+        red = find_impact(simulate(model=model, motion=swing, initial_state="rest"))
+        t_red = reduced_wall(model, swing, "rest", )
         for ne in args.elements:
             ref_swing = simulate_reference(club, swing, ne, args.dt, t_end=red["time_s"] + 0.01)
             ref = ref_swing.impact(club)

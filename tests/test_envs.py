@@ -150,6 +150,28 @@ def test_the_scripted_law_through_the_env_is_the_profiles_swing():
     assert info["reward_speed"] == pytest.approx(got["club_speed_mps"] / prof.target_speed)
 
 
+def test_head_model_selects_the_club_models_head():
+    """``head_model``: the exact head by default; "first-order" (the head linear in the deflections) is the
+    core's first-order model on the same scripted swing, each within the hold's 0.1 deg of the core's (the
+    two heads differ by 0.09 m/s and 0.07 deg of face on driver-S: the first-order head's known errors);
+    an unknown name is refused, naming it."""
+    from golf_env.dynamics.model import ModelOptions
+
+    club = get_club("driver-S")
+    prof = load_profile("iron-byron")
+    got = {}
+    for head, exact in (("exact", True), ("first-order", False)):
+        env = gym.make(ID, reset_noise_scale=0.0, head_model=head)
+        assert env.unwrapped.physics.model.options.exact_head is exact
+        got[head] = rollout(env, law_policy(env))[4]["impact"]
+        ref = find_impact(simulate(club, prof.motion(club), options=ModelOptions(exact_head=exact)))
+        assert got[head]["face_angle_deg"] == pytest.approx(ref["face_angle_deg"], abs=0.1)
+    assert got["exact"]["club_speed_mps"] - got["first-order"]["club_speed_mps"] > 0.05
+    assert gym.make(ID).unwrapped.physics.model.options.exact_head is True
+    with pytest.raises(gym.error.Error, match="head_model.*'second-order'"):
+        gym.make(ID, head_model="second-order")
+
+
 def test_same_seed_gives_identical_trajectories():
     rng = np.random.default_rng(0)
     actions = rng.uniform(-1, 1, (300, 3)).astype(np.float32)

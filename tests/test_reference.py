@@ -276,8 +276,10 @@ def test_a_spined_shaft_on_the_reference_bends_as_the_exact_rod_and_rings_as_the
 def test_a_quasi_static_start_of_a_moving_motion_brings_the_models_together():
     """The default swing cut 0.12 s in: started undeformed, the hard ringing parts the models by ~0.6
     deg of droop; started bent in quasi-static equilibrium under gravity and the frame's acceleration
-    (the reference by a static solve under the rigid-body acceleration field), they agree within a
-    few hundredths of the face angle and a fifth of a degree of droop."""
+    (the reference by static solves under the rigid-body acceleration field at the bent positions, as
+    the reduced model's inertial stiffness takes it), they agree on club speed within 0.01 m/s (8
+    coarse elements: measured 0.0004; the loads of the straight club left 0.1 m/s), face within 0.05
+    deg, droop within 0.1 deg and lead within 0.5 mm (measured -0.041, +0.069 deg, -0.33 mm)."""
     from golf_env.motion.sampled import SampledGripMotion
     from golf_env.validation.compare import compare_swing
 
@@ -285,5 +287,5 @@ def test_a_quasi_static_start_of_a_moving_motion_brings_the_models_together():
                                         "default-from-0.12s.csv")
     r = compare_swing(get_club("driver-S"), moving, n_elements=8, dt=2e-4, start="quasi-static")
     m = r["metrics"]
-    assert abs(m["droop_deg"]["difference"]) < 0.3 and abs(m["face_angle_deg"]["difference"]) < 0.1
-    assert abs(m["club_speed_mps"]["difference"]) < 0.2 and abs(m["lead_deflection_m"]["difference"]) < 1.5e-3
+    assert abs(m["droop_deg"]["difference"]) < 0.1 and abs(m["face_angle_deg"]["difference"]) < 0.05
+    assert abs(m["club_speed_mps"]["difference"]) < 0.01 and abs(m["lead_deflection_m"]["difference"]) < 5e-4

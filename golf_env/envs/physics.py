@@ -58,7 +58,7 @@ class SwingRobotPhysics:
     """
 
     def __init__(self, club, robot, n: int = 1, sim_dt: float = 1e-3, ctrl_dt: float = 2e-3,
-                 action_mode: str = "torque"):
+                 action_mode: str = "torque", options=None):
         k = ctrl_dt / sim_dt
         if not (k >= 1 and abs(k - round(k)) < 1e-9):
             raise ValueError(f"ctrl_dt ({ctrl_dt} s) must be a whole number of sim_dt ({sim_dt} s)")
@@ -70,7 +70,7 @@ class SwingRobotPhysics:
         self.club_spec = club
         self.rig = robot.rig
         drive = robot.drive
-        self.model = model_for(club)
+        self.model = model_for(club, options)  # (options: the club model's ModelOptions, default its own)
         # the joints' RK4 at the club's half step (the stage spacing): 0.5 ms, ~1e-6 rad on a swing
         self.joints = PendulumJoints(club, self.rig.plane, self.rig.arm_length, arm_mass=drive.arm_mass,
                                      arm_inertia=drive.arm_inertia, n=self.n, substep=0.5 * self.sim_dt)

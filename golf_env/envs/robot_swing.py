@@ -19,6 +19,7 @@ from gymnasium.utils import EzPickle
 
 from golf_env.club.catalog import load_club
 from golf_env.constants import MPH
+from golf_env.dynamics.model import DEFAULT_HEAD, HEAD_MODELS, ModelOptions
 from golf_env.dynamics.physics import DIVERGED
 from golf_env.envs.physics import ACTION_MODES, SwingRobotPhysics
 from golf_env.envs.rendering import RENDER_MODES, EnvRenderer
@@ -270,8 +271,11 @@ def joint_actions(hub, wrist, roll_rate, scales) -> np.ndarray:
 def _arguments(club, profile, sim_dt, ctrl_dt, target_speed_mph, target_face_deg, target_path_deg, speed_weight,
                face_weight, path_weight, strike_weight, miss_penalty, shaping_weight, time_limit, hub_torque_max,
                wrist_torque_max, roll_rate_max, reset_noise_scale, action_mode="torque",
-               acceleration_max=ACCELERATION_MAX):
-    """The common construction of both env classes: (club, robot, task, action scales)."""
+               acceleration_max=ACCELERATION_MAX, head_model=DEFAULT_HEAD):
+    """The common construction of both env classes: (club, robot, task, action scales, noise, the club
+    model's options)."""
+    if head_model not in HEAD_MODELS:
+        raise gym.error.Error(f"head_model must be one of {list(HEAD_MODELS)}, got {head_model!r}")
     spec = load_club(club)
     prof = load_profile(profile)
     if prof.style != "passive-wrist":
@@ -295,7 +299,7 @@ def _arguments(club, profile, sim_dt, ctrl_dt, target_speed_mph, target_face_deg
         if scales.shape != (3,) or not np.all(np.isfinite(scales)) or np.any(scales <= 0):
             raise gym.error.Error(f"acceleration_max must be three positive rad/s^2 (arm, wrist, roll), got "
                                   f"{acceleration_max!r}")
-    return spec, robot, task, scales, float(reset_noise_scale)
+    return spec, robot, task, scales, float(reset_noise_scale), ModelOptions(**HEAD_MODELS[head_model])
 
 
 _DOC_ARGS = """
@@ -317,6 +321,7 @@ _DOC_ARGS = """
     | `reset_noise_scale` | float | `0.01` | uniform noise (rad, rad/s) on the top pose |
     | `action_mode` | str | `"torque"` | `"torque"` (hub and wrist torques, roll rate) or `"acceleration"` (the arm's, wrist's and roll's angular accelerations: ideal servos) |
     | `acceleration_max` | tuple | `(400, 1500, 1000)` | rad/s^2 (arm, wrist, roll) at action +-1 in `"acceleration"` mode |
+    | `head_model` | str | `"exact"` | the club model's head (`golf-env simulate --inertia`): `"exact"`, or `"first-order"` (linear in the deflections: ~1.4x the steps/s, face angle up to ~1 deg off on soft shafts) |
     | `render_mode` | str | `None` | `"rgb_array"` (headless frames, VTK) or `"human"` (live meshcat on 127.0.0.1) |
     | `width`, `height`, `camera` | int, int, str | `480, 360, "down-the-line"` | `rgb_array` frames; camera `"down-the-line"` or `"face-on"` |
     | `render_exaggerate` | float | `1.0` | magnify the club's deformation in the drawing |
@@ -392,19 +397,20 @@ class RobotSwingEnv(gym.Env, EzPickle):
                  strike_weight: float = 0.03, miss_penalty: float = 1.0, shaping_weight: float = 0.0,
                  time_limit: float = 0.6, hub_torque_max: float | None = None, wrist_torque_max: float | None = None,
                  roll_rate_max: float = 40.0, reset_noise_scale: float = 0.01, action_mode: str = "torque",
-                 acceleration_max=ACCELERATION_MAX, render_mode: str | None = None, width: int = 480,
+                 acceleration_max=ACCELERATION_MAX, head_model: str = DEFAULT_HEAD, render_mode: str | None = None,
+                 width: int = 480,
                  height: int = 360, camera: str = "down-the-line", render_exaggerate: float = 1.0):
         EzPickle.__init__(self, club, profile, sim_dt, ctrl_dt, target_speed_mph, target_face_deg, target_path_deg,
                           speed_weight, face_weight, path_weight, strike_weight, miss_penalty, shaping_weight,
                           time_limit, hub_torque_max, wrist_torque_max, roll_rate_max, reset_noise_scale, action_mode,
-                          acceleration_max, render_mode, width, height, camera, render_exaggerate)
+                          acceleration_max, head_model, render_mode, width, height, camera, render_exaggerate)
         self._renderer = EnvRenderer(render_mode, width, height, camera, render_exaggerate)
-        self.club, self.robot, self.task, self._scales, self._noise = _arguments(
+        self.club, self.robot, self.task, self._scales, self._noise, options = _arguments(
             club, profile, sim_dt, ctrl_dt, target_speed_mph, target_face_deg, target_path_deg, speed_weight,
             face_weight, path_weight, strike_weight, miss_penalty, shaping_weight, time_limit, hub_torque_max,
-            wrist_torque_max, roll_rate_max, reset_noise_scale, action_mode, acceleration_max)
+            wrist_torque_max, roll_rate_max, reset_noise_scale, action_mode, acceleration_max, head_model)
         self.action_mode = action_mode
-        self.physics = SwingRobotPhysics(self.club, self.robot, 1, sim_dt, ctrl_dt, action_mode)
+        self.physics = SwingRobotPhysics(self.club, self.robot, 1, sim_dt, ctrl_dt, action_mode, options)
         self.dt = float(ctrl_dt)
         self.render_mode = render_mode
         self._new_episode = True
@@ -481,11 +487,11 @@ class RobotSwingVectorEnv(gym.vector.VectorEnv):
         sig = inspect.signature(RobotSwingEnv.__init__).parameters
         self._renderer = EnvRenderer(render_mode, *(render_args.get(k, sig[k].default) for k in render_keys),
                                      trail=False)  # one renderer draws every member
-        self.club, self.robot, self.task, self._scales, self._noise = _arguments(**args)
+        self.club, self.robot, self.task, self._scales, self._noise, options = _arguments(**args)
         self.num_envs = int(num_envs)
         self.action_mode = args["action_mode"]
         self.physics = SwingRobotPhysics(self.club, self.robot, self.num_envs, args["sim_dt"], args["ctrl_dt"],
-                                         self.action_mode)
+                                         self.action_mode, options)
         self.dt = float(args["ctrl_dt"])
         self.max_episode_steps = (int(max_episode_steps) if max_episode_steps is not None
                                   else int(round(args["time_limit"] / self.dt)) + 100)

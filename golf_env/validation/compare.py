@@ -56,6 +56,25 @@ def frequency_test(club, n_elements: int = 32) -> dict:
             "relative_difference": (ref / reduced - 1).tolist()}
 
 
+def reduced_wall(model: ClubModel, motion, state: str = "rest", windows: int = 5, runs: int = 11,
+                 pause: float = 0.2) -> float:
+    """The reduced model's wall time (s) for one swing with its impact report (``simulate`` +
+    ``find_impact`` on a built model): the median of ``runs`` swings in each of ``windows`` windows
+    ``pause`` s apart, the quietest window's. On a shared 2-core machine a window can catch other work
+    (a BLAS pool still spinning after the previous case's reference, the VM's neighbours) that doubles
+    a 2 ms swing; the 3 s reference run averages such transients out, a 20 ms window does not."""
+    medians = []
+    for _ in range(windows):
+        time.sleep(pause)
+        walls = []
+        for _ in range(runs):
+            t = time.perf_counter()
+            find_impact(simulate(model=model, motion=motion, initial_state=state))
+            walls.append(time.perf_counter() - t)
+        medians.append(float(np.median(walls)))
+    return min(medians)
+
+
 def compare_swing(club, motion, n_elements: int = 16, dt: float = 1e-4, start: str = "rest",
                   options: ModelOptions | None = None) -> dict:
     """Impact metrics of both models on ``motion`` (started as the module docstring says), their wall
@@ -73,12 +92,7 @@ def compare_swing(club, motion, n_elements: int = 16, dt: float = 1e-4, start: s
     red = find_impact(simulate(model=model, motion=motion, initial_state=state))
     if not red.impact:
         raise ConfigError(f"the reduced model misses the ball ({red.reason})", motion.name, "motion")
-    walls = []
-    for _ in range(21):
-        t = time.perf_counter()
-        find_impact(simulate(model=model, motion=motion, initial_state=state))
-        walls.append(time.perf_counter() - t)
-    t_red = float(np.median(walls))
+    t_red = reduced_wall(model, motion, state)
     ref_swing = simulate_reference(club, motion, n_elements, dt, t_end=min(motion.t_end, red["time_s"] + 0.01),
                                    start=start)
     ref = ref_swing.impact(club)

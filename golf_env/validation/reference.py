@@ -326,14 +326,54 @@ def _beam_objects(mbs) -> list:
     return out
 
 
-def _quasi_static_start(exu, mbs, ss, nodes, body, k0, loads) -> None:
+def _bent_loads(exu, mbs, k0, nodes, body, loads, IC) -> np.ndarray:
+    """Set the inertial loads to the frame's rigid acceleration field at the current (bent) positions:
+    each element's at the mean of its end nodes, the head's force at its CG and its moment with its
+    current orientation. Returns the positions (the nodes', then the head's CG) the loads were taken at."""
+    OV = exu.OutputVariableType
+    r0, A, al, w = k0.position[0], k0.acceleration[0], k0.alpha[0], k0.omega[0]
+
+    def acc(p):
+        r = p - r0
+        return A + np.cross(al, r) + np.cross(w, np.cross(w, r))
+
+    P = np.array([mbs.GetNodeOutput(nd, OV.Position) for nd in nodes])
+    for i in range(len(nodes) - 1):
+        mbs.SetLoadParameter(loads[i], "loadVector", list(map(float, -acc(0.5 * (P[i] + P[i + 1])))))
+    if body is not None:
+        nd = mbs.GetObjectParameter(body, "nodeNumber")
+        cg = np.asarray(mbs.GetNodeOutput(nd, OV.Position))
+        R = np.asarray(mbs.GetNodeOutput(nd, OV.RotationMatrix)).reshape(3, 3)
+        I_W = R @ IC @ R.T
+        mbs.SetLoadParameter(loads[len(nodes) - 1], "loadVector", list(map(float, -acc(cg))))
+        mbs.SetLoadParameter(loads[len(nodes)], "loadVector", list(map(float, -(I_W @ al + np.cross(w, I_W @ w)))))
+        P = np.vstack([P, cg])
+    return P
+
+
+def _quasi_static_start(exu, mbs, ss, nodes, body, k0, loads, IC=None) -> None:
     """Solve the static equilibrium under the loads (the clamp held at its start pose), zero the
     inertial loads, and start the dynamics from it: the static coordinates, every node moving
-    rigidly with the club frame at its bent position."""
+    rigidly with the club frame at its bent position.
+
+    The frame's acceleration field depends on position (alpha x r, omega x (omega x r)), so the loads
+    of the bent club are not those of the straight one: the solve is repeated with the loads at the
+    bent positions (and the head's moment with its bent orientation) until no node moves by more than
+    1e-6 m, as the reduced model's quasi-static state takes them (its inertial stiffness). Held at the
+    straight club's loads, the start of the default swing cut 0.12 s in (72 mm of lead bend) differed
+    from the reduced model's and rang: 0.09 m/s of club speed at impact."""
     ss.staticSolver.newton.relativeTolerance = 1e-4  # the start to 1e-8 m as at 1e-6, in 1.5 s instead of 6
     ss.staticSolver.numberOfLoadSteps = 10
     ss.staticSolver.verboseMode = 0
     mbs.SolveStatic(ss)
+    P = _bent_loads(exu, mbs, k0, nodes, body, loads, IC)
+    for _ in range(8):  # (each solve from the straight club again: Exudyn's static solver starts there)
+        mbs.SolveStatic(ss)
+        P, before = _bent_loads(exu, mbs, k0, nodes, body, loads, IC), P
+        if np.abs(P - before).max() < 1e-6:
+            break
+    else:
+        raise RuntimeError("reference: the quasi-static start's loads at the bent positions did not converge")
     q = mbs.systemData.GetODE2Coordinates()
     v = np.array(mbs.systemData.GetODE2Coordinates_t(configuration=exu.ConfigurationType.Initial))
     OV = exu.OutputVariableType
@@ -446,7 +486,8 @@ def simulate_reference(club, motion, n_elements: int = 16, dt: float = 1e-4, t_e
     ss.solutionSettings.sensorsWritePeriod = dt
     clock = time.perf_counter()
     if frozen["on"]:
-        _quasi_static_start(exu, mbs, ss, nodes, body if head else None, k0, inertial)
+        _quasi_static_start(exu, mbs, ss, nodes, body if head else None, k0, inertial,
+                            club.head.R_CH @ club.head.inertia @ club.head.R_CH.T)
         frozen["on"] = False
         last["a"] = np.zeros(3)
     mbs.SolveDynamic(ss)
