@@ -35,7 +35,7 @@ def main():
         club = undamped(c)
         model = ClubModel.build(club, ModelOptions(**HEAD_MODELS[args.inertia]))  # built once (a few ms)
         red = find_impact(simulate(model=model, motion=swing, initial_state="rest"))
-        t_red = reduced_wall(model, swing, "rest", )
+        t_red = reduced_wall(model, swing, "rest")
         for ne in args.elements:
             ref_swing = simulate_reference(club, swing, ne, args.dt, t_end=red["time_s"] + 0.01)
             ref = ref_swing.impact(club)
