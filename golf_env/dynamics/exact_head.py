@@ -22,7 +22,7 @@ model without its head, whose matrices the integrator then uses. The acceleratio
 ``(M_shaft + Z^T M_z Z) qdd = f_shaft + dU + Z^T Q_z`` with the inverse mass kept from each node.
 
 The kernel works in modes throughout (the slope and curvature fields at the Gauss points are one matrix
-product of the modal state) and without reference counting (it allocates nothing): its cost is ~2x the
+product of the modal state) and without reference counting (it allocates nothing): its cost is ~2.3x the
 linear model's per swing (README, validation).
 
 ``tests/test_exact_head.py`` checks this kernel against an independent transported-frame evaluation;

@@ -321,7 +321,7 @@ _DOC_ARGS = """
     | `reset_noise_scale` | float | `0.01` | uniform noise (rad, rad/s) on the top pose |
     | `action_mode` | str | `"torque"` | `"torque"` (hub and wrist torques, roll rate) or `"acceleration"` (the arm's, wrist's and roll's angular accelerations: ideal servos) |
     | `acceleration_max` | tuple | `(400, 1500, 1000)` | rad/s^2 (arm, wrist, roll) at action +-1 in `"acceleration"` mode |
-    | `head_model` | str | `"exact"` | the club model's head (`golf-env simulate --inertia`): `"exact"`, or `"first-order"` (linear in the deflections: ~1.4x the steps/s, face angle up to ~1 deg off on soft shafts) |
+    | `head_model` | str | `"exact"` | the club model's head (`golf-env simulate --inertia`): `"exact"`, or `"first-order"` (linear in the deflections: 1.5-2x the steps/s of one env, 2.4x vectorised, 3x PPO's; face angle up to ~1 deg off on soft shafts) |
     | `render_mode` | str | `None` | `"rgb_array"` (headless frames, VTK) or `"human"` (live meshcat on 127.0.0.1) |
     | `width`, `height`, `camera` | int, int, str | `480, 360, "down-the-line"` | `rgb_array` frames; camera `"down-the-line"` or `"face-on"` |
     | `render_exaggerate` | float | `1.0` | magnify the club's deformation in the drawing |
