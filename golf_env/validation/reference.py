@@ -131,7 +131,7 @@ def _add_head(mbs, head, shaft, tip_node: int, L: float, R0, r0, load=None, v0=(
     with the club frame (``v0``, ``w0``) at the start. Returns the body."""
     exu, eu = _exudyn()
     c = head.R_CH @ head.cg
-    IC = head.R_CH @ head.inertia @ head.R_CH.T
+    IC = _inertia_C(head)
     d = mbs.CreateRigidBody(inertia=eu.RigidBodyInertia(mass=float(head.mass), inertiaTensor=IC),
                             nodeType=exu.NodeType.RotationEulerParameters,
                             referencePosition=list(r0 + R0 @ (np.array([L, 0.0, 0.0]) + c)), referenceRotationMatrix=R0,
@@ -282,12 +282,27 @@ def _check_clamp_angles(motion, t0: float, t1: float, R_ref, P) -> None:
                           "the downswing alone, from the top", motion.name, "motion")
 
 
-def _rigid_acceleration(k0, offset_C):
-    """Acceleration (W) of the point ``offset_C`` (in C) of the club frame moving rigidly (k0: its
-    kinematics at one instant): a + alpha x r + omega x (omega x r)."""
-    r = k0.R[0] @ np.asarray(offset_C, float)
+def _inertia_C(head) -> np.ndarray:
+    """The head's inertia tensor about its CG in the club frame's axes (kg m^2): R_CH I R_CH^T."""
+    return head.R_CH @ head.inertia @ head.R_CH.T
+
+
+def _field_acceleration(k0, r):
+    """Acceleration (W) of the point at ``r`` (W, from the frame's origin) moving rigidly with the club
+    frame (k0: its kinematics at one instant): a + alpha x r + omega x (omega x r)."""
     w = k0.omega[0]
     return k0.acceleration[0] + np.cross(k0.alpha[0], r) + np.cross(w, np.cross(w, r))
+
+
+def _rigid_acceleration(k0, offset_C):
+    """``_field_acceleration`` of the point ``offset_C`` (in C) of the club frame."""
+    return _field_acceleration(k0, k0.R[0] @ np.asarray(offset_C, float))
+
+
+def _head_moment(k0, I_W):
+    """The head's d'Alembert moment (W) about its CG, turning with the frame: -(I alpha + omega x I omega)."""
+    w = k0.omega[0]
+    return -(I_W @ k0.alpha[0] + np.cross(w, I_W @ w))
 
 
 def _inertial_loads(mbs, club, k0, nodes, body, n_elements) -> list:
@@ -308,9 +323,7 @@ def _inertial_loads(mbs, club, k0, nodes, body, n_elements) -> list:
         marker = mbs.AddMarker(eu.MarkerBodyMass(bodyNumber=body))
         a = -_rigid_acceleration(k0, np.array([shaft.length, 0.0, 0.0]) + c)
         out.append(mbs.AddLoad(eu.LoadMassProportional(markerNumber=marker, loadVector=list(map(float, a)))))
-        I_W = k0.R[0] @ (head.R_CH @ head.inertia @ head.R_CH.T) @ k0.R[0].T
-        w, al = k0.omega[0], k0.alpha[0]
-        moment = -(I_W @ al + np.cross(w, I_W @ w))
+        moment = _head_moment(k0, k0.R[0] @ _inertia_C(head) @ k0.R[0].T)
         rigid = mbs.AddMarker(eu.MarkerBodyRigid(bodyNumber=body, localPosition=[0.0, 0.0, 0.0]))
         out.append(mbs.AddLoad(eu.LoadTorqueVector(markerNumber=rigid, loadVector=list(map(float, moment)),
                                                    bodyFixed=False)))
@@ -326,32 +339,28 @@ def _beam_objects(mbs) -> list:
     return out
 
 
-def _bent_loads(exu, mbs, k0, nodes, body, loads, IC) -> np.ndarray:
+def _bent_loads(exu, mbs, k0, nodes, body, loads, head) -> np.ndarray:
     """Set the inertial loads to the frame's rigid acceleration field at the current (bent) positions:
     each element's at the mean of its end nodes, the head's force at its CG and its moment with its
     current orientation. Returns the positions (the nodes', then the head's CG) the loads were taken at."""
     OV = exu.OutputVariableType
-    r0, A, al, w = k0.position[0], k0.acceleration[0], k0.alpha[0], k0.omega[0]
-
-    def acc(p):
-        r = p - r0
-        return A + np.cross(al, r) + np.cross(w, np.cross(w, r))
-
+    r0 = k0.position[0]
     P = np.array([mbs.GetNodeOutput(nd, OV.Position) for nd in nodes])
     for i in range(len(nodes) - 1):
-        mbs.SetLoadParameter(loads[i], "loadVector", list(map(float, -acc(0.5 * (P[i] + P[i + 1])))))
+        a = -_field_acceleration(k0, 0.5 * (P[i] + P[i + 1]) - r0)
+        mbs.SetLoadParameter(loads[i], "loadVector", list(map(float, a)))
     if body is not None:
         nd = mbs.GetObjectParameter(body, "nodeNumber")
         cg = np.asarray(mbs.GetNodeOutput(nd, OV.Position))
         R = np.asarray(mbs.GetNodeOutput(nd, OV.RotationMatrix)).reshape(3, 3)
-        I_W = R @ IC @ R.T
-        mbs.SetLoadParameter(loads[len(nodes) - 1], "loadVector", list(map(float, -acc(cg))))
-        mbs.SetLoadParameter(loads[len(nodes)], "loadVector", list(map(float, -(I_W @ al + np.cross(w, I_W @ w)))))
+        mbs.SetLoadParameter(loads[len(nodes) - 1], "loadVector", list(map(float, -_field_acceleration(k0, cg - r0))))
+        moment = _head_moment(k0, R @ _inertia_C(head) @ R.T)
+        mbs.SetLoadParameter(loads[len(nodes)], "loadVector", list(map(float, moment)))
         P = np.vstack([P, cg])
     return P
 
 
-def _quasi_static_start(exu, mbs, ss, nodes, body, k0, loads, IC=None) -> None:
+def _quasi_static_start(exu, mbs, ss, nodes, body, k0, loads, head) -> None:
     """Solve the static equilibrium under the loads (the clamp held at its start pose), zero the
     inertial loads, and start the dynamics from it: the static coordinates, every node moving
     rigidly with the club frame at its bent position.
@@ -361,15 +370,15 @@ def _quasi_static_start(exu, mbs, ss, nodes, body, k0, loads, IC=None) -> None:
     bent positions (and the head's moment with its bent orientation) until no node moves by more than
     1e-6 m, as the reduced model's quasi-static state takes them (its inertial stiffness). Held at the
     straight club's loads, the start of the default swing cut 0.12 s in (72 mm of lead bend) differed
-    from the reduced model's and rang: 0.09 m/s of club speed at impact."""
+    from the reduced model's and rang: 0.1 m/s of club speed at impact (now 0.002)."""
     ss.staticSolver.newton.relativeTolerance = 1e-4  # the start to 1e-8 m as at 1e-6, in 1.5 s instead of 6
     ss.staticSolver.numberOfLoadSteps = 10
     ss.staticSolver.verboseMode = 0
     mbs.SolveStatic(ss)
-    P = _bent_loads(exu, mbs, k0, nodes, body, loads, IC)
+    P = _bent_loads(exu, mbs, k0, nodes, body, loads, head)
     for _ in range(8):  # (each solve from the straight club again: Exudyn's static solver starts there)
         mbs.SolveStatic(ss)
-        P, before = _bent_loads(exu, mbs, k0, nodes, body, loads, IC), P
+        P, before = _bent_loads(exu, mbs, k0, nodes, body, loads, head), P
         if np.abs(P - before).max() < 1e-6:
             break
     else:
@@ -486,8 +495,7 @@ def simulate_reference(club, motion, n_elements: int = 16, dt: float = 1e-4, t_e
     ss.solutionSettings.sensorsWritePeriod = dt
     clock = time.perf_counter()
     if frozen["on"]:
-        _quasi_static_start(exu, mbs, ss, nodes, body if head else None, k0, inertial,
-                            club.head.R_CH @ club.head.inertia @ club.head.R_CH.T)
+        _quasi_static_start(exu, mbs, ss, nodes, body if head else None, k0, inertial, club.head)
         frozen["on"] = False
         last["a"] = np.zeros(3)
     mbs.SolveDynamic(ss)
