@@ -222,7 +222,13 @@ def load_result(folder) -> SwingResult:
                               str(npz), missing[0])
         arr = {k: data[k] for k in _SAVED}
     try:
-        options = ModelOptions(**json.loads(str(arr["options"])))
+        saved = json.loads(str(arr["options"]))
+        if not isinstance(saved, dict):
+            raise ValueError("not a JSON object")
+        if saved.pop("second_order_inertia", False):
+            raise ValueError("second_order_inertia: that head model was removed; simulate it again")
+        # written before the exact head existed, a swing was the first-order head's: read it as that one
+        options = ModelOptions(**{"exact_head": False, **saved})
     except (TypeError, ValueError) as exc:
         raise ConfigError(f"expected the model options as JSON, got {str(arr['options'])[:80]!r} ({exc})",
                           str(npz), "options") from None

@@ -346,6 +346,20 @@ def test_a_broken_result_folder_names_its_file_and_field(result_dir, tmp_path):
     np.savez(bad / "swing.npz", **data)
     with pytest.raises(ConfigError, match=r"swing\.npz: field 'kin_omega'"):
         load_result(bad)
+    # a swing written before the exact head existed was the first-order head's, and reloads as that model;
+    # one written with the removed second-order head is refused, naming the field
+    import json
+
+    data = dict(np.load(result_dir / "swing.npz"))
+    options = json.loads(str(data["options"]))
+    assert options.pop("exact_head") is True
+    data["options"] = np.array(json.dumps(options))
+    np.savez(bad / "swing.npz", **data)
+    assert load_result(bad).model.options.exact_head is False
+    data["options"] = np.array(json.dumps({**options, "second_order_inertia": True}))
+    np.savez(bad / "swing.npz", **data)
+    with pytest.raises(ConfigError, match=r"swing\.npz: field 'options'.*second_order_inertia"):
+        load_result(bad)
     (bad / "swing.npz").write_bytes(b"not an archive")
     with pytest.raises(ConfigError, match="not a readable"):
         load_result(bad)
