@@ -155,7 +155,7 @@ def _cmd_mocap(args) -> int:
         from golf_env.mocap.inventory import listing
         from golf_env.mocap.markers import read_markers
 
-        print(listing(read_markers(args.capture, vertical=args.vertical or "z")))
+        print(listing(read_markers(args.capture, vertical=args.vertical or "z"), args.vertical))
         return 0
     grip, head = args.grip_markers, args.head_markers
     if not args.marker_set and (grip is None or head is None):
@@ -183,8 +183,15 @@ def _cmd_mocap(args) -> int:
     if "trimmed_after" in log:
         tr = log["trimmed_after"]
         lost = tr["markers_with_gaps_after"]
-        print(f"analysis window ends at frame {tr['frame']} ({tr['time_s']:.3f} s), the impact plus the follow-through "
-              f"the filters need" + (f"; trimmed after it: gaps in {', '.join(lost)}" if lost else ""))
+        sk = log["strike"]
+        print(f"strike at {sk['time_s']:.4f} s (frame {sk['frame']}, from the head's {sk['how']}); the analysis window "
+              f"ends at frame {tr['frame']} ({tr['time_s']:.3f} s), the margin the filters need"
+              + (f"; trimmed after it: gaps in {', '.join(lost)}" if lost else ""))
+    st = cmp["start"]
+    print(f"start: {st['method']} at {st['time_s']:.3f} s (butt {st['butt_speed_mps']:.2f} m/s); calibration "
+          f"assumptions: {len(cal['assumptions'])} (in comparison.json, each with its sensitivity)"
+          if cal["method"] in ("address", "capture") else
+          f"start: {st['method']} at {st['time_s']:.3f} s (butt {st['butt_speed_mps']:.2f} m/s)")
     meas, sim = cmp["measured"], cmp["simulated"]
     sens = cal.get("sensitivity_per_deg")
     print(f"{'at impact':<22} {'measured':>10} {'simulated':>10}" + ("   per deg of lie / face error at address"
@@ -547,8 +554,9 @@ def build_parser() -> argparse.ArgumentParser:
                          "as measured once per club (no calibration markers needed)")
     mc.add_argument("--address", choices=["spec"], default=None,
                     help="calibrate from the still address: the head soled at the club's spec lie, the face square "
-                         "to the target line, the face centre behind the ball (the default without a trial, "
-                         "calibration markers or a marker set; needs a BALL marker)")
+                         "to the target line, the face centre behind the ball (needs a BALL marker; the default with "
+                         "one and no trial, calibration markers or marker set; without a BALL marker the capture "
+                         "alone calibrates, its assumptions and their sensitivities in comparison.json)")
     mc.add_argument("--club", default="driver-S", help="catalogue name or club YAML (default: driver-S)")
     mc.add_argument("--vertical", default=None, choices=["x", "y", "z"],
                     help="lab vertical axis x|y|z (default: from the file or inferred); checked against the still club")

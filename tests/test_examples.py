@@ -15,6 +15,7 @@ EXPECT = {
     "robot_test_swings.py": "iron-byron, 100 repeats",
     "make_synthetic_capture.py": "synthetic_swing.c3d",
     "mocap_pipeline.py": "measured",
+    "mocap_as_it_comes.py": "calibrated from the capture alone",
     "club_physics_stepping.py": "each club struck",
     "validation_static.py": "exact rod",
     "ball_launch_and_flight.py": "carry",

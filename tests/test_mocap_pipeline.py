@@ -92,13 +92,15 @@ def test_the_targets_hold_over_noise_seeds():
         assert got["grip_angular_speed_radps"] == pytest.approx(ref["grip_angular_speed_radps"], rel=0.01), seed
 
 
-def test_capture_without_calibration_markers_trial_or_ball_is_refused():
-    """No trial, no calibration markers, no marker-set file: the address calibrates, and it needs
-    the ball's position (a BALL marker) to place the club."""
+def test_without_a_ball_marker_the_address_route_is_refused_and_the_capture_alone_calibrates():
+    """No trial, no calibration markers, no marker-set file, no BALL marker: asked for, the address
+    calibration refuses (it needs the ball to place the club); by default the capture alone calibrates."""
     club = get_club()
     cap = synthetic_capture(club, noise_mm=0.0, ball_markers=False)
     with pytest.raises(ConfigError, match=r"field 'BALL': the address calibration needs the ball's position"):
-        recover_swing(cap.captured, club, GRIP, HEAD)
+        recover_swing(cap.captured, club, GRIP, HEAD, address=True)
+    rec = recover_swing(cap.captured, club, GRIP, HEAD)
+    assert rec.log["calibration_route"]["method"] == "capture"
 
 
 def test_ball_strike_does_not_smear_into_the_pre_impact_head_speed():

@@ -18,7 +18,7 @@ import numpy as np
 from scipy.signal import butter, sosfiltfilt
 
 from golf_env.errors import ConfigError
-from golf_env.mocap.markers import MarkerSet
+from golf_env.mocap.markers import MarkerSet, nanmean, nanmedian
 
 
 def _pair_distances(x):
@@ -35,12 +35,12 @@ def fix_swaps(ms: MarkerSet, cluster: list[str], tol: float = 0.002) -> tuple[Ma
     """
     idx = [ms.index(n) for n in cluster]
     x = ms.xyz[:, idx]
-    ref = np.nanmedian(_pair_distances(x), axis=0)
+    ref = nanmedian(_pair_distances(x), axis=0)
     perms = [p for p in itertools.permutations(range(len(idx)))]
     err = np.full((x.shape[0], len(perms)), np.inf)
     for j, p in enumerate(perms):
         d = _pair_distances(x[:, list(p)])
-        err[:, j] = np.sqrt(np.nanmean((d - ref) ** 2, axis=(1, 2)))
+        err[:, j] = np.sqrt(nanmean((d - ref) ** 2, axis=(1, 2)))
     best = np.argmin(np.where(np.isfinite(err), err, np.inf), axis=1)
     fix = (best != 0) & (err[np.arange(len(best)), best] + tol < err[:, 0])
     out = ms.copy()
@@ -49,11 +49,12 @@ def fix_swaps(ms: MarkerSet, cluster: list[str], tol: float = 0.002) -> tuple[Ma
     return out, int(fix.sum())
 
 
-def patch_gaps(ms: MarkerSet, max_gap: float = 0.025) -> tuple[MarkerSet, list]:
+def patch_gaps(ms: MarkerSet, max_gap: float = 0.025, frame0: int = 0) -> tuple[MarkerSet, list]:
     """Fill gaps of at most ``max_gap`` seconds with a cubic fitted to the neighbouring samples.
 
     Returns the patched set and a list of (marker, first frame, last frame) patched. A longer gap
-    raises ConfigError naming the marker, the frames and the limit.
+    raises ConfigError naming the marker, the frames and the limit. Frames are counted from
+    ``frame0`` (the capture's number of ``ms``' first frame, when ``ms`` is a window of it).
     """
     out = ms.copy()
     dt = 1.0 / ms.rate
@@ -68,7 +69,8 @@ def patch_gaps(ms: MarkerSet, max_gap: float = 0.025) -> tuple[MarkerSet, list]:
             length = (b - a + 1) * dt
             if length > max_gap + 1e-9 or a == 0 or b == len(ms.t) - 1:
                 where = "at the start" if a == 0 else "at the end" if b == len(ms.t) - 1 else ""
-                raise ConfigError(f"marker '{name}' is missing in frames {a}-{b} ({length * 1e3:.0f} ms{', ' if where else ''}"
+                raise ConfigError(f"marker '{name}' is missing in frames {a + frame0}-{b + frame0} ({length * 1e3:.0f} ms"
+                                  f"{', ' if where else ''}"
                                   f"{where}), longer than the {max_gap * 1e3:.0f} ms that can be patched "
                                   "(raise max_gap to allow it)", ms.source, name)
             # a cubic fitted by least squares to the samples around the gap (as many on each side as
@@ -80,7 +82,7 @@ def patch_gaps(ms: MarkerSet, max_gap: float = 0.025) -> tuple[MarkerSet, list]:
             tc = ms.t[good] - ms.t[a]
             coef = np.polynomial.polynomial.polyfit(tc, ms.xyz[good, k], 3)
             out.xyz[a: b + 1, k] = np.polynomial.polynomial.polyval(ms.t[a: b + 1] - ms.t[a], coef).T
-            patched.append((name, int(a), int(b)))
+            patched.append((name, int(a + frame0), int(b + frame0)))
     return out, patched
 
 

@@ -246,22 +246,50 @@ def calibration_from_marker_set(spec: MarkerSetSpec, club, still: MarkerSet) -> 
                                  np.asarray(h.face_normal), res)
 
 
-def address_pose(club, lie_error_deg: float = 0.0, face_error_deg: float = 0.0, ball_radius: float = 0.021335):
+def address_pose(club, lie_error_deg: float = 0.0, face_error_deg: float = 0.0, ball_radius: float = 0.021335,
+                 lean_error_deg: float = 0.0):
     """The club at address as the address calibration assumes it, in W: the head soled at its spec lie
     (plus ``lie_error_deg``, the club more upright) with the face square to the target line (plus
-    ``face_error_deg``, open) and no forward shaft lean, its face centre touching the ball's back
-    (``(-R_b, 0, 0)``); soled, the ground carries the head and the shaft is straight (no sag).
-    Returns (R_WC, butt_W, R_WH, face centre W)."""
+    ``face_error_deg``, open) and no forward shaft lean (plus ``lean_error_deg``, the grip toward the
+    target), its face centre touching the ball's back (``(-R_b, 0, 0)``); soled, the ground carries the
+    head and the shaft is straight (no sag). Returns (R_WC, butt_W, R_WH, face centre W)."""
     from scipy.spatial.transform import Rotation
 
-    lie, face = np.radians(lie_error_deg), np.radians(face_error_deg)
-    R_WH = Rotation.from_euler("zx", [-face, lie]).as_matrix()  # H parallel to W at square address; open: -z
+    lie, face, lean = np.radians(lie_error_deg), np.radians(face_error_deg), np.radians(lean_error_deg)
+    # H parallel to W at square address; open: -z; forward lean turns the head about +y (delofts it)
+    R_WH = Rotation.from_euler("zxy", [-face, lie, lean]).as_matrix()
     if club.head.handedness == "left":
         R_WH = np.diag([1.0, -1.0, 1.0]) @ R_WH @ np.diag([1.0, -1.0, 1.0])
     fc_W = np.array([-ball_radius, 0.0, 0.0])
     R_WC = R_WH @ club.head.R_CH.T
     tip_W = fc_W - R_WH @ np.asarray(club.head.face_center)
     return R_WC, tip_W - club.shaft.length * R_WC[:, 0], R_WH, fc_W
+
+
+def _seen_frames(still: MarkerSet, grip_markers, head_markers, what: str):
+    """The grip and head clusters (n, 3, 3) over the frames of ``still`` where all six are seen (at
+    least 10, or a ConfigError)."""
+    g, h = still.get(grip_markers), still.get(head_markers)
+    ok = np.all(np.isfinite(g), axis=(1, 2)) & np.all(np.isfinite(h), axis=(1, 2))
+    if ok.sum() < 10:
+        raise ConfigError(f"the {what} calibration needs at least 10 frames with all of "
+                          f"{list(grip_markers) + list(head_markers)} seen, found {int(ok.sum())}", still.source,
+                          "markers")
+    return g[ok], h[ok]
+
+
+def _calibration_at_pose(still: MarkerSet, club, grip_markers, head_markers, R_lab_C, butt, R_lab_H,
+                         fc, what: str) -> ClubMarkerCalibration:
+    """The calibration that places the club at a pose in the lab (club frame ``R_lab_C`` with its butt
+    at ``butt``; the head frame ``R_lab_H`` with its face centre at ``fc``) over the frames ``still``:
+    each cluster's mean pose there ties it to the club."""
+    g, h = _seen_frames(still, grip_markers, head_markers, what)
+    gs, Rg, pg, rms_g = _cluster_pose(g)
+    hs, Rh, ph, rms_h = _cluster_pose(h)
+    n_H = np.asarray(club.head.face_normal)
+    return ClubMarkerCalibration(list(grip_markers), list(head_markers), gs, hs, Rg.T @ (butt - pg), Rg.T @ R_lab_C,
+                                 Rh.T @ (fc - ph), Rh.T @ R_lab_H @ n_H,
+                                 {"grip_rms_m": rms_g, "head_rms_m": rms_h})
 
 
 def calibration_from_address(still: MarkerSet, club, grip_markers, head_markers, R_LW, origin,
@@ -271,17 +299,43 @@ def calibration_from_address(still: MarkerSet, club, grip_markers, head_markers,
     club frame against the grip and head clusters. ``lie_error_deg`` / ``face_error_deg`` shift the
     assumption (for the sensitivity of the results to it)."""
     R_WC, butt_W, R_WH, fc_W = address_pose(club, lie_error_deg, face_error_deg)
-    R_lab_C, butt = R_LW.T @ R_WC, R_LW.T @ butt_W + origin
-    R_lab_H, fc = R_LW.T @ R_WH, R_LW.T @ fc_W + origin
-    g = still.get(grip_markers)
-    h = still.get(head_markers)
-    ok = np.all(np.isfinite(g), axis=(1, 2)) & np.all(np.isfinite(h), axis=(1, 2))
-    if ok.sum() < 10:
-        raise ConfigError(f"the address calibration needs at least 10 still frames with all of "
-                          f"{list(grip_markers) + list(head_markers)} seen, found {int(ok.sum())}", still.source, "markers")
-    gs, Rg, pg, rms_g = _cluster_pose(g[ok])
-    hs, Rh, ph, rms_h = _cluster_pose(h[ok])
-    n_H = np.asarray(club.head.face_normal)
-    return ClubMarkerCalibration(list(grip_markers), list(head_markers), gs, hs, Rg.T @ (butt - pg), Rg.T @ R_lab_C,
-                                 Rh.T @ (fc - ph), Rh.T @ R_lab_H @ n_H,
-                                 {"grip_rms_m": rms_g, "head_rms_m": rms_h})
+    return _calibration_at_pose(still, club, grip_markers, head_markers, R_LW.T @ R_WC, R_LW.T @ butt_W + origin,
+                                R_LW.T @ R_WH, R_LW.T @ fc_W + origin, "address")
+
+
+#: the errors of the capture-alone calibration's assumptions, for its sensitivities: lie, face, forward
+#: lean and the target line's azimuth (deg), the grip cluster's centroid off the shaft axis toward y_C and
+#: z_C (m), the tip along the shaft (m)
+CAPTURE_ASSUMPTIONS = ("lie", "face", "lean", "target_azimuth", "grip_offset_y", "grip_offset_z", "tip_along_shaft")
+
+
+def calibration_from_capture(still: MarkerSet, club, grip_markers, head_markers, R_LW,
+                             errors: dict | None = None) -> ClubMarkerCalibration:
+    """The calibration from the capture alone (no trial, marker set or ball), over the frames ``still``
+    (the still address, or the first frames of a capture trimmed to the swing):
+
+    - the club stands as :func:`address_pose` has it (soled at its spec lie, the face square to the
+      target line X of ``R_LW``, no forward lean, a straight shaft); X itself is an assumption (the
+      error ``target_azimuth``: where the true target line lies from it);
+    - the shaft axis passes through the grip cluster's centroid (a cluster clipped around or beside
+      the shaft: its offset from the axis is the error ``grip_offset_y`` / ``grip_offset_z``);
+    - the shaft's tip point is level, along the shaft, with the head cluster's centroid (markers on
+      the crown near the hosel: the error ``tip_along_shaft``, positive toward the butt).
+
+    The club's place along the ground does not matter here: the world origin is set apart
+    (``pipeline.lab_to_world``). ``errors`` (``CAPTURE_ASSUMPTIONS`` -> deg or m) shift the
+    assumptions, for the sensitivity of the results to them."""
+    e = {k: 0.0 for k in CAPTURE_ASSUMPTIONS}
+    e.update(errors or {})
+    R_WC, _, R_WH, _ = address_pose(club, e["lie"], e["face"], lean_error_deg=e["lean"])
+    a = np.radians(e["target_azimuth"])  # the true target line turned this much from X, toward +Y
+    R_LW = np.array([[np.cos(a), np.sin(a), 0.0], [-np.sin(a), np.cos(a), 0.0], [0.0, 0.0, 1.0]]) @ R_LW
+    R_lab_C, R_lab_H = R_LW.T @ R_WC, R_LW.T @ R_WH
+    g, h = _seen_frames(still, grip_markers, head_markers, "capture")
+    pg, ph = g.mean(axis=(0, 1)), h.mean(axis=(0, 1))
+    x, y, z = R_lab_C.T
+    axis_point = pg - e["grip_offset_y"] * y - e["grip_offset_z"] * z  # a point on the shaft axis
+    tip = axis_point + ((ph - axis_point) @ x - e["tip_along_shaft"]) * x
+    butt = tip - club.shaft.length * x
+    fc = tip + R_lab_H @ np.asarray(club.head.face_center)
+    return _calibration_at_pose(still, club, grip_markers, head_markers, R_lab_C, butt, R_lab_H, fc, "capture")

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from golf_env.mocap.markers import MarkerSet
+from golf_env.mocap.markers import MarkerSet, nanmean
 
 #: a pair of markers is on one rigid body when their distance varies by less than this (m, sd)
 RIGID_TOL = 0.0015
@@ -79,7 +79,7 @@ def rigid_clusters(ms: MarkerSet, tol: float = RIGID_TOL, min_shared: float = 0.
             continue
         c = sorted(c)
         pairs = [stats[(a, b)] for a in c for b in c if a < b]
-        x = np.nanmean(ms.xyz[:, c], axis=1)
+        x = nanmean(ms.xyz[:, c], axis=1)
         ok = np.all(np.isfinite(x), axis=1)
         v = np.linalg.norm(np.diff(x[ok], axis=0), axis=1) * ms.rate if ok.sum() > 2 else np.zeros(1)
         top = float(np.percentile(v, 99.5)) if v.size else 0.0
@@ -88,8 +88,28 @@ def rigid_clusters(ms: MarkerSet, tol: float = RIGID_TOL, min_shared: float = 0.
     return sorted(out, key=lambda d: (-len(d["markers"]), d["markers"]))
 
 
-def listing(ms: MarkerSet) -> str:
-    """The printable inventory of a capture (``golf-env mocap --list``)."""
+def suggestion(ms: MarkerSet, grip: list, head: list, vertical: str | None = None) -> list:
+    """The command line that runs the pipeline on this capture with the clusters found, and the
+    calibration it would take (``pipeline.calibration_route``'s order), as printable lines."""
+    from golf_env.mocap.club_frame import CAL_MARKERS
+
+    cmd = f"golf-env mocap {ms.source} --grip-markers {','.join(grip)} --head-markers {','.join(head)}"
+    if vertical:
+        cmd += f" --vertical {vertical}"
+    if all(m in ms.labels for m in CAL_MARKERS):
+        how = "the capture's own BUTT, TIP and FACE markers"
+    elif "BALL" in ms.labels:
+        how = "the address (the BALL marker places the club)"
+    else:
+        how = ("the capture alone (no BALL marker, trial or marker set: the spec club at its lie at address, "
+               "its assumptions and their sensitivities in comparison.json; add --marker-set or --calibration "
+               "when you have one)")
+    return ["", "suggested:", f"  {cmd} --out out/mocap", f"  (calibrates from {how})"]
+
+
+def listing(ms: MarkerSet, vertical: str | None = None) -> str:
+    """The printable inventory of a capture (``golf-env mocap --list``), ending with the suggested
+    command line (``suggestion``; ``vertical`` as the user gave it)."""
     n = len(ms.t)
     lines = [f"{ms.source}: {len(ms.labels)} markers, {ms.rate:.4g} Hz, {n} frames ({ms.t[-1] - ms.t[0]:.2f} s), "
              f"units {ms.units}, {ms.vertical_from or 'vertical z'}", "",
@@ -112,4 +132,6 @@ def listing(ms: MarkerSet) -> str:
                      f"{c['distance_sd_m'] * 1e3:4.2f} mm, {what}{hint.get(tuple(c['markers']), '')}")
     if not clusters:
         lines.append("  none: no three markers keep their spacings (is this a capture of a club?)")
+    if len(moving) > 1:
+        lines += suggestion(ms, moving[1]["markers"], moving[0]["markers"], vertical)
     return "\n".join(lines)

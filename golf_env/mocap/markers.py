@@ -11,6 +11,7 @@ the start (the grip markers sit above the head markers).
 from __future__ import annotations
 
 import csv
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,6 +27,31 @@ _TO_Z_UP = {
     "y": np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]]),  # Rx(+90 deg): +Y -> +Z
     "x": np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]]),  # Ry(-90 deg): +X -> +Z
 }
+
+
+def nanmean(x, axis=None) -> np.ndarray:
+    """np.nanmean without its warning on slices with no seen sample (they are NaN: a marker lost)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return np.nanmean(x, axis=axis)
+
+
+def nanmedian(x, axis=None) -> np.ndarray:
+    """np.nanmedian without its warning on all-NaN slices (they are NaN)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return np.nanmedian(x, axis=axis)
+
+
+def bridged(x: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """x (n, k, 3) with each marker's gaps bridged linearly in time (and held at the ends); a marker
+    never seen stays NaN. For detection only (strike, speeds, windows), never for the motion."""
+    out = x.copy()
+    for j in range(x.shape[1]):
+        seen = np.all(np.isfinite(x[:, j]), axis=1)
+        if seen.sum() >= 2 and not seen.all():
+            out[:, j] = np.stack([np.interp(t, t[seen], x[seen, j, c]) for c in range(3)], axis=1)
+    return out
 
 
 @dataclass
@@ -72,7 +98,7 @@ class MarkerSet:
 
 def infer_vertical(xyz: np.ndarray, upper: list[int], lower: list[int], frames: int = 20) -> tuple[str, float]:
     """The lab axis (and its sign) along which ``upper`` markers sit above ``lower`` ones at the start."""
-    d = np.nanmean(xyz[:frames, upper], axis=(0, 1)) - np.nanmean(xyz[:frames, lower], axis=(0, 1))
+    d = nanmean(xyz[:frames, upper], axis=(0, 1)) - nanmean(xyz[:frames, lower], axis=(0, 1))
     i = int(np.nanargmax(np.abs(d)))
     return "xyz"[i], float(np.sign(d[i]))
 

@@ -53,6 +53,23 @@ def triad_in_C(s: float = TRIAD_S) -> np.ndarray:
     return np.array([[s, r * np.cos(a), r * np.sin(a)] for r, a in TRIAD_BOLTS])
 
 
+def offset_triad(s: float = 0.335, offset: float = 0.020, sides=(0.040, 0.048, 0.056),
+                 azimuth_deg: float = 60.0) -> np.ndarray:
+    """A small grip cluster as commercial systems clip it to the shaft (m, in C): a scalene triangle
+    of the given ``sides`` whose centroid sits at arclength ``s`` and ``offset`` off the shaft axis
+    (toward the azimuth ``azimuth_deg`` from y_C toward z_C), its plane holding the shaft's direction
+    (the markers spread along the shaft and across it, all about ``offset`` from the axis)."""
+    a, b, c = sides  # the triangle's sides: P0P1 = a, P0P2 = b, P1P2 = c
+    x2 = (a * a + b * b - c * c) / (2 * a)
+    tri = np.array([[0.0, 0.0], [a, 0.0], [x2, np.sqrt(max(b * b - x2 * x2, 0.0))]])
+    tri -= tri.mean(axis=0)
+    tri = tri @ np.array([[np.cos(0.5), -np.sin(0.5)], [np.sin(0.5), np.cos(0.5)]]).T  # not square to the shaft
+    phi = np.radians(azimuth_deg)
+    u = np.array([0.0, np.cos(phi), np.sin(phi)])  # from the axis to the cluster
+    w = np.array([0.0, -np.sin(phi), np.cos(phi)])  # across the shaft, in the cluster's plane
+    return np.array([[s + p[0], 0.0, 0.0] + offset * u + p[1] * w for p in tri])
+
+
 def _body_markers(kin, rng, rate: float) -> tuple[np.ndarray, list]:
     """Body markers (n, 34, 3) of a golfer holding the club (W): the hand and wrist markers ride the
     grip (offsets in C), the rest stand about the golfer's centre and turn with the club's azimuth;
@@ -76,6 +93,8 @@ def _body_markers(kin, rng, rate: float) -> tuple[np.ndarray, list]:
         h = next(v for k, v in _HEIGHTS if name.endswith(k))
         side = 0.15 if name.startswith("L") else -0.15 if name.startswith("R") else 0.0
         base = np.array([side, 0.05 * (j % 3), h])  # around the golfer's vertical axis
+        if name.endswith(("TOE", "HEE")):  # the feet square to the target line, shoulder-width apart
+            base[:2] = 1.5 * side, (-0.09 if name.endswith("TOE") else 0.09)
         c, s_ = np.cos(turn), np.sin(turn)
         out[:, j, 0] = centre[0] + c * base[0] - s_ * base[1]
         out[:, j, 1] = centre[1] + s_ * base[0] + c * base[1]
@@ -158,7 +177,9 @@ class FollowThrough(GripMotion):
 
 @dataclass
 class SyntheticCapture:
-    """A synthetic capture: the markers as captured, the noiseless truth, and what was done to them."""
+    """A synthetic capture: the markers as captured, the noiseless truth, and what was done to them.
+    Capture time 0 is the known motion's time ``t0``; ``t_top`` and ``t_impact`` are the top of the
+    backswing and the known club's strike in capture time (s)."""
 
     captured: MarkerSet
     truth: MarkerSet
@@ -166,23 +187,36 @@ class SyntheticCapture:
     result: object  # SwingResult of the flexible club on ``motion``
     gaps: list  # (marker, first frame, last frame)
     swap: tuple  # (marker a, marker b, first frame, last frame)
+    t0: float = 0.0
+    t_top: float = 0.0
+    t_impact: float = 0.0
 
     def known_over(self, grip: GripMotion) -> GripMotion:
         """The known motion over the span of ``grip``, a motion recovered from this capture (which
-        runs on capture time: capture time 0 is the known motion's ``t_start``), on its own clock."""
+        runs on capture time), on its own clock."""
         w = TranslatedGripMotion(self.motion)
-        w.t_start, w.t_end = float(grip.t_start + self.motion.t_start), float(grip.t_end + self.motion.t_start)
+        w.t_start, w.t_end = float(grip.t_start + self.t0), float(grip.t_end + self.t0)
         return w
 
-    def pose_errors(self, grip) -> tuple[float, float]:
+    def pose_errors(self, grip, window=None) -> tuple[float, float]:
         """(butt position RMS (m), orientation RMS (deg)) of a recovered ``SampledGripMotion`` against
-        the known motion, over the recovered motion's samples."""
+        the known motion, over the recovered motion's samples (those within ``window`` = (a, b) in
+        capture time, e.g. ``(cap.t_top, cap.t_impact)``: the downswing)."""
         t = grip.times
-        known, got = self.motion.kinematics(t + self.motion.t_start), grip.kinematics(t)
+        if window is not None:
+            t = t[(t >= window[0]) & (t <= window[1])]
+        known, got = self.motion.kinematics(t + self.t0), grip.kinematics(t)
         e = np.linalg.norm(got.position - known.position, axis=1)
         dR = np.einsum("nji,njk->nik", known.R, got.R)
         ang = np.degrees(np.arccos(np.clip((np.trace(dR, axis1=1, axis2=2) - 1) / 2, -1, 1)))
         return float(np.sqrt(np.mean(e**2))), float(np.sqrt(np.mean(ang**2)))
+
+    def grip_speed_errors(self, grip, t: float) -> tuple[float, float]:
+        """Relative errors (recovered / known - 1) of the grip's angular speed and the butt's speed at
+        capture time ``t``."""
+        known, got = self.motion.kinematics(np.array([t + self.t0])), grip.kinematics(np.array([t]))
+        return (float(np.linalg.norm(got.omega) / np.linalg.norm(known.omega) - 1),
+                float(np.linalg.norm(got.velocity) / np.linalg.norm(known.velocity) - 1))
 
 
 def lab_frame(yaw_deg: float = 0.0, offset=(0.0, 0.0, 0.0)):
@@ -197,20 +231,24 @@ def synthetic_capture(club=None, rate: float = 500.0, noise_mm: float = 0.5, see
                       address_time: float = 1.4, gaps=None, swap=None, ball_markers: bool = True,
                       lab=None, strike: float = 0.0, noise_bound_mm: float = 1.0, triad_s: float = TRIAD_S,
                       follow_through: float = 0.15, body_markers: bool = False, late_gap=None,
-                      lie_error_deg: float = 0.0) -> SyntheticCapture:
+                      lie_error_deg: float = 0.0, triad=None, lead_in: float | None = None) -> SyntheticCapture:
     """Make a synthetic capture of a full robot swing (see the module docstring).
 
     ``ball_markers`` adds a static BALL marker (the ball's centre) and a TARGET marker 1.5 m down the
     target line; ``lab`` (from ``lab_frame``) expresses the captured markers in a lab frame;
-    ``strike`` (e.g. 0.3) makes the head markers lose that fraction of their speed at impact, as a
-    struck ball takes it (positions stay continuous; the grip and the simulated club do not see it).
+    ``strike`` (e.g. 0.3) makes the head markers lose that fraction of their speed at the instant of
+    impact, as a struck ball takes it (positions stay continuous; the grip and the simulated club do
+    not see it).
 
     As a lab shares a capture: ``triad_s`` places the grip triad that far below the butt (m);
     ``follow_through`` (s) runs the swing on past impact; ``body_markers`` adds the 34 markers of a
     full-body set (``BODY_MARKERS``, with their own long gaps); ``late_gap`` = (marker, seconds after
-    impact, length in s) removes a marker then; ``lie_error_deg`` tilts the whole swing about the
-    target line through the ball, so that the club at address stands that much more upright than its
-    spec lie (the truth is the tilted swing).
+    impact, length in s), or a list of them, removes markers then; ``lie_error_deg`` tilts the whole
+    swing about the target line through the ball, so that the club at address stands that much more
+    upright than its spec lie (the truth is the tilted swing); ``triad`` (3, 3) places the grip
+    markers in C (m; default ``triad_in_C(triad_s)``, see ``offset_triad``); ``lead_in`` (s) starts the
+    capture that long before the takeaway (a capture trimmed to the swing: no still address; None
+    keeps the whole address with its waggle and pause). Times run from the capture's first frame.
     """
     club = club or get_club()
     robot = SwingRobot(club, PendulumDrive(), full_swing=True, address_time=address_time,
@@ -223,14 +261,19 @@ def synthetic_capture(club=None, rate: float = 500.0, noise_mm: float = 0.5, see
         tilt = np.array([[1.0, 0.0, 0.0], [0.0, np.cos(a), -np.sin(a)], [0.0, np.sin(a), np.cos(a)]])
         motion = TranslatedGripMotion(motion, rotation=tilt)  # about X_W through the ball: lie + a at address
     result = simulate(club, motion, dt=1e-3, full_history=True)
-    t = robot.t_start + np.arange(int(np.floor((motion.t_end - robot.t_start) * rate)) + 1) / rate
+    t0 = robot.t_start if lead_in is None else robot.t_start + address_time - lead_in
+    if not robot.t_start <= t0 < robot.t_start + address_time:
+        raise ValueError(f"lead_in must be within the {address_time:g} s address, got {lead_in!r}")
+    t = t0 + np.arange(int(np.floor((motion.t_end - t0) * rate)) + 1) / rate
     kin = motion.kinematics(t)
-    grip = kin.position[:, None, :] + np.einsum("nij,kj->nki", kin.R, triad_in_C(triad_s))
+    grip = kin.position[:, None, :] + np.einsum("nij,kj->nki", kin.R, triad_in_C(triad_s) if triad is None
+                                                else np.asarray(triad, dtype=float))
     head = np.stack([_head_marker(result, t, p) for p in HEAD_MARKERS_H], axis=1)
-    if strike:
-        t_imp = find_impact(result)["time_s"]
-        i = int(np.searchsorted(t, t_imp))
-        head[i:] = head[i - 1] + (1.0 - strike) * (head[i:] - head[i - 1])
+    t_imp = find_impact(result)["time_s"]
+    if strike:  # the markers' speed falls at the instant of impact, their positions continuous
+        at = np.stack([_head_marker(result, np.array([t_imp]), p)[0] for p in HEAD_MARKERS_H])
+        late = t > t_imp
+        head[late] = at + (1.0 - strike) * (head[late] - at)
     truth = MarkerSet(t - t[0], np.concatenate([grip, head], axis=1), GRIP + HEAD, "<synthetic truth>")
     rng = np.random.default_rng(seed)
     n, k = truth.xyz.shape[:2]
@@ -239,20 +282,23 @@ def synthetic_capture(club=None, rate: float = 500.0, noise_mm: float = 0.5, see
     noise *= 1e-3 * noise_mm / noise.std()
     noise = np.clip(noise, -1e-3 * noise_bound_mm, 1e-3 * noise_bound_mm)
     xyz = truth.xyz + noise
-    t_top = int(round((0.0 - robot.t_start) * rate))
-    gaps = gaps if gaps is not None else [("GRIP2", t_top - 120, 10), ("HEAD3", t_top + 40, 12), ("HEAD1", 300, 8)]
+    t_top = int(round((0.0 - t0) * rate))
+    f = lambda sec: int(round(sec * rate))  # noqa: E731  (frames in s)
+    gaps = gaps if gaps is not None else [("GRIP2", t_top - f(0.24), f(0.02)), ("HEAD3", t_top + f(0.08), f(0.024)),
+                                          ("HEAD1", 300 if lead_in is None else t_top - f(0.2), f(0.016))]
     gap_frames = []
     for name, first, length in gaps:
         j = truth.labels.index(name)
         xyz[first: first + length, j] = np.nan
         gap_frames.append((name, first, first + length - 1))
-    if late_gap is not None:
-        name, after, length = late_gap
+    late_gaps = [] if late_gap is None else [late_gap] if isinstance(late_gap[0], str) else list(late_gap)
+    for name, after, length in late_gaps:
         j = truth.labels.index(name)
-        first = int(np.searchsorted(t, find_impact(result)["time_s"] + after))
-        xyz[first: first + int(round(length * rate)), j] = np.nan
-        gap_frames.append((name, first, first + int(round(length * rate)) - 1))
-    swap = swap if swap is not None else ("GRIP1", "GRIP3", t_top - 300, 20)
+        first = int(np.searchsorted(t, t_imp + after))
+        last = min(n, first + int(round(length * rate))) - 1
+        xyz[first: last + 1, j] = np.nan
+        gap_frames.append((name, first, last))
+    swap = swap if swap is not None else ("GRIP1", "GRIP3", t_top - (300 if lead_in is None else f(0.4)), f(0.04))
     a, b = truth.labels.index(swap[0]), truth.labels.index(swap[1])
     s0, s1 = swap[2], swap[2] + swap[3]
     xyz[s0:s1, [a, b]] = xyz[s0:s1, [b, a]]
@@ -271,7 +317,8 @@ def synthetic_capture(club=None, rate: float = 500.0, noise_mm: float = 0.5, see
     if lab is not None:
         xyz = lab(xyz)
     captured = MarkerSet(truth.t.copy(), xyz, labels, "<synthetic capture>")
-    return SyntheticCapture(captured, truth, motion, result, gap_frames, (swap[0], swap[1], s0, s1 - 1))
+    return SyntheticCapture(captured, truth, motion, result, gap_frames, (swap[0], swap[1], s0, s1 - 1), float(t0),
+                            float(0.0 - t0), float(t_imp - t0))
 
 
 def _head_marker(result, t, offset_H):
@@ -327,14 +374,26 @@ def synthetic_calibration_trial(club=None, rate: float = 500.0, duration: float 
 LAB_STYLE = dict(triad_s=0.32, follow_through=0.6, body_markers=True, late_gap=("HEAD2", 0.45, 0.035))
 
 
-def marker_set_text(triad_s: float = TRIAD_S, units: str = "mm") -> str:
+#: a capture as a public data set shares a tour player's drive (issue 22): 360 Hz, the small grip cluster
+#: of ``offset_triad`` (sides 40-56 mm, 20 mm off the shaft, 0.31-0.36 m down it), trimmed to the swing
+#: (28 ms before the takeaway: no still address), the head markers lost 117 ms after impact for 92 ms
+#: and the grip's 190 ms after for 31 ms, no BALL or TARGET marker, 34 body markers, the strike's
+#: deceleration in the head markers; no calibration markers, trial or marker set. Written Y-up in mm.
+AS_IT_COMES = dict(rate=360.0, strike=0.3, triad=offset_triad(), lead_in=0.028, ball_markers=False,
+                   follow_through=0.6, body_markers=True,
+                   late_gap=[(m, 0.117, 0.092) for m in HEAD] + [(m, 0.190, 0.031) for m in GRIP])
+
+
+def marker_set_text(triad_s: float = TRIAD_S, units: str = "mm", triad=None) -> str:
     """The marker-set file (``golf-env mocap --marker-set``) of the synthetic club's markers: the grip
-    triad in the club frame C, the head markers in the head frame H."""
+    triad in the club frame C (``triad``, or the clamp at ``triad_s``), the head markers in the head
+    frame H."""
     k = {"mm": 1e3, "cm": 1e2, "m": 1.0}[units]
     lines = [f"# marker positions of the synthetic club (labelled synthetic), {units}",
              "# grip: club frame C (x along the shaft from the butt, y toward the heel, z lead)",
              "# head: head frame H (origin the shaft's tip point, axes parallel to W at square address)",
              f"units: {units}", "grip:"]
-    lines += [f"  {n}: [{', '.join(f'{k * v:.3f}' for v in p)}]" for n, p in zip(GRIP, triad_in_C(triad_s))]
+    grip = triad_in_C(triad_s) if triad is None else np.asarray(triad, dtype=float)
+    lines += [f"  {n}: [{', '.join(f'{k * v:.3f}' for v in p)}]" for n, p in zip(GRIP, grip)]
     lines += ["head:"] + [f"  {n}: [{', '.join(f'{k * v:.3f}' for v in p)}]" for n, p in zip(HEAD, HEAD_MARKERS_H)]
     return "\n".join(lines) + "\n"
