@@ -16,10 +16,9 @@ from golf_env.club.catalog import get_club
 from golf_env.errors import ConfigError
 from golf_env.impact import find_impact
 from golf_env.mocap.club_frame import MarkerSetSpec
-from golf_env.mocap.markers import write_c3d
 from golf_env.mocap.pipeline import (WINDOW_AFTER_STRIKE, compare, find_strike, process_capture, recover_swing)
-from golf_env.mocap.synthetic import (AS_IT_COMES, GRIP, HEAD, HEAD_MARKERS_H, lab_frame, marker_set_text,
-                                      offset_triad, synthetic_capture)
+from golf_env.mocap.synthetic import (AS_IT_COMES, GRIP, HEAD, HEAD_MARKERS_H, capture_file, lab_frame,
+                                      marker_set_text, offset_triad, synthetic_capture)
 from golf_env.simulate import simulate
 
 pytest.importorskip("ezc3d")
@@ -30,10 +29,8 @@ AS_IT_COMES = {**AS_IT_COMES, "lab": LAB}
 
 
 def _capture(tmp_path, name="capture.c3d", **kw):
-    cap = synthetic_capture(get_club(), **{**AS_IT_COMES, **kw})
     path = tmp_path / name
-    write_c3d(path, cap.captured, units="mm", vertical="y")
-    return cap, path
+    return capture_file(path, get_club(), **{**AS_IT_COMES, **kw}), path
 
 
 @pytest.fixture(scope="module")
@@ -101,14 +98,14 @@ def test_the_capture_alone_calibrates_and_lists_each_assumption_with_its_sensiti
     for phrase in ("spec lie", "square to the target line", "stance line", "grip cluster's centroid",
                    "level, along the shaft, with the head cluster's centroid", "centred strike"):
         assert phrase in text, phrase
-    assert set(cal["sensitivity_per_deg"]) == {"lie", "face", "lean", "target_azimuth"}
+    assert set(cal["sensitivity_per_deg"]) == {"lie", "face", "lean"}
     assert set(cal["sensitivity_per_mm"]) == {"grip_offset_y", "grip_offset_z", "tip_along_shaft"}
     for block in list(cal["sensitivity_per_deg"].values()) + list(cal["sensitivity_per_mm"].values()):
         assert set(block) == {f"{s}.{k}" for s in ("simulated", "measured") for k in KEYS}
         assert all(np.isfinite(v) for v in block.values())
-    # a degree of target azimuth turns the path by most of a degree (the frame turns; the club's placement
-    # against its markers turns with it)
-    assert 0.6 < abs(cal["sensitivity_per_deg"]["target_azimuth"]["measured.club_path_deg"]) < 1.2
+    # a degree of face error at address (or of the target line) turns the path by most of a degree (the
+    # frame turns; the club's placement against its markers turns with it)
+    assert 0.6 < abs(cal["sensitivity_per_deg"]["face"]["measured.club_path_deg"]) < 1.2
     assert "the ball where the face centre met it" in cmp["pipeline"]["world"]["origin"]
 
 

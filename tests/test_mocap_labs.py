@@ -11,9 +11,8 @@ import pytest
 from golf_env.club.catalog import get_club
 from golf_env.errors import ConfigError
 from golf_env.impact import find_impact
-from golf_env.mocap.markers import write_c3d
 from golf_env.mocap.pipeline import process_capture
-from golf_env.mocap.synthetic import GRIP, HEAD, LAB_STYLE, lab_frame, marker_set_text, synthetic_capture
+from golf_env.mocap.synthetic import GRIP, HEAD, LAB_STYLE, capture_file, lab_frame, marker_set_text
 from golf_env.simulate import simulate
 
 pytest.importorskip("ezc3d")
@@ -22,10 +21,8 @@ KEYS = ("club_speed_mps", "face_angle_deg", "club_path_deg", "attack_angle_deg",
 
 
 def _capture(tmp_path, name="lab.c3d", **kw):
-    cap = synthetic_capture(get_club(), lab=LAB, **{**LAB_STYLE, **kw})
     path = tmp_path / name
-    write_c3d(path, cap.captured, units="mm", vertical="y")
-    return cap, path
+    return capture_file(path, get_club(), lab=LAB, **{**LAB_STYLE, **kw}), path
 
 
 @pytest.fixture(scope="module")

@@ -303,10 +303,10 @@ def calibration_from_address(still: MarkerSet, club, grip_markers, head_markers,
                                 R_LW.T @ R_WH, R_LW.T @ fc_W + origin, "address")
 
 
-#: the errors of the capture-alone calibration's assumptions, for its sensitivities: lie, face, forward
-#: lean and the target line's azimuth (deg), the grip cluster's centroid off the shaft axis toward y_C and
-#: z_C (m), the tip along the shaft (m)
-CAPTURE_ASSUMPTIONS = ("lie", "face", "lean", "target_azimuth", "grip_offset_y", "grip_offset_z", "tip_along_shaft")
+#: the errors of the capture-alone calibration's assumptions, for its sensitivities: lie, face (which is
+#: also the error in the target line X: the face is square to it) and forward lean (deg), the grip
+#: cluster's centroid off the shaft axis toward y_C and z_C (m), the tip along the shaft (m)
+CAPTURE_ASSUMPTIONS = ("lie", "face", "lean", "grip_offset_y", "grip_offset_z", "tip_along_shaft")
 
 
 def calibration_from_capture(still: MarkerSet, club, grip_markers, head_markers, R_LW,
@@ -315,8 +315,8 @@ def calibration_from_capture(still: MarkerSet, club, grip_markers, head_markers,
     (the still address, or the first frames of a capture trimmed to the swing):
 
     - the club stands as :func:`address_pose` has it (soled at its spec lie, the face square to the
-      target line X of ``R_LW``, no forward lean, a straight shaft); X itself is an assumption (the
-      error ``target_azimuth``: where the true target line lies from it);
+      target line X of ``R_LW``, no forward lean, a straight shaft); X itself is an assumption, and an
+      error in it is a ``face`` error (the face is square to X);
     - the shaft axis passes through the grip cluster's centroid (a cluster clipped around or beside
       the shaft: its offset from the axis is the error ``grip_offset_y`` / ``grip_offset_z``);
     - the shaft's tip point is level, along the shaft, with the head cluster's centroid (markers on
@@ -328,8 +328,6 @@ def calibration_from_capture(still: MarkerSet, club, grip_markers, head_markers,
     e = {k: 0.0 for k in CAPTURE_ASSUMPTIONS}
     e.update(errors or {})
     R_WC, _, R_WH, _ = address_pose(club, e["lie"], e["face"], lean_error_deg=e["lean"])
-    a = np.radians(e["target_azimuth"])  # the true target line turned this much from X, toward +Y
-    R_LW = np.array([[np.cos(a), np.sin(a), 0.0], [-np.sin(a), np.cos(a), 0.0], [0.0, 0.0, 1.0]]) @ R_LW
     R_lab_C, R_lab_H = R_LW.T @ R_WC, R_LW.T @ R_WH
     g, h = _seen_frames(still, grip_markers, head_markers, "capture")
     pg, ph = g.mean(axis=(0, 1)), h.mean(axis=(0, 1))

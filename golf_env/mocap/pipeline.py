@@ -58,10 +58,12 @@ class RecoveredSwing:
     head_pose: tuple | None = None
 
     def measured_impact(self, ball_radius: float = BALL_RADIUS) -> dict:
-        """The measured head at impact, read from pre-impact samples only (``pre_impact_fit``): at the
-        strike's contact instant, or without a strike at the face centre's crossing of x = -R_b toward
-        the target near the ball; the velocity and face normal there."""
+        """The measured head at impact: at the strike's contact instant, read from pre-impact samples
+        of the unfiltered head cluster only (``pre_impact_read``); or, where the markers show no strike
+        (nothing to smear), at the face centre's crossing of x = -R_b toward the target near the ball,
+        from the filtered track's last 14 ms (``pre_impact_fit``). The velocity and face normal there."""
         x = self.face_center
+        i = None
         if self.contact_time is not None:
             t_star = self.contact_time
         else:
@@ -73,7 +75,13 @@ class RecoveredSwing:
                                   "cut before impact?", self.grip.source, "head markers")
             i = int(idx[-1])
             t_star = self.t[i] + (-g[i] / (g[i + 1] - g[i])) * (self.t[i + 1] - self.t[i])
-        v, n = pre_impact_read(self.t, *self.head_pose, t_star)
+        if self.contact_time is not None:
+            v, n = pre_impact_read(self.t, *self.head_pose, t_star)
+        else:  # no strike in the markers to smear: the filtered track at the crossing
+            _, v = pre_impact_fit(self.t, x, t_star)
+            u = (t_star - self.t[i]) / (self.t[i + 1] - self.t[i])
+            n = self.face_normal[i] + u * (self.face_normal[i + 1] - self.face_normal[i])
+            n = n / np.linalg.norm(n)
         out = {"time_s": float(t_star), **face_metrics(n, v)}
         speed = out["club_speed_mps"]
         if not MIN_STRIKE_SPEED <= speed <= MAX_SPEED:
@@ -122,9 +130,9 @@ def pre_impact_read(t: np.ndarray, centroid: np.ndarray, R: np.ndarray, face_cen
     - the face normal likewise, quadratic.
 
     Each is read at ``t_star``; errors in the turning rate cancel to first order (the frame is undone
-    exactly). On synthetic captures (``benchmarks/mocap_head_read.py``) this reads the face centre's
-    speed 2x closer to the truth than a direct fit of the face centre (0.5 mm noise at 360 Hz:
-    0.6 % RMS against 1.0 %)."""
+    exactly). On synthetic captures (``benchmarks/mocap_head_read.py``, 8 seeds) this reads the face
+    centre's speed 2x closer to the truth than a cubic through the face centre (0.5 mm noise at
+    360 Hz: 0.58 % RMS, 1.0 % at most, against 1.2 % and 2.3 %; 0.25 mm: 0.24 % and 0.41 %)."""
     from scipy.spatial.transform import Rotation
 
     last = int(np.searchsorted(t, t_star, side="right"))
@@ -516,8 +524,7 @@ def calibrate(prep: Prepared, capture: MarkerSet, club, grip_markers, head_marke
             R_LW, how = square_axes(prep, club, grip_markers, head_markers)
             cal = calibration_from_capture(still_ms, club, grip_markers, head_markers, R_LW, errors)
             info = {"method": "capture", "assumptions": [
-                posture, square, f"{how} (sensitivity per deg of target_azimuth, the true line's turn from X)",
-                straight,
+                posture, f"{square} ({how}; an error in that line is a face error)", straight,
                 "the shaft axis passes through the grip cluster's centroid (sensitivity per mm of offset toward "
                 "y_C, the heel, and z_C, the lead side)",
                 "the shaft's tip is level, along the shaft, with the head cluster's centroid (sensitivity per mm "
@@ -646,8 +653,7 @@ def process_capture(capture_path, club, grip_markers, head_markers, calibration_
 #: the metrics whose sensitivity to the address assumptions is reported
 SENSITIVE = ("club_speed_mps", "face_angle_deg", "club_path_deg", "attack_angle_deg", "dynamic_loft_deg")
 #: each assumption's central-difference step and the unit its sensitivity is given per (deg or mm)
-SENSITIVITY_STEPS = {"lie": (1.0, "deg"), "face": (1.0, "deg"), "lean": (1.0, "deg"), "target_azimuth": (1.0, "deg"),
-                     "grip_offset_y": (0.005, "mm"),
+SENSITIVITY_STEPS = {"lie": (1.0, "deg"), "face": (1.0, "deg"), "lean": (1.0, "deg"), "grip_offset_y": (0.005, "mm"),
                      "grip_offset_z": (0.005, "mm"), "tip_along_shaft": (0.01, "mm")}
 
 

@@ -384,6 +384,16 @@ AS_IT_COMES = dict(rate=360.0, strike=0.3, triad=offset_triad(), lead_in=0.028, 
                    late_gap=[(m, 0.117, 0.092) for m in HEAD] + [(m, 0.190, 0.031) for m in GRIP])
 
 
+def capture_file(path, club=None, units: str = "mm", vertical: str = "y", **kw) -> SyntheticCapture:
+    """``synthetic_capture(club, **kw)`` written to the C3D ``path`` as labs write theirs (``units``,
+    the ``vertical`` axis); returns the capture with its truth."""
+    from golf_env.mocap.markers import write_c3d
+
+    cap = synthetic_capture(club, **kw)
+    write_c3d(path, cap.captured, units=units, vertical=vertical)
+    return cap
+
+
 def marker_set_text(triad_s: float = TRIAD_S, units: str = "mm", triad=None) -> str:
     """The marker-set file (``golf-env mocap --marker-set``) of the synthetic club's markers: the grip
     triad in the club frame C (``triad``, or the clamp at ``triad_s``), the head markers in the head
