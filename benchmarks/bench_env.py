@@ -1,11 +1,11 @@
-"""Environment throughput: golf_env/RobotSwing-v0 steps per second, one env and vectorised (one batch
+"""Environment throughput: golf_env/RobotSwing-v1 steps per second, one env and vectorised (one batch
 of N robots and clubs), and the share of a PPO training run spent in the environment.
 
     python benchmarks/bench_env.py [--steps 2000] [--ppo-steps 32768] [--head-model exact first-order]
 
 Each env step is one 2 ms control interval: the robot's joints (RK4 at 0.1 ms), the rig's forward
 kinematics at the club's 5 stage times, two RK4 steps of the flexible club, the observation, the
-reward; episodes end at the strike and are reset (same-step autoreset in the vector env).
+reward; episodes end at the strike and are reset (the vector env's NEXT_STEP autoreset; SAME_STEP for PPO).
 """
 
 import argparse
@@ -17,7 +17,7 @@ import numpy as np
 import golf_env  # noqa: F401
 from golf_env.dynamics.model import DEFAULT_HEAD, HEAD_MODELS
 
-ID = "golf_env/RobotSwing-v0"
+ID = "golf_env/RobotSwing-v1"
 ACTION = np.array([0.2, 0.3, 0.0], dtype=np.float32)  # a swing that strikes the ball
 
 
@@ -61,7 +61,7 @@ def ppo_share(total: int, head: str) -> tuple:
             Timed.spent += time.perf_counter() - t0
             return out
 
-    venv = Timed(gym.make_vec(ID, num_envs=32, head_model=head))
+    venv = Timed(gym.make_vec(ID, num_envs=32, head_model=head, autoreset_mode=gym.vector.AutoresetMode.SAME_STEP))
     model = PPO("MlpPolicy", venv, n_steps=128, batch_size=1024, n_epochs=10, seed=0, verbose=0, device="cpu")
     t0 = time.perf_counter()
     model.learn(total_timesteps=total)

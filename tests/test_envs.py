@@ -20,7 +20,7 @@ from golf_env.motion.robot import law_torques
 from golf_env.robots import load_profile
 from golf_env.simulate import simulate
 
-ID = "golf_env/RobotSwing-v0"
+ID = "golf_env/RobotSwing-v1"
 
 
 def law_policy(env):
@@ -48,7 +48,7 @@ def rollout(env, policy, seed=0, steps=400):
     return np.array(out), r, term, trunc, info
 
 
-@pytest.mark.parametrize("env_id", [ID, "golf_env/ClubFitting-v0", "golf_env/SwingTuning-v0"])
+@pytest.mark.parametrize("env_id", [ID, "golf_env/ClubFitting-v1", "golf_env/SwingTuning-v1"])
 def test_gymnasium_and_sb3_checkers_pass_without_warnings(env_id):
     from gymnasium.utils.env_checker import check_env
     from stable_baselines3.common.env_checker import check_env as sb3_check
@@ -117,10 +117,10 @@ def test_human_mode_shows_a_live_viewer_and_close_stops_its_server():
 
 def test_registered_on_import_and_by_module_prefix():
     code = ("import golf_env, sys; assert 'gymnasium' not in sys.modules; import gymnasium as gym; "
-            "e = gym.make('golf_env/RobotSwing-v0'); print(e.spec.max_episode_steps)")
+            "e = gym.make('golf_env/RobotSwing-v1'); print(e.spec.max_episode_steps)")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.strip() == "400", r.stderr
-    code = "import gymnasium as gym; e = gym.make('golf_env:golf_env/RobotSwing-v0'); print(type(e.unwrapped).__name__)"
+    code = "import gymnasium as gym; e = gym.make('golf_env:golf_env/RobotSwing-v1'); print(type(e.unwrapped).__name__)"
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.strip() == "RobotSwingEnv", r.stderr
 
@@ -231,33 +231,115 @@ def test_pickle_and_deepcopy():
     assert vec2.num_envs == 3 and np.array_equal(vec2.reset(seed=1)[0], vec.reset(seed=1)[0])
 
 
-def test_vector_env_equals_n_single_envs_step_for_step():
-    n = 4
-    vec = gym.make_vec(ID, num_envs=n)
-    assert vec.metadata["autoreset_mode"] == gym.vector.AutoresetMode.SAME_STEP
-    singles = [gym.make(ID) for _ in range(n)]
-    obs_v, _ = vec.reset(seed=10)
-    obs_s = np.array([e.reset(seed=10 + i)[0] for i, e in enumerate(singles)])
-    np.testing.assert_allclose(obs_v, obs_s, rtol=1e-6, atol=1e-6)
-    rng = np.random.default_rng(1)
-    base = np.array([0.55, 0.05, 0.0])
-    ended = np.zeros(n, dtype=bool)
-    for step in range(300):
-        a = (base + 0.05 * rng.standard_normal((n, 3))).astype(np.float32)
-        ov, rv, tv, uv, iv = vec.step(a)
-        for i, e in enumerate(singles):
-            if ended[i]:
-                continue
-            os_, rs, ts, us, is_ = e.step(a[i])
-            done = ts or us
-            ref = iv["final_obs"][i] if done else ov[i]
-            np.testing.assert_allclose(ref, os_, rtol=1e-5, atol=1e-5)
-            assert rv[i] == pytest.approx(rs, rel=1e-6, abs=1e-9)
-            assert (bool(tv[i]), bool(uv[i])) == (ts, us)
-            ended[i] = done
-        if ended.all():
-            break
-    assert ended.all()
+def _assert_same_info(a: dict, b: dict, where: str = "info") -> None:
+    """Two Gymnasium vector infos hold the same fields, masks and values (objects: None or equal)."""
+    assert set(a) == set(b), (where, sorted(set(a) ^ set(b)))
+    for k in a:
+        x, y = a[k], b[k]
+        if isinstance(x, dict):
+            _assert_same_info(x, y, f"{where}.{k}")
+        elif k.startswith("_"):
+            assert x.dtype == bool and np.array_equal(x, y), (where, k, x, y)
+        elif x.dtype == object:
+            for i, (u, v) in enumerate(zip(x, y)):
+                if u is None or v is None or isinstance(u, str):
+                    assert u == v if not isinstance(u, np.ndarray) else v is not None, (where, k, i, u, v)
+                else:
+                    np.testing.assert_allclose(u, v, rtol=1e-5, atol=1e-5, err_msg=f"{where}.{k}[{i}]")
+        else:
+            assert x.dtype == y.dtype, (where, k, x.dtype, y.dtype)
+            np.testing.assert_allclose(x, y, rtol=1e-5, atol=1e-6, err_msg=f"{where}.{k}")
+
+
+@pytest.mark.parametrize("mode", [gym.vector.AutoresetMode.NEXT_STEP, gym.vector.AutoresetMode.SAME_STEP])
+def test_vector_env_is_a_sync_vector_env_of_single_envs_step_for_step(mode):
+    """Observations, rewards, terminations, truncations and the whole info (fields, masks, nested
+    impact metrics, final observations and infos) as a SyncVectorEnv of 16 single envs in the same
+    autoreset mode gives them, over 400 steps and many strikes (random actions, the hub at 0.6: the
+    issue's case, where a strike once zeroed the other members' time_s and club_speed_mps)."""
+    n = 16
+    vec = gym.make_vec(ID, num_envs=n, autoreset_mode=mode)
+    assert vec.metadata["autoreset_mode"] == mode
+    sync = gym.vector.SyncVectorEnv([lambda: gym.make(ID) for _ in range(n)], autoreset_mode=mode)
+    ov, iv = vec.reset(seed=0)
+    os_, is_ = sync.reset(seed=0)
+    np.testing.assert_allclose(ov, os_, rtol=1e-6, atol=1e-6)
+    _assert_same_info(iv, is_)
+    rng = np.random.default_rng(0)
+    strikes = ends = 0
+    reset_now = np.zeros(n, dtype=bool)
+    for step in range(400):
+        a = np.clip(rng.uniform(-1, 1, (n, 3)) * [0.3, 1.0, 1.0] + [0.6, 0.0, 0.0], -1, 1).astype(np.float32)
+        rv = vec.step(a)
+        rs = sync.step(a)
+        np.testing.assert_allclose(rv[0], rs[0], rtol=1e-5, atol=1e-5, err_msg=f"obs at step {step}")
+        np.testing.assert_allclose(rv[1], rs[1], rtol=1e-5, atol=1e-8, err_msg=f"reward at step {step}")
+        assert np.array_equal(rv[2], rs[2]) and np.array_equal(rv[3], rs[3]), step
+        _assert_same_info(rv[4], rs[4], f"info at step {step}")
+        done = rv[2] | rv[3]
+        ends += int(done.sum())
+        struck = rv[4].get("final_info", rv[4]).get("_impact", np.zeros(n, bool))
+        strikes += int(struck.sum())
+        if np.any(done):  # the members running on keep their own per-step fields beside the others' ends
+            going = ~done & ~reset_now
+            assert np.all(rv[4]["_time_s"]) and np.all(rv[4]["time_s"][going] > 0)
+            assert np.all(rv[4]["_club_speed_mps"][going]) and np.all(rv[4]["club_speed_mps"][going] > 0)
+        reset_now = done if mode == gym.vector.AutoresetMode.NEXT_STEP else np.zeros(n, dtype=bool)
+    assert strikes >= 5 and ends >= strikes, (strikes, ends)
+
+
+def test_gymnasium_vector_wrappers_run_on_the_next_step_vector_env():
+    from gymnasium.wrappers.vector import NormalizeObservation, RecordEpisodeStatistics
+
+    vec = RecordEpisodeStatistics(NormalizeObservation(gym.make_vec(ID, num_envs=4)))
+    obs, _ = vec.reset(seed=1)
+    episodes = 0
+    for _ in range(320):
+        obs, r, term, trunc, info = vec.step(np.tile([0.6, 0.0, 0.0], (4, 1)).astype(np.float32))
+        assert np.all(np.isfinite(obs))
+        episodes += int(info.get("_episode", np.zeros(4, bool)).sum())
+    assert episodes >= 4
+    with pytest.raises(ValueError, match="same-step"):
+        from golf_env.envs.sb3 import Sb3VecEnv
+
+        Sb3VecEnv(gym.make_vec(ID, num_envs=2))
+    with pytest.raises(gym.error.Error, match="autoreset_mode"):
+        gym.make_vec(ID, num_envs=2, autoreset_mode="bogus")
+
+
+def test_club_fitting_v1_terminates_its_one_step_without_a_truncation_and_passes_the_checker():
+    from gymnasium.utils.env_checker import check_env
+
+    env = gym.make("golf_env/ClubFitting-v1")
+    check_env(env.unwrapped)
+    env.reset(seed=0)
+    _, _, terminated, truncated, _ = env.step(env.action_space.sample())
+    assert terminated and not truncated
+
+
+def test_the_sb3_adapter_renders_the_members_frames():
+    from golf_env.envs.sb3 import Sb3VecEnv
+
+    venv = Sb3VecEnv(gym.make_vec(ID, num_envs=2, autoreset_mode=gym.vector.AutoresetMode.SAME_STEP,
+                                  render_mode="rgb_array", width=160, height=120))
+    venv.reset()
+    frames = venv.get_images()
+    assert len(frames) == 2 and all(f.shape == (120, 160, 3) and f.dtype == np.uint8 for f in frames)
+    big = venv.render()
+    assert big.dtype == np.uint8 and big.shape[2] == 3 and big.size >= 2 * frames[0].size
+    venv.close()
+
+
+def test_versions_keep_the_first_order_head_under_v0_and_name_v1_for_the_removed_ones():
+    v0 = gym.make("golf_env/RobotSwing-v0").unwrapped
+    v1 = gym.make(ID).unwrapped
+    assert v0.spec.kwargs["head_model"] == "first-order"
+    assert v0.physics.model.options.exact_head is False and v1.physics.model.options.exact_head is True
+    assert gym.make_vec("golf_env/RobotSwing-v0", num_envs=2).metadata["autoreset_mode"] == \
+        gym.vector.AutoresetMode.SAME_STEP
+    for old in ("golf_env/SwingTuning-v0", "golf_env/ClubFitting-v0"):
+        with pytest.raises(gym.error.DeprecatedEnv, match=old.replace("-v0", "-v1")):
+            gym.make(old)
 
 
 def test_ppo_trains_on_the_batched_env():
@@ -265,7 +347,7 @@ def test_ppo_trains_on_the_batched_env():
 
     from golf_env.envs.sb3 import Sb3VecEnv
 
-    venv = Sb3VecEnv(gym.make_vec(ID, num_envs=8))
+    venv = Sb3VecEnv(gym.make_vec(ID, num_envs=8, autoreset_mode=gym.vector.AutoresetMode.SAME_STEP))
     model = PPO("MlpPolicy", venv, n_steps=128, batch_size=256, n_epochs=2, seed=0, verbose=0, device="cpu")
     model.learn(total_timesteps=3072)
     assert model.num_timesteps >= 3072
@@ -276,8 +358,8 @@ def test_ppo_trains_on_the_batched_env():
     assert ep and all(np.isfinite(e["r"]) for e in ep)
 
 
-# ---- ClubFitting-v0 -----------------------------------------------------------------------------------
-FIT = "golf_env/ClubFitting-v0"
+# ---- ClubFitting-v1 -----------------------------------------------------------------------------------
+FIT = "golf_env/ClubFitting-v1"
 
 
 def test_club_fitting_rewards_follow_club_physics():
@@ -306,9 +388,9 @@ def test_club_fitting_rewards_follow_club_physics():
     assert np.isfinite(r)
 
 
-# ---- SwingTuning-v0 -----------------------------------------------------------------------------------
+# ---- SwingTuning-v1 -----------------------------------------------------------------------------------
 def test_swing_tuning_with_no_correction_is_the_profiles_swing():
-    tune = gym.make("golf_env/SwingTuning-v0", reset_noise_scale=0.0)
+    tune = gym.make("golf_env/SwingTuning-v1", reset_noise_scale=0.0)
     *_, r_t, term, _, info_t = rollout(tune, lambda obs: np.zeros(3, dtype=np.float32))
     law = gym.make(ID, reset_noise_scale=0.0)
     *_, info_l = rollout(law, law_policy(law))
@@ -357,7 +439,7 @@ def test_the_torque_laws_joint_accelerations_replay_its_swing():
     control instant, the angles to O(h^2) within each interval)."""
     from golf_env.envs.robot_swing import ACCELERATION_MAX
 
-    law = gym.make("golf_env/SwingTuning-v0", reset_noise_scale=0.0).unwrapped
+    law = gym.make("golf_env/SwingTuning-v1", reset_noise_scale=0.0).unwrapped
     law.reset(seed=0)
     states = [law.physics.joints.state[0].copy()]
     while True:

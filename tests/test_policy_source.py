@@ -31,7 +31,7 @@ def test_a_policy_adding_nothing_to_the_law_swings_the_profile():
     from golf_env.robots import load_profile
     from golf_env.simulate import simulate
 
-    tab = policy_strikes(ZeroPolicy("golf_env/SwingTuning-v0"), "golf_env/SwingTuning-v0", "driver-S", seeds=[1, 2],
+    tab = policy_strikes(ZeroPolicy("golf_env/SwingTuning-v1"), "golf_env/SwingTuning-v1", "driver-S", seeds=[1, 2],
                          env_kwargs={"reset_noise_scale": 0.0})
     assert tab.impact.all()
     prof = load_profile("iron-byron")
@@ -46,8 +46,8 @@ def test_a_policy_adding_nothing_to_the_law_swings_the_profile():
 
 
 def test_seeded_episodes_repeat_and_differ():
-    pol = ZeroPolicy("golf_env/SwingTuning-v0")
-    a = policy_strikes(pol, "golf_env/SwingTuning-v0", "driver-S", seeds=[5, 6, 5])
+    pol = ZeroPolicy("golf_env/SwingTuning-v1")
+    a = policy_strikes(pol, "golf_env/SwingTuning-v1", "driver-S", seeds=[5, 6, 5])
     v = a.metrics["club_speed_mps"]
     assert v[0] == v[2] and v[0] != v[1]  # the start noise is the seed's
 
@@ -57,7 +57,7 @@ def tiny_model(tmp_path_factory):
     pytest.importorskip("stable_baselines3")
     from stable_baselines3 import PPO
 
-    env = gym.make("golf_env/RobotSwing-v0")
+    env = gym.make("golf_env/RobotSwing-v1")
     model = PPO("MlpPolicy", env, n_steps=64, batch_size=64, n_epochs=1, seed=0, device="cpu")
     model.learn(64)
     path = tmp_path_factory.mktemp("policy") / "model.zip"
@@ -72,7 +72,7 @@ def test_robot_test_takes_a_trained_policy_as_a_source(tiny_model, tmp_path, cap
     from golf_env.evaluation.campaign import Campaign, policy_source
 
     out = tmp_path / "rt"
-    assert main(["robot-test", "--policy", str(tiny_model), "--env", "golf_env/RobotSwing-v0", "--clubs", "driver-S",
+    assert main(["robot-test", "--policy", str(tiny_model), "--env", "golf_env/RobotSwing-v1", "--clubs", "driver-S",
                  "--repeats", "3", "--processes", "1", "--no-plots", "--out", str(out)]) == 0
     rows = list(csv.DictReader((out / "results.csv").open()))
     assert sorted({r["source"] for r in rows}) == ["iron-byron", f"policy:{tiny_model.parent.name}"]  # + the env's profile
@@ -80,10 +80,10 @@ def test_robot_test_takes_a_trained_policy_as_a_source(tiny_model, tmp_path, cap
     assert len(pol) == 3 and len([r for r in rows if r["kind"] == "profile"]) == 3
     assert "trained policy" in (out / "report.md").read_text()
     # the rows are the policy's own episodes with the campaign's seeds
-    camp = Campaign(clubs=["driver-S"], sources=[policy_source(tiny_model, "golf_env/RobotSwing-v0")], repeats=3)
+    camp = Campaign(clubs=["driver-S"], sources=[policy_source(tiny_model, "golf_env/RobotSwing-v1")], repeats=3)
     seeds = [camp.seed_of(0, 0, r) for r in range(3)]
     assert [int(r["seed"]) for r in sorted(pol, key=lambda r: int(r["repeat"]))] == seeds
-    tab = policy_strikes(load_policy(tiny_model), "golf_env/RobotSwing-v0", camp.club_specs[0], seeds)
+    tab = policy_strikes(load_policy(tiny_model), "golf_env/RobotSwing-v1", camp.club_specs[0], seeds)
     for r in pol:
         i = int(r["repeat"])
         assert int(r["impact"]) == int(tab.impact[i])
@@ -97,8 +97,8 @@ def test_a_policy_source_is_refused_clearly(tiny_model, tmp_path, capsys):
     from golf_env.cli import main
 
     for argv, text in ((["--policy", str(tiny_model)], "--env"),
-                       (["--policy", str(tiny_model), "--env", "golf_env/ClubFitting-v0"], "swing environment"),
-                       (["--policy", str(tmp_path / "none.zip"), "--env", "golf_env/RobotSwing-v0"], "no such file")):
+                       (["--policy", str(tiny_model), "--env", "golf_env/ClubFitting-v1"], "swing environment"),
+                       (["--policy", str(tmp_path / "none.zip"), "--env", "golf_env/RobotSwing-v1"], "no such file")):
         assert main(["robot-test", *argv, "--out", str(tmp_path / "x")]) == 2
         assert text in capsys.readouterr().err
     bad = tmp_path / "bad.zip"

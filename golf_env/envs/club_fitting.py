@@ -1,4 +1,4 @@
-"""``golf_env/ClubFitting-v0``: one step of club fitting. Given a swing, choose the shaft's stiffness
+"""``golf_env/ClubFitting-v1``: one step of club fitting. Given a swing, choose the shaft's stiffness
 and the head's CG depth and loft; the ball's carry and line are the reward.
 
 The swing is a robot profile set up on the base club (calibrated to its target speed on it); the
@@ -72,7 +72,9 @@ class ClubFittingEnv(OneSwingEnv, EzPickle):
     | `width`, `height`, `camera` | int, int, str | `480, 360, "face-on"` | `rgb_array` frames |
 
     ## Version History
-    * v0: initial version.
+    * v1: the exact head (the club model's default); its one step terminates without a TimeLimit
+      truncation (v0 returned both).
+    * v0: initial version (the first-order head); gone: `gym.make` names v1.
     """
 
     def __init__(self, club: str = "driver-S", profile: str = "iron-byron", ei_scale_range=(0.7, 1.4),

@@ -13,27 +13,42 @@ import importlib.abc
 import importlib.util
 import sys
 
-ROBOT_SWING = "golf_env/RobotSwing-v0"
-CLUB_FITTING = "golf_env/ClubFitting-v0"
-SWING_TUNING = "golf_env/SwingTuning-v0"
+ROBOT_SWING = "golf_env/RobotSwing-v1"
+CLUB_FITTING = "golf_env/ClubFitting-v1"
+SWING_TUNING = "golf_env/SwingTuning-v1"
+#: the first-order head's RobotSwing, kept as it was for the policies trained on it (the shipped PPO)
+ROBOT_SWING_V0 = "golf_env/RobotSwing-v0"
 #: control steps of an episode before truncation: a safety net beyond the task's own time limit
 #: (0.6 s = 300 steps at the default 2 ms, which terminates the episode as a failure)
 ROBOT_SWING_STEPS = 400
+#: what each version changed (the environments' ``Version History``)
+VERSIONS = {
+    ROBOT_SWING_V0: "the first-order head (head_model='first-order'), same-step autoreset in the vector env",
+    ROBOT_SWING: "the exact head (the club model's default since it became one), Gymnasium's vector info "
+                 "(impact metrics nested, NEXT_STEP autoreset by default)",
+    SWING_TUNING: "the exact head; v0 (the first-order head) is gone: Gymnasium names v1 when v0 is asked for",
+    CLUB_FITTING: "the exact head, terminated without a TimeLimit truncation on its one step; v0 is gone",
+}
 
 
 def register_envs() -> None:
-    """Register every environment id (idempotent)."""
+    """Register every environment id (idempotent). SwingTuning-v0 and ClubFitting-v0 are not registered:
+    Gymnasium's own DeprecatedEnv error then names their v1."""
     import gymnasium as gym
 
     if ROBOT_SWING not in gym.registry:
         gym.register(id=ROBOT_SWING, entry_point="golf_env.envs.robot_swing:RobotSwingEnv",
                      vector_entry_point="golf_env.envs.robot_swing:RobotSwingVectorEnv",
                      max_episode_steps=ROBOT_SWING_STEPS)
+    if ROBOT_SWING_V0 not in gym.registry:
+        gym.register(id=ROBOT_SWING_V0, entry_point="golf_env.envs.robot_swing:RobotSwingEnv",
+                     vector_entry_point="golf_env.envs.robot_swing:vector_v0",
+                     max_episode_steps=ROBOT_SWING_STEPS, kwargs={"head_model": "first-order"})
     if SWING_TUNING not in gym.registry:
         gym.register(id=SWING_TUNING, entry_point="golf_env.envs.swing_tuning:make",
                      max_episode_steps=ROBOT_SWING_STEPS)
     if CLUB_FITTING not in gym.registry:
-        gym.register(id=CLUB_FITTING, entry_point="golf_env.envs.club_fitting:ClubFittingEnv", max_episode_steps=1)
+        gym.register(id=CLUB_FITTING, entry_point="golf_env.envs.club_fitting:ClubFittingEnv")
 
 
 class _AfterGymnasium(importlib.abc.MetaPathFinder):

@@ -1,4 +1,4 @@
-"""``golf_env/RobotSwing-v0``: a policy drives the swing robot from the top of the backswing.
+"""``golf_env/RobotSwing-v1``: a policy drives the swing robot from the top of the backswing.
 
 The physics (``golf_env.envs.physics.SwingRobotPhysics``) is the passive-wrist robot of a profile
 holding a flexible club; the task (``SwingTask``) turns its state into observations, rewards and
@@ -315,7 +315,7 @@ _DOC_ARGS = """
     | `face_weight`, `path_weight`, `strike_weight` | float | `0.03, 0.03, 0.03` | penalty factors exp(-w error): per deg of face and path, per mm off the face centre (5 deg or 5 mm: x0.86) |
     | `miss_penalty` | float | `1.0` | reward of a swing that ends without a strike |
     | `shaping_weight` | float | `0.0` | potential-based shaping: the face-centre speed gained per step (over the target), 0 at the end |
-    | `time_limit` | float | `0.6` | seconds from the top before truncation |
+    | `time_limit` | float | `0.6` | seconds from the top without a strike before the episode terminates as a failure (`info["failure"] == "timeout"`, the miss penalty) |
     | `hub_torque_max`, `wrist_torque_max` | float | 1.5x the drive's hub, 3x its wrist | N m at action +-1 |
     | `roll_rate_max` | float | `40.0` | forearm roll rate (rad/s) at action +-1 |
     | `reset_noise_scale` | float | `0.01` | uniform noise (rad, rad/s) on the top pose |
@@ -386,7 +386,11 @@ class RobotSwingEnv(gym.Env, EzPickle):
     ## Arguments
     """ + _DOC_ARGS + """
     ## Version History
-    * v0: initial version.
+    * v1: the exact head (`head_model="exact"`, the club model's default); the vector env's info as
+      Gymnasium's vector convention has it (the strike's metrics nested under `impact`, every field
+      masked), NEXT_STEP autoreset by default (`autoreset_mode=`).
+    * v0: the first-order head (`head_model="first-order"`), kept as it was for policies trained on
+      it (the shipped PPO); its vector env resets SAME_STEP by default.
     """
 
     metadata = {"render_modes": RENDER_MODES, "render_fps": 500}
@@ -454,26 +458,64 @@ class RobotSwingEnv(gym.Env, EzPickle):
         return self.task.observation(ph)[0], float(reward[0]), bool(done[0]), False, info
 
 
+def _put(info: dict, key: str, values, mask, n: int) -> None:
+    """Members ``mask`` of ``values`` into ``info[key]`` with its ``_key`` mask, as Gymnasium's
+    ``VectorEnv._add_info`` batches a scalar every member's info may hold: float64 for numbers (zeros
+    where absent), an object array for strings (None where absent)."""
+    if not np.any(mask):
+        return
+    values = np.asarray(values)
+    if key not in info:
+        info[key] = np.full(n, None, dtype=object) if values.dtype.kind in "OUS" else np.zeros(n, dtype=np.float64)
+        info["_" + key] = np.zeros(n, dtype=bool)
+    info[key][mask] = values[mask]
+    info["_" + key] = info["_" + key] | mask
+
+
+def _put_nested(info: dict, key: str, fields: dict, mask, n: int) -> None:
+    """``fields`` (name -> (n,) values) of members ``mask`` nested under ``info[key]`` with the ``_key``
+    mask, as ``_add_info`` nests a dict in a member's info."""
+    if not np.any(mask):
+        return
+    sub = info.setdefault(key, {})
+    for k, v in fields.items():
+        _put(sub, k, v, mask, n)
+    info["_" + key] = info.get("_" + key, np.zeros(n, dtype=bool)) | mask
+
+
 class RobotSwingVectorEnv(gym.vector.VectorEnv):
     """``num_envs`` RobotSwing robots stepped as one batch (one ``SwingRobotPhysics`` of n members),
-    the vector entry point of ``golf_env/RobotSwing-v0`` (``gym.make_vec``).
+    the vector entry point of ``golf_env/RobotSwing-v1`` (``gym.make_vec``).
 
-    Same-step autoreset (``metadata["autoreset_mode"]``): a member whose episode ends returns its
-    first observation of the next episode, with the last one in ``info["final_obs"]`` and its info in
-    ``info["final_info"]`` (masks ``_final_obs`` / ``_final_info``). It truncates itself after
-    ``max_episode_steps`` (default ``time_limit / ctrl_dt + 100``, beyond the task's own time limit).
-    ``info`` is a dict of arrays, each with
-    its ``_key`` mask. The keyword arguments are ``RobotSwingEnv``'s.
+    Autoreset as Gymnasium defines it (``autoreset_mode``, in ``metadata["autoreset_mode"]``):
+    ``NEXT_STEP`` (Gymnasium's default) returns a finished member's last observation, and on the next
+    step resets it (its action ignored; reward 0, not terminated, not truncated, the reset's info);
+    ``SAME_STEP`` (what the SB3 adapter needs) resets it at once, returning its first observation of
+    the next episode, with the last one in ``info["final_obs"]`` and its info in ``info["final_info"]``
+    (masks ``_final_obs`` / ``_final_info``). ``info`` is exactly what a ``SyncVectorEnv`` of single
+    RobotSwing envs in the same mode gives: every field a (num_envs,) array with its ``_field`` mask,
+    the strike's metrics nested under ``impact`` as the single env nests them. It truncates a member
+    after ``max_episode_steps`` (default ``time_limit / ctrl_dt + 100``, beyond the task's own time
+    limit, as the registration's TimeLimit). The other keyword arguments are ``RobotSwingEnv``'s.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 500,
-                "autoreset_mode": gym.vector.AutoresetMode.SAME_STEP}
+                "autoreset_mode": gym.vector.AutoresetMode.NEXT_STEP}
 
-    def __init__(self, num_envs: int = 1, max_episode_steps: int | None = None, **kwargs):
+    def __init__(self, num_envs: int = 1, max_episode_steps: int | None = None,
+                 autoreset_mode=gym.vector.AutoresetMode.NEXT_STEP, **kwargs):
+        try:
+            autoreset_mode = gym.vector.AutoresetMode(autoreset_mode)
+        except ValueError:
+            raise gym.error.Error(f"autoreset_mode {autoreset_mode!r}: expected one of "
+                                  f"{[m.value for m in (gym.vector.AutoresetMode.NEXT_STEP, gym.vector.AutoresetMode.SAME_STEP)]}")
+        if autoreset_mode == gym.vector.AutoresetMode.DISABLED:
+            raise gym.error.Error("autoreset_mode DISABLED is not supported: members reset themselves (NEXT_STEP or "
+                                  "SAME_STEP)")
         render_mode = kwargs.pop("render_mode", None)
         if render_mode not in (None, "rgb_array"):
             raise gym.error.Error(f"render_mode {render_mode!r}: the vector RobotSwing renders 'rgb_array' (a frame "
-                                  "per member); for 'human' make a single RobotSwing-v0")
+                                  "per member); for 'human' make a single RobotSwing-v1")
         render_keys = ("width", "height", "camera", "render_exaggerate")
         render_args = {k: kwargs.pop(k) for k in render_keys if k in kwargs}
         defaults = {k: p.default for k, p in inspect.signature(RobotSwingEnv.__init__).parameters.items()
@@ -482,8 +524,9 @@ class RobotSwingVectorEnv(gym.vector.VectorEnv):
         if unknown:
             raise TypeError(f"unknown keyword arguments {sorted(unknown)}")
         args = {**defaults, **kwargs}
-        self._kwargs = dict(num_envs=num_envs, max_episode_steps=max_episode_steps, render_mode=render_mode,
-                            **render_args, **kwargs)
+        self._kwargs = dict(num_envs=num_envs, max_episode_steps=max_episode_steps, autoreset_mode=autoreset_mode,
+                            render_mode=render_mode, **render_args, **kwargs)
+        self.autoreset_mode = autoreset_mode
         sig = inspect.signature(RobotSwingEnv.__init__).parameters
         self._renderer = EnvRenderer(render_mode, *(render_args.get(k, sig[k].default) for k in render_keys),
                                      trail=False)  # one renderer draws every member
@@ -496,12 +539,13 @@ class RobotSwingVectorEnv(gym.vector.VectorEnv):
         self.max_episode_steps = (int(max_episode_steps) if max_episode_steps is not None
                                   else int(round(args["time_limit"] / self.dt)) + 100)
         self.render_mode = render_mode
-        self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.dt))}
+        self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.dt)), "autoreset_mode": autoreset_mode}
         self.single_action_space = spaces.Box(-1.0, 1.0, (3,), np.float32)
         self.single_observation_space = spaces.Box(-OBS_LIMIT, OBS_LIMIT, (len(OBSERVATION),), np.float32)
         self.action_space = gym.vector.utils.batch_space(self.single_action_space, self.num_envs)
         self.observation_space = gym.vector.utils.batch_space(self.single_observation_space, self.num_envs)
         self._steps = np.zeros(self.num_envs, dtype=np.int64)
+        self._autoreset = np.zeros(self.num_envs, dtype=bool)  # NEXT_STEP: members that reset on the next step
         self._rngs = None
 
     def __getstate__(self):
@@ -527,7 +571,13 @@ class RobotSwingVectorEnv(gym.vector.VectorEnv):
             base = seed if seed is not None else int(self.np_random.integers(2**31))
             self._rngs = [gym.utils.seeding.np_random(int(base) + i)[0] for i in range(self.num_envs)]
         self._reset_members(np.ones(self.num_envs, dtype=bool))
-        return self.task.observation(self.physics), {}
+        self._autoreset[:] = False
+        return self.task.observation(self.physics), self._reset_info(np.ones(self.num_envs, dtype=bool), {})
+
+    def _reset_info(self, mask, info: dict) -> dict:
+        """The single env's reset info ({"time_s": 0.0}) of members ``mask`` into ``info``."""
+        _put(info, "time_s", np.zeros(self.num_envs), mask, self.num_envs)
+        return info
 
     def _reset_members(self, mask) -> None:
         noise = np.zeros((self.num_envs, 4))
@@ -537,6 +587,7 @@ class RobotSwingVectorEnv(gym.vector.VectorEnv):
         self._steps[mask] = 0
 
     def step(self, actions):
+        n = self.num_envs
         a = joint_commands(actions, self._scales, self.action_mode)
         ph = self.physics
         before = ph.club.club_speed().copy()
@@ -544,24 +595,46 @@ class RobotSwingVectorEnv(gym.vector.VectorEnv):
         self._steps += 1
         reward, terminated, reason, terms = self.task.outcome(ph, before)
         truncated = ~terminated & (self._steps >= self.max_episode_steps)
-        obs = self.task.observation(ph)
-        info = {"time_s": ph.time.copy(), "club_speed_mps": np.nan_to_num(ph.club.club_speed()), **terms}
+        obs = self.task.observation(ph).astype(np.float32)
         struck = reason == "strike"
-        if np.any(struck):
-            for i, k in enumerate(METRICS):
-                info[k] = np.where(struck, ph.strike[:, i], 0.0)
-                info["_" + k] = struck
         fail = (reason != "") & ~struck
-        info["failure"] = np.where(fail, reason, "")
-        info["_failure"] = fail
-        for k in ("time_s", "club_speed_mps", *terms):
-            info["_" + k] = np.ones(self.num_envs, dtype=bool)
+        stepped = np.ones(n, dtype=bool)
+        if self.autoreset_mode == gym.vector.AutoresetMode.NEXT_STEP and np.any(self._autoreset):
+            # the members that ended on the last step reset now, their actions ignored
+            stepped = ~self._autoreset
+            self._reset_members(self._autoreset)
+            obs = np.where(stepped[:, None], obs, self.task.observation(ph)).astype(np.float32)
+            reward = np.where(stepped, reward, 0.0)
+            terminated, truncated = terminated & stepped, truncated & stepped
+        strike = {k: ph.strike[:, i] for i, k in enumerate(METRICS)}
+        step = {"time_s": ph.time.copy(), "club_speed_mps": np.nan_to_num(ph.club.club_speed()), **terms}
+
+        def step_info(info, mask):  # the single env's step info of members ``mask``
+            for k, v in step.items():
+                _put(info, k, v, mask, n)
+            _put_nested(info, "impact", strike, mask & struck, n)
+            _put(info, "failure", reason, mask & fail, n)
+            return info
+
         done = terminated | truncated
-        if np.any(done):
-            info["final_obs"] = np.where(done[:, None], obs, 0.0).astype(np.float32)
-            info["_final_obs"] = done
-            info["final_info"] = {k: v.copy() for k, v in info.items() if k not in ("final_obs", "_final_obs")}
-            info["_final_info"] = done
+        info = {}
+        if self.autoreset_mode == gym.vector.AutoresetMode.SAME_STEP and np.any(done):
+            final_obs = np.full(n, None, dtype=object)
+            for i in np.nonzero(done)[0]:
+                final_obs[i] = obs[i].copy()
+            info = {"final_obs": final_obs, "_final_obs": done.copy(), "final_info": step_info({}, done),
+                    "_final_info": done.copy()}
             self._reset_members(done)
             obs = np.where(done[:, None], self.task.observation(ph), obs).astype(np.float32)
+            step_info(info, ~done)
+            self._reset_info(done, info)
+        else:
+            step_info(info, stepped)
+            self._reset_info(~stepped, info)
+            self._autoreset = done
         return obs, reward.astype(np.float64), terminated, truncated, info
+
+
+def vector_v0(num_envs: int = 1, autoreset_mode=gym.vector.AutoresetMode.SAME_STEP, **kwargs) -> RobotSwingVectorEnv:
+    """The vector entry point of ``golf_env/RobotSwing-v0``: same-step autoreset by default, as v0 had."""
+    return RobotSwingVectorEnv(num_envs, autoreset_mode=autoreset_mode, **kwargs)

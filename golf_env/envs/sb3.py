@@ -12,6 +12,26 @@ import numpy as np
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
 
+_SKIP = ("final_obs", "final_info")
+
+
+def _member(info: dict, i: int) -> dict:
+    """Member i's info from a Gymnasium vector info (every field with its ``_field`` mask; nested dicts
+    nest), as the single env would have returned it."""
+    out = {}
+    for k, v in info.items():
+        if k.startswith("_") or k in _SKIP:
+            continue
+        mask = info.get("_" + k)
+        if mask is not None and not mask[i]:
+            continue
+        if isinstance(v, dict):
+            out[k] = _member(v, i)
+        else:
+            out[k] = v[i].item() if isinstance(v, np.ndarray) and v.dtype != object and v.ndim == 1 else v[i]
+    return out
+
+
 class Sb3VecEnv(VecEnv):
     """SB3's VecEnv API on ``vec_env`` (a gymnasium VectorEnv with ``metadata["autoreset_mode"]`` SAME_STEP)."""
 
@@ -47,13 +67,9 @@ class Sb3VecEnv(VecEnv):
         self._returns += rew
         self._lengths += 1
         dones = term | trunc
-        infos = [{} for _ in range(self.num_envs)]
         final = info.get("final_info", {})
+        infos = [_member(final if dones[i] and final else info, i) for i in range(self.num_envs)]
         for i in range(self.num_envs):
-            src = final if dones[i] and final else info
-            for k, v in src.items():
-                if not k.startswith("_") and src.get("_" + k, np.ones(self.num_envs, bool))[i]:
-                    infos[i][k] = v[i].item() if isinstance(v, np.ndarray) and v.ndim == 1 else v[i]
             if dones[i]:
                 infos[i]["terminal_observation"] = info["final_obs"][i]
                 infos[i]["TimeLimit.truncated"] = bool(trunc[i] and not term[i])
@@ -65,6 +81,13 @@ class Sb3VecEnv(VecEnv):
 
     def close(self) -> None:
         self.venv.close()
+
+    def get_images(self):
+        """Each member's frame ((height, width, 3) uint8) when the vector env renders ``rgb_array`` (so
+        SB3's ``render()`` tiles them and ``VecVideoRecorder`` records them); None each otherwise."""
+        if self.venv.render_mode != "rgb_array":
+            return [None] * self.num_envs
+        return list(self.venv.render())
 
     def get_attr(self, attr_name, indices=None):
         return [getattr(self.venv, attr_name) for _ in self._indices(indices)]

@@ -1,10 +1,10 @@
-"""``golf_env/SwingTuning-v0``: bounded corrections to a base swing toward a target delivery (club
+"""``golf_env/SwingTuning-v1``: bounded corrections to a base swing toward a target delivery (club
 speed, face angle, path and attack angle) with the mounted club.
 
 * A robot profile base (``profile=``, default iron-byron; ``SwingTuningEnv``): the profile's torque law
   drives its calibrated passive-wrist robot and the policy adds corrections to the hub torque, the
   wrist torque and the forearm roll rate at every control step. The physics, the observation and
-  the strike are ``RobotSwing-v0``'s; with zero corrections the swing is the profile's.
+  the strike are ``RobotSwing-v1``'s; with zero corrections the swing is the profile's.
 * A grip-motion base (``base=`` a grip CSV or a ``golf-env mocap`` folder; ``MotionTuningEnv``): a
   recorded motion is open-loop data, so the policy chooses once (one step) a tempo and a club
   rotation over the downswing (``golf_env.motion.corrections``).
@@ -35,23 +35,23 @@ class SwingTuningEnv(RobotSwingEnv):
     """Tune a robot's swing toward a target delivery with bounded corrections to its torque law.
 
     ## Description
-    As `RobotSwing-v0`, but the profile's own torque law drives the robot and the action is a
+    As `RobotSwing-v1`, but the profile's own torque law drives the robot and the action is a
     correction added to it: `residual_scale` of the full action range per unit action (the law's
     commands plus the correction are clipped to the robot's limits). Zero action swings the profile.
 
     ## Action Space
     `Box(-1, 1, (3,), float32)`: corrections to the hub-torque, wrist-torque and roll-rate actions of
-    `RobotSwing-v0` (each `residual_scale` x the action at +-1).
+    `RobotSwing-v1` (each `residual_scale` x the action at +-1).
 
     ## Observation Space
-    `RobotSwing-v0`'s (19 float32).
+    `RobotSwing-v1`'s (19 float32).
 
     ## Rewards
-    `RobotSwing-v0`'s, with an attack-angle factor exp(-attack_weight |attack - target_attack|); the
+    `RobotSwing-v1`'s, with an attack-angle factor exp(-attack_weight |attack - target_attack|); the
     targets default to the profile's delivery (its target speed, square face, zero path, its attack).
 
     ## Episode End
-    `RobotSwing-v0`'s.
+    `RobotSwing-v1`'s.
 
     ## Arguments
     | Parameter | Type | Default | Description |
@@ -62,10 +62,12 @@ class SwingTuningEnv(RobotSwingEnv):
     | `target_face_deg`, `target_path_deg` | float | `0.0` | face angle and path |
     | `target_attack_deg` | float | the profile's | attack angle |
     | `attack_weight` | float | `0.03` | the attack factor's weight per deg |
-    | other keywords | | | as `RobotSwing-v0` |
+    | other keywords | | | as `RobotSwing-v1` |
 
     ## Version History
-    * v0: initial version (grip-CSV and recorded bases: `MotionTuningEnv`, with `base=`).
+    * v1: the exact head (the club model's default).
+    * v0: initial version (the first-order head; grip-CSV and recorded bases: `MotionTuningEnv`, with
+      `base=`); gone: `gym.make` names v1.
     """
 
     def __init__(self, club: str = "driver-S", profile: str = "iron-byron", residual_scale: float = 0.2,
@@ -109,7 +111,7 @@ class MotionTuningEnv(OneSwingEnv, EzPickle):
     """Tune a recorded (or any sampled) grip motion toward a target delivery: one step.
 
     ## Description
-    `golf_env/SwingTuning-v0` with `base=` a grip CSV or a `golf-env mocap` result folder (its
+    `golf_env/SwingTuning-v1` with `base=` a grip CSV or a `golf-env mocap` result folder (its
     `grip.csv`). A recorded motion is open-loop data, so the corrections are a coach's changes to
     the whole downswing, chosen once: the action sets the tempo from the top of the backswing and a
     club rotation about the butt that grows from the top to full size at the base's impact
@@ -127,7 +129,7 @@ class MotionTuningEnv(OneSwingEnv, EzPickle):
     and the four targets, each over a scale (`MOTION_OBSERVATION`); the same every episode.
 
     ## Rewards
-    `RobotSwing-v0`'s strike reward (`SwingTask.strike_terms`) with the attack factor; a swing that
+    `RobotSwing-v1`'s strike reward (`SwingTask.strike_terms`) with the attack factor; a swing that
     misses costs `miss_penalty` (`info["failure"]`).
 
     ## Episode End
@@ -143,12 +145,13 @@ class MotionTuningEnv(OneSwingEnv, EzPickle):
     | `target_attack_deg` | float | the base's | attack angle |
     | `tempo_range` | float | `0.1` | tempo change at action +-1 |
     | `rotation_max_deg` | tuple | `(5, 5, 3)` | the rotations at action +-1 (roll, release, plane) |
-    | `speed_weight`, `face_weight`, `path_weight`, `attack_weight`, `strike_weight` | float | `1, 0.03, 0.03, 0.03, 0.03` | as `RobotSwing-v0` |
+    | `speed_weight`, `face_weight`, `path_weight`, `attack_weight`, `strike_weight` | float | `1, 0.03, 0.03, 0.03, 0.03` | as `RobotSwing-v1` |
     | `miss_penalty` | float | `1.0` | reward of a miss |
     | `render_mode`, `width`, `height`, `camera` | | `None, 480, 360, "face-on"` | the corrected swing's club at the strike |
 
     ## Version History
-    * v0: initial version.
+    * v1: the exact head (the club model's default).
+    * v0: initial version (the first-order head); gone: `gym.make` names v1.
     """
 
     def __init__(self, base: str, club: str = "driver-S", target_speed_mph: float | None = None,
@@ -234,7 +237,7 @@ class MotionTuningEnv(OneSwingEnv, EzPickle):
 
 
 def make(base: str | None = None, **kwargs):
-    """``golf_env/SwingTuning-v0``'s entry point: a robot profile base (``profile=``, the default
+    """``golf_env/SwingTuning-v1``'s entry point: a robot profile base (``profile=``, the default
     iron-byron) -> ``SwingTuningEnv``, per control step; ``base=`` a grip CSV or a ``golf-env mocap``
     folder -> ``MotionTuningEnv``, one step."""
     if base is None:
