@@ -17,6 +17,7 @@ best = None
 for ei in (0.8, 1.0, 1.25):
     row = []
     for loft in (8.0, 9.5, 11.0, 12.5, 14.0):
+        env.reset(seed=0)  # one swing an episode
         _, reward, _, _, info = env.step(env.action_for(ei, 0.0, loft))
         row.append(f"{info['carry_yd']:5.1f}/{info['offline_m']:+5.1f}/{reward:.3f}")
         if best is None or reward > best[0]:

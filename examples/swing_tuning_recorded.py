@@ -28,6 +28,7 @@ env = gym.make("golf_env/SwingTuning-v1", base=str(folder), target_speed_mph=110
 env.reset(seed=0)
 for label, action in (("as recorded", [0, 0, 0, 0]), ("tempo +10 %", [1, 0, 0, 0]), ("tempo +5 %", [0.5, 0, 0, 0]),
                       ("face rolled 2.5 deg open", [0, 0.5, 0, 0]), ("released 2.5 deg earlier", [0, 0, -0.5, 0])):
+    env.reset(seed=0)  # one swing an episode
     _, reward, _, _, info = env.step(np.array(action, dtype=np.float32))
     m = info["impact"]
     print(f"{label:<26} club speed {m['club_speed_mps']:6.2f} m/s  face {m['face_angle_deg']:+6.2f}  path "

@@ -187,7 +187,7 @@ def test_same_seed_gives_identical_trajectories():
 
 
 @pytest.mark.parametrize("mode", ["torque", "acceleration"])
-@pytest.mark.parametrize("kind", ["random", "extreme", "nonfinite"])
+@pytest.mark.parametrize("kind", ["random", "extreme"])
 def test_fuzzed_actions_never_give_nan(kind, mode):
     env = gym.make(ID, action_mode=mode)
     rng = np.random.default_rng(7)
@@ -196,10 +196,8 @@ def test_fuzzed_actions_never_give_nan(kind, mode):
         for _ in range(300):
             if kind == "random":
                 a = rng.uniform(-1, 1, 3)
-            elif kind == "extreme":
-                a = rng.choice([-1.0, 1.0], 3) * rng.choice([1.0, 1e6], 3)
             else:
-                a = rng.choice([np.nan, np.inf, -np.inf, 0.5], 3)
+                a = rng.choice([-1.0, 1.0], 3) * rng.choice([1.0, 1e6], 3)
             obs, r, term, trunc, info = env.step(a.astype(np.float32))
             assert obs.dtype == np.float32 and np.all(np.isfinite(obs)) and env.observation_space.contains(obs)
             assert isinstance(r, float) and np.isfinite(r)
@@ -317,6 +315,47 @@ def test_club_fitting_v1_terminates_its_one_step_without_a_truncation_and_passes
     assert terminated and not truncated
 
 
+@pytest.mark.parametrize("env_id, n", [(ID, 3), ("golf_env/SwingTuning-v1", 3), ("golf_env/ClubFitting-v1", 3)])
+def test_bad_actions_finished_episodes_and_unknown_reset_options_are_refused(env_id, n):
+    """Non-finite actions raise ValueError naming the entries; a wrong shape names the expected one;
+    stepping a finished episode raises ResetNeeded until reset; unknown reset options are refused."""
+    env = gym.make(env_id).unwrapped
+    with pytest.raises(gym.error.ResetNeeded):
+        env.step(np.zeros(n, dtype=np.float32))
+    with pytest.raises(ValueError, match=r"unknown reset options \['bogus'\]"):
+        env.reset(seed=0, options={"bogus": 1})
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"non-finite entries at \[\[1\]\]"):
+        env.step(np.array([0.5, np.nan, 0.0][:n], dtype=np.float32))
+    with pytest.raises(ValueError, match=rf"expected an action of shape \({n},\), got shape \({n + 1},\)"):
+        env.step(np.zeros(n + 1, dtype=np.float32))
+    done = False
+    for _ in range(400):
+        *_, term, trunc, _ = env.step(np.full(n, 0.6 if n == 3 else 0.0, dtype=np.float32))
+        if term or trunc:
+            done = True
+            break
+    assert done
+    with pytest.raises(gym.error.ResetNeeded):
+        env.step(np.zeros(n, dtype=np.float32))
+    env.reset(seed=1)
+    env.step(np.zeros(n, dtype=np.float32))  # runs again after reset
+
+
+def test_the_vector_env_refuses_bad_actions_with_the_expected_shape():
+    vec = gym.make_vec(ID, num_envs=2)
+    with pytest.raises(gym.error.ResetNeeded):
+        vec.step(np.zeros((2, 3), dtype=np.float32))
+    vec.reset(seed=0)
+    with pytest.raises(ValueError, match=r"expected an action of shape \(2, 3\), got shape \(6,\)"):
+        vec.step(np.zeros(6, dtype=np.float32))
+    with pytest.raises(ValueError, match=r"non-finite entries at \[\[1, 0\]\]"):
+        vec.step(np.array([[0.5, 0, 0], [np.inf, 0, 0]], dtype=np.float32))
+    with pytest.raises(ValueError, match="unknown reset options"):
+        vec.reset(options={"x": 1})
+    vec.step(np.zeros((2, 3), dtype=np.float32))
+
+
 def test_the_sb3_adapter_renders_the_members_frames():
     from golf_env.envs.sb3 import Sb3VecEnv
 
@@ -368,6 +407,7 @@ def test_club_fitting_rewards_follow_club_physics():
     base = env.base_result
 
     def fit(**p):
+        env.reset(seed=0)  # one swing an episode
         _, r, term, trunc, info = env.step(env.action_for(**{"ei_scale": 1.0, "cg_depth_mm": 0.0, "loft_deg": 10.5, **p}))
         assert term and not trunc and "failure" not in info
         return r, info
@@ -383,9 +423,10 @@ def test_club_fitting_rewards_follow_club_physics():
     assert stiff["dynamic_loft_deg"] < soft["dynamic_loft_deg"] - 0.5
     fwd, back = fit(cg_depth_mm=-6.0)[1], fit(cg_depth_mm=6.0)[1]
     assert back["launch_angle_deg"] > fwd["launch_angle_deg"] and back["back_spin_rpm"] > fwd["back_spin_rpm"]
-    # non-finite actions are read as the middle of the ranges, and the reward stays finite
-    _, r, *_ = env.step(np.array([np.nan, np.inf, -np.inf], dtype=np.float32))
-    assert np.isfinite(r)
+    # a non-finite action is refused, naming its entries
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"non-finite entries at \[\[0\], \[1\], \[2\]\]"):
+        env.step(np.array([np.nan, np.inf, -np.inf], dtype=np.float32))
 
 
 # ---- SwingTuning-v1 -----------------------------------------------------------------------------------

@@ -67,11 +67,13 @@ def test_zero_correction_is_the_recorded_swing_and_the_knobs_move_it_the_right_w
     assert r0 == pytest.approx(np.exp(-0.03 * abs(ref["face_angle_deg"])) * np.exp(-0.03 * abs(ref["club_path_deg"]))
                                * np.exp(-0.03 * 1e3 * np.hypot(ref["impact_toe_offset_m"], ref["impact_high_offset_m"])),
                                rel=1e-9)  # speed on target, attack on target: only the face, path, offset factors
+    env.reset(seed=0)
     _, _, _, _, fast = env.step(np.array([1.0, 0, 0, 0], dtype=np.float32))
     ratio = fast["impact"]["club_speed_mps"] / ref["club_speed_mps"]
     # 10 % more tempo: the rigid club's speed at impact scales by exactly 1.1; the shaft's kick (its
     # deflection rate, driven by accelerations 1.21x larger) adds a few per cent more
     assert 1.09 < ratio < 1.15
+    env.reset(seed=0)
     _, _, _, _, open_ = env.step(np.array([0, 1.0, 0, 0], dtype=np.float32))
     opened = open_["impact"]["face_angle_deg"] - ref["face_angle_deg"]
     assert 3.0 < opened < 7.0  # 5 deg of roll about the shaft opens the face by about as much
@@ -89,8 +91,12 @@ def test_motion_base_passes_both_checkers(recorded):
         sb3_check(env.unwrapped, warn=True)
     assert [str(w.message) for w in caught] == []
     rng = np.random.default_rng(3)
-    for a in (rng.uniform(-1, 1, 4), np.array([np.nan, np.inf, -np.inf, 1e9])):
+    for a in (rng.uniform(-1, 1, 4), np.array([-1e9, 1e9, -1.0, 1e9])):
+        env.unwrapped.reset(seed=0)
         obs, r, term, _, info = env.unwrapped.step(a.astype(np.float32))
         assert np.all(np.isfinite(obs)) and np.isfinite(r) and term
+    env.unwrapped.reset(seed=0)
+    with pytest.raises(ValueError, match="non-finite entries"):
+        env.unwrapped.step(np.array([np.nan, np.inf, -np.inf, 1.0], dtype=np.float32))
     with pytest.raises(Exception, match="grip CSV or a 'golf-env mocap' result folder"):
         gym.make("golf_env/SwingTuning-v1", base=str(recorded / "none.csv"))

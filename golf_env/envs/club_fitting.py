@@ -137,7 +137,7 @@ class ClubFittingEnv(OneSwingEnv, EzPickle):
         return {**m, **L.row(0), **f.row(0)}
 
     def step(self, action):
-        p = self.parameters(action)
+        p = self.parameters(self._action(action, 3))
         info = dict(p)
         try:
             club = self.base.variant(**p)

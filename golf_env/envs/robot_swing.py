@@ -21,6 +21,7 @@ from golf_env.club.catalog import load_club
 from golf_env.constants import MPH
 from golf_env.dynamics.model import DEFAULT_HEAD, HEAD_MODELS, ModelOptions
 from golf_env.dynamics.physics import DIVERGED
+from golf_env.envs.checks import check_options, check_running, checked_action
 from golf_env.envs.physics import ACTION_MODES, SwingRobotPhysics
 from golf_env.envs.rendering import RENDER_MODES, EnvRenderer
 from golf_env.impact import MAX_SPEED, METRICS
@@ -247,7 +248,8 @@ except ImportError:  # pragma: no cover
 
 
 def joint_commands(action, scales, action_mode: str = "torque") -> np.ndarray:
-    """The physics' inputs (n, 3) of actions (n, 3) in [-1, 1] (clipped; a non-finite entry counts as 0).
+    """The physics' inputs (n, 3) of actions (n, 3) in [-1, 1] (clipped; the environments refuse a
+    non-finite entry before, ``checks.checked_action``).
     ``"torque"``: (hub torque, wrist torque, roll rate) with hub = hub_max (1 + 2 a0) / 3, from -1/3
     (braking) to 1 of ``hub_max``, so the zero action already drives the arm down; wrist = wrist_max a1;
     roll rate = roll_max a2. ``"acceleration"``: the arm's, wrist's and roll's angular accelerations,
@@ -418,15 +420,18 @@ class RobotSwingEnv(gym.Env, EzPickle):
         self.dt = float(ctrl_dt)
         self.render_mode = render_mode
         self._new_episode = True
+        self._ended = True  # reset() first
         self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.dt))}
         self.action_space = spaces.Box(-1.0, 1.0, (3,), np.float32)
         self.observation_space = spaces.Box(-OBS_LIMIT, OBS_LIMIT, (len(OBSERVATION),), np.float32)
 
     def reset(self, *, seed=None, options=None):
+        check_options(options, (), "RobotSwing")
         super().reset(seed=seed)
         noise = self.np_random.uniform(-self._noise, self._noise, 4)
         self.physics.reset(joint_noise=noise[None])
         self._new_episode = True
+        self._ended = False
         if self.render_mode == "human":
             self.render()
         return self.task.observation(self.physics)[0], {"time_s": 0.0}
@@ -441,7 +446,8 @@ class RobotSwingEnv(gym.Env, EzPickle):
         self._renderer.close()
 
     def step(self, action):
-        a = joint_commands(action, self._scales, self.action_mode)[0]
+        check_running(self._ended, "RobotSwing")
+        a = joint_commands(checked_action(action, (3,), "RobotSwing"), self._scales, self.action_mode)[0]
         ph = self.physics
         before = ph.club.club_speed() if self.task.shaping_weight else _NO_SPEED  # only the shaping needs it
         ph.step(a[0:1], a[1:2], a[2:3])
@@ -455,6 +461,7 @@ class RobotSwingEnv(gym.Env, EzPickle):
             info["failure"] = str(reason[0])
         if self.render_mode == "human":
             self.render()
+        self._ended = bool(done[0])
         return self.task.observation(ph)[0], float(reward[0]), bool(done[0]), False, info
 
 
@@ -566,6 +573,7 @@ class RobotSwingVectorEnv(gym.vector.VectorEnv):
     def reset(self, *, seed=None, options=None):
         """All members to a new episode. ``seed`` s seeds member i's generator with s + i (as N single
         environments reset with seeds s, s + 1, ... draw the same start states)."""
+        check_options(options, (), "RobotSwing vector env")
         super().reset(seed=seed)
         if seed is not None or self._rngs is None:
             base = seed if seed is not None else int(self.np_random.integers(2**31))
@@ -588,7 +596,8 @@ class RobotSwingVectorEnv(gym.vector.VectorEnv):
 
     def step(self, actions):
         n = self.num_envs
-        a = joint_commands(actions, self._scales, self.action_mode)
+        check_running(self._rngs is None, "RobotSwing vector env")
+        a = joint_commands(checked_action(actions, (n, 3), "RobotSwing vector env"), self._scales, self.action_mode)
         ph = self.physics
         before = ph.club.club_speed().copy()
         ph.step(a[:, 0], a[:, 1], a[:, 2])

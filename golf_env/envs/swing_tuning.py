@@ -21,6 +21,7 @@ from gymnasium import spaces
 from gymnasium.utils import EzPickle
 
 from golf_env.constants import MPH
+from golf_env.envs.checks import check_running, checked_action
 from golf_env.envs.one_swing import OneSwingEnv
 from golf_env.envs.robot_swing import RobotSwingEnv, SwingTask, joint_actions
 from golf_env.errors import ConfigError, GolfEnvError
@@ -97,7 +98,8 @@ class SwingTuningEnv(RobotSwingEnv):
         return joint_actions(hub, wrist, 0.0, self._scales)
 
     def step(self, action):
-        a = np.nan_to_num(np.clip(np.asarray(action, dtype=float).reshape(3), -1.0, 1.0), nan=0.0)
+        check_running(self._ended, "SwingTuning")
+        a = np.clip(checked_action(action, (3,), "SwingTuning"), -1.0, 1.0)
         return super().step(np.clip(self.base_action() + 2.0 * self.residual_scale * a, -1.0, 1.0))
 
 
@@ -216,7 +218,7 @@ class MotionTuningEnv(OneSwingEnv, EzPickle):
                                rotation_deg=self.rotation_max * a[1:])
 
     def step(self, action):
-        motion = self.corrected(action)
+        motion = self.corrected(self._action(action, 4))
         info = {"tempo": motion.tempo, "rotation_deg": np.degrees(motion.theta).tolist()}
         try:
             m, self._shown = self._strike(motion)
