@@ -25,6 +25,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import shutil
 import sys
 
 from golf_env.errors import ConfigError, GolfEnvError
@@ -258,11 +259,38 @@ def _sweep(text: str):
     return name.strip(), vals
 
 
+#: the Dask address schemes --scheduler takes
+SCHEDULER_SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+
+
+def _scheduler(text: str) -> str:
+    """A Dask scheduler address SCHEME://HOST:PORT (argparse type: a bad one is one line naming it)."""
+    from urllib.parse import urlsplit
+
+    try:
+        u = urlsplit(text)
+        port = u.port
+    except ValueError:
+        port = None
+        u = None
+    if u is None or u.scheme not in SCHEDULER_SCHEMES or not u.hostname or port is None:
+        raise argparse.ArgumentTypeError(f"expected a Dask scheduler address {'|'.join(SCHEDULER_SCHEMES)}://HOST:PORT, "
+                                         f"got {text!r}")
+    return text
+
+
 def _names(text: str):
     names = [n.strip() for n in text.split(",") if n.strip()]
     if not names:
         raise argparse.ArgumentTypeError(f"expected comma-separated names, got {text!r}")
     return names
+
+
+def _remove_store(store_path) -> None:
+    """The campaign store and its WAL files."""
+    for p in store_path.parent.glob(store_path.name + "*"):
+        p.unlink(missing_ok=True)
+    shutil.rmtree(store_path, ignore_errors=True)
 
 
 def _recorded_sources(args, club_name: str, out) -> list:
@@ -308,7 +336,6 @@ def _recorded_sources(args, club_name: str, out) -> list:
 
 
 def _cmd_robot_test(args) -> int:
-    import shutil
     import time
 
     from golf_env.club.catalog import CATALOG
@@ -350,7 +377,8 @@ def _cmd_robot_test(args) -> int:
             done = campaign.n_swings - sum(len(t) for t in pending)
             if done:
                 print(f"resuming: {done} of {campaign.n_swings} swings are in {store_path.name}")
-            timing = run(campaign, store, workers=args.processes, scheduler=args.scheduler, dask_workers=args.workers)
+            timing = run(campaign, store, workers=args.processes, scheduler=args.scheduler, dask_workers=args.workers,
+                         scheduler_timeout=args.scheduler_timeout)
             timing["swings_per_s"] = timing["ran"] / timing["seconds"] if timing["ran"] else float("nan")
             rows = store.rows()
             summ, comp = summaries(rows, campaign), comparisons(rows, campaign)
@@ -365,11 +393,14 @@ def _cmd_robot_test(args) -> int:
             write_json(rows, campaign, summ, comp, timing, out / "results.json", recorded)
             (out / "report.md").write_text(markdown(campaign, summ, comp, timing, plots, recorded))
             store.copy_to(out / "campaign.sqlite")
-        finally:
+        except BaseException:
+            kept = campaign.n_swings - sum(len(t) for t in store.pending())
             store.close()
-    for p in store_path.parent.glob(store_path.name + "*"):  # the store and its WAL files: the result holds it now
-        p.unlink(missing_ok=True)
-    shutil.rmtree(store_path, ignore_errors=True)
+            if not kept:  # failed before any swing: no store to resume from is left behind
+                _remove_store(store_path)
+            raise
+        store.close()
+    _remove_store(store_path)  # the result holds it now
     print(headline_table(summ, campaign))
     print(f"{timing['swings']} swings, {timing['ran']} simulated with launch and flight in {timing['seconds']:.2f} s "
           f"(calibrations and worker start-up included); {time.perf_counter() - t_start:.1f} s in all")
@@ -625,7 +656,10 @@ def build_parser() -> argparse.ArgumentParser:
                     help="local worker processes (default: one per core)")
     rt.add_argument("--workers", type=number(1, 256, "workers", integer=True), default=None,
                     help="run on a local Dask cluster of this many worker processes")
-    rt.add_argument("--scheduler", default=None, help="run on the Dask cluster at this address (tcp://HOST:PORT)")
+    rt.add_argument("--scheduler", type=_scheduler, default=None,
+                    help="run on the Dask cluster at this address (tcp://HOST:PORT)")
+    rt.add_argument("--scheduler-timeout", type=number(0.5, 600.0, "s"), default=8.0,
+                    help="seconds to wait for the --scheduler to answer (default 8)")
     rt.add_argument("--policy", default=None, metavar="MODEL",
                     help="a trained stable-baselines3 model (agents/train.py's model.zip) as a swing source: one "
                          "seeded episode per repeat on each club, closed loop (needs --env; beside it by default: "

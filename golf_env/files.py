@@ -43,7 +43,23 @@ class _Refused(yaml.YAMLError):
 
 
 class _BoundedLoader(yaml.SafeLoader):
-    """PyYAML's safe loader without anchors, aliases or deep nesting."""
+    """PyYAML's safe loader without anchors, aliases, deep nesting or duplicate keys (PyYAML keeps the
+    last of a repeated key silently: a duplicated ``length`` would be a different club)."""
+
+    def construct_mapping(self, node, deep=False):
+        if isinstance(node, yaml.MappingNode):
+            seen = {}
+            for key_node, _ in node.value:
+                key = self.construct_object(key_node, deep=True)
+                try:
+                    first = seen.get(key)
+                    seen.setdefault(key, key_node.start_mark.line + 1)
+                except TypeError:  # an unhashable key: PyYAML's own error follows
+                    continue
+                if first is not None:
+                    raise _Refused(f"line {key_node.start_mark.line + 1}: the key {key!r} is given twice (first on "
+                                   f"line {first}); give each field once")
+        return super().construct_mapping(node, deep=deep)
 
     def __init__(self, stream):
         super().__init__(stream)

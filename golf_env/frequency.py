@@ -18,8 +18,13 @@ from golf_env.club.shaft import ShaftSpec
 from golf_env.club.spec import ClubSpec
 from golf_env.constants import INCH
 from golf_env.dynamics.model import ClubModel, ModelOptions
+from golf_env.errors import ConfigError
 
-__all__ = ["FrequencyResult", "shaft_frequency", "bending_frequencies_hz", "INCH"]
+__all__ = ["FrequencyResult", "shaft_frequency", "bending_frequencies_hz", "INCH", "CPM_RANGE"]
+
+#: the frequencies (cpm) a golf shaft shows on an analyser, from soft ladies' drivers to stiff wedges,
+#: with a wide margin; a result outside them is an error in the club, not a number to print
+CPM_RANGE = (100.0, 800.0)
 
 
 @dataclass(frozen=True)
@@ -41,7 +46,9 @@ def bending_frequencies_hz(shaft: ShaftSpec, clamp_length: float = 5 * INCH, tip
     """Natural frequencies (Hz, ascending, both planes) of the bending modes of the shaft in a frequency
     analyser: clamped over ``clamp_length`` (m), a point ``tip_mass`` (kg) at the tip, no gravity."""
     test_shaft = replace(shaft, clamp=clamp_length, damping_ratio=0.0)
-    test_shaft.validate("<frequency test>", "shaft")
+    # the whole span the analyser bends, from its clamp (which may sit above the club's own) to the tip,
+    # against the physical ranges of golf shafts
+    test_shaft.validate(f"<frequency test, {clamp_length / INCH:g} in clamp>", "shaft", plausible=True)
     weight = HeadSpec(mass=tip_mass, cg=np.zeros(3), inertia=np.zeros((3, 3)), face_center=np.zeros(3),
                       loft_deg=0.0, lie_deg=45.0)
     model = ClubModel.build(ClubSpec("frequency-test", test_shaft, weight),
@@ -56,4 +63,8 @@ def shaft_frequency(shaft: ShaftSpec, clamp_length: float = 5 * INCH, tip_mass: 
                     n_bend: int = 8) -> FrequencyResult:
     """Cycles per minute of the shaft in a frequency analyser (butt clamp, point tip weight)."""
     f = bending_frequencies_hz(shaft, clamp_length, tip_mass, n_bend)
+    lo, hi = CPM_RANGE
+    if not (np.all(np.isfinite(f[:2])) and lo <= 60 * f[0] and 60 * f[1] <= hi):
+        raise ConfigError(f"the frequency test gives {60 * f[0]:.4g} / {60 * f[1]:.4g} cpm, outside the {lo:g}-{hi:g} cpm "
+                          "of golf shafts: check EI along the shaft", "<frequency test>", "shaft.EI")
     return FrequencyResult(cpm=60 * f[0], cpm_stiff_plane=60 * f[1], clamp_length=clamp_length, tip_mass=tip_mass)

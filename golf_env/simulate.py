@@ -220,7 +220,13 @@ def load_result(folder) -> SwingResult:
         if missing:
             raise ConfigError(f"lacks {', '.join(missing)} (written by an older golf_env? simulate it again)",
                               str(npz), missing[0])
-        arr = {k: data[k] for k in _SAVED}
+        arr = {}
+        for k in _SAVED:
+            try:
+                arr[k] = data[k]
+            except ValueError:  # an object array: Python objects, which a result file never holds
+                raise ConfigError(f"holds Python objects in '{k}' (refused: a result is plain arrays, and files are "
+                                  "never unpickled)", str(npz), k) from None
     try:
         saved = json.loads(str(arr["options"]))
         if not isinstance(saved, dict):

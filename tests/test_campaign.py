@@ -211,6 +211,8 @@ def test_robot_test_command_writes_the_report(tmp_path, capsys):
     (["--motions", "examples/data/synthetic_swing.c3d"], "run 'golf-env mocap"),
     (["--policy", "model.zip", "--env", "golf_env/Swing-v0"], "expected a swing environment"),
     (["--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], "either --scheduler"),
+    (["--scheduler", "bogus://x"], "expected a Dask scheduler address tcp|tls|ws|wss|ucx://HOST:PORT, got 'bogus://x'"),
+    (["--scheduler", "tcp://127.0.0.1"], "expected a Dask scheduler address"),
     (["--repeats", "0"], "expected an integer in [1, 100000]"),
     (["--altitude-m", "9000"], "expected a number in [-500, 5000] m"),
 ])
@@ -221,6 +223,15 @@ def test_robot_test_refuses_bad_input_in_one_line(argv, needle, tmp_path, capsys
     err = capsys.readouterr().err
     assert rc == 2 and needle in err and err.count("\n") == 1
     assert not (tmp_path / "x").exists()
+
+
+def test_a_dead_scheduler_is_refused_after_its_timeout_and_leaves_no_store(tmp_path, capsys):
+    pytest.importorskip("dask.distributed")
+    rc = main(["robot-test", "--clubs", "driver-S", "--profiles", "iron-byron", "--repeats", "1", "--scheduler",
+               "tcp://127.0.0.1:1", "--scheduler-timeout", "1", "--out", str(tmp_path / "x")])
+    err = capsys.readouterr().err
+    assert rc == 2 and "no Dask scheduler answered at tcp://127.0.0.1:1 within 1 s" in err and err.count("\n") == 1
+    assert sorted(p.name for p in tmp_path.iterdir()) == []  # neither the result nor a hidden store
 
 
 def test_robot_test_refuses_to_overwrite_a_result_before_any_work(tmp_path, capsys):
@@ -300,3 +311,31 @@ def test_a_sweep_moves_launch_the_way_club_design_does(tmp_path):
         Campaign(["driver-S"], ["iron-byron"], sweep={"shaft_colour": [1.0]})
     with pytest.raises(Exception, match="EI"):
         get_club("driver-S").variant(ei_scale=1e-4)
+
+
+def test_names_land_escaped_in_the_report_and_neutralised_in_the_csv(tmp_path, capsys):
+    """A club named with HTML, a table's '|' and a spreadsheet formula: report.md shows it as text (no
+    tag, the table intact), results.csv starts its cell with a quote (OWASP's CSV-injection advice)."""
+    import csv
+
+    from golf_env.evaluation.report import md
+
+    text = (Path(__file__).resolve().parents[1] / "examples" / "data" / "driver-deep-cg.yaml").read_text()
+    club = tmp_path / "odd.yaml"
+    club.write_text(text.replace("name: driver-deep-cg", "name: '=HYPERLINK(1)|<script>x</script>'"))
+    out = tmp_path / "rt"
+    assert main(["robot-test", "--clubs", f"driver-S,{club}", "--profiles", "iron-byron", "--repeats", "2",
+                 "--processes", "1", "--no-plots", "--out", str(out)]) == 0, capsys.readouterr().err
+    report = (out / "report.md").read_text()
+    assert "<script>" not in report and md("=HYPERLINK(1)|<script>x</script>") in report
+    lines = report.splitlines()
+    tables = 0
+    for head, rule in zip(lines, lines[1:]):
+        if head.startswith("| metric |"):  # as many cells as its rule line: the name's pipe is escaped
+            tables += 1
+            assert head.count("|") - head.count("\\|") == rule.count("|"), head
+    assert tables >= 2
+    with open(out / "results.csv", newline="") as f:
+        names = {row["club"] for row in csv.DictReader(f)}
+    assert names == {"driver-S", "'=HYPERLINK(1)|<script>x</script>"}
+    assert md("a|b<c>&d*e_f") == "a\\|b&lt;c&gt;&amp;d\\*e\\_f"

@@ -71,3 +71,21 @@ def test_spined_shaft_has_two_plane_frequencies():
     res = shaft_frequency(spined)
     # f ~ sqrt(EI): the planes differ by ~2.5 %, whatever the spine angle
     assert res.cpm_stiff_plane / res.cpm == pytest.approx(np.sqrt(1.05), rel=2e-3)
+
+
+def test_the_frequency_test_checks_the_whole_span_it_clamps():
+    """A club whose EI is absurd only between the analyser's 5 in clamp and the club's own clamp
+    (0.18 m, where the swing never bends it) is refused, naming the field, instead of printing a
+    number (it printed 0.0 cpm)."""
+    from dataclasses import replace
+
+    from golf_env.club.properties import Property
+    from golf_env.errors import ConfigError
+
+    sh = get_club("driver-S").shaft
+    s = np.linspace(0.0, sh.length, 40)
+    ei = np.where((s > 0.13) & (s < 0.175), 1e-4, sh.EI_y(s))
+    odd = replace(sh, EI_y=Property.table(np.column_stack([s, ei])), EI_z=Property.table(np.column_stack([s, ei])))
+    odd.validate("<club>", plausible=True)  # the club's own span is fine
+    with pytest.raises(ConfigError, match=r"shaft\.EI"):
+        shaft_frequency(odd)

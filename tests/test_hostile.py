@@ -34,6 +34,8 @@ CASES = [
     ("club-syntax", SIM + ["--club", "{H}/club-syntax.yaml"], ["club-syntax.yaml", "not valid YAML", "line"]),
     ("club-alias-bomb", SIM + ["--club", "{H}/club-alias-bomb.yaml"], ["club-alias-bomb.yaml", "aliases"]),
     ("club-deep", SIM + ["--club", "{H}/club-deep.yaml"], ["club-deep.yaml", "nested deeper"]),
+    ("club-duplicate-key", SIM + ["--club", "{H}/club-duplicate-key.yaml"],
+     ["club-duplicate-key.yaml", "'length' is given twice", "line"]),
     ("club-length-negative", SIM + ["--club", "{H}/club-length-negative.yaml"], ["club-length-negative", "shaft.length"]),
     ("club-length-huge", SIM + ["--club", "{H}/club-length-huge.yaml"], ["club-length-huge", "shaft.length"]),
     ("club-length-text", SIM + ["--club", "{H}/club-length-text.yaml"], ["club-length-text", "shaft.length", "number"]),

@@ -360,6 +360,12 @@ def test_a_broken_result_folder_names_its_file_and_field(result_dir, tmp_path):
     np.savez(bad / "swing.npz", **data)
     with pytest.raises(ConfigError, match=r"swing\.npz: field 'options'.*second_order_inertia"):
         load_result(bad)
+    # Python objects (a pickle inside the archive) are refused, naming the field, and never loaded
+    data["options"] = np.array(json.dumps(options))
+    data["q"] = np.array([{"a": 1}, None], dtype=object)
+    np.savez(bad / "swing.npz", **data)
+    with pytest.raises(ConfigError, match=r"swing\.npz: field 'q': holds Python objects in 'q'"):
+        load_result(bad)
     (bad / "swing.npz").write_bytes(b"not an archive")
     with pytest.raises(ConfigError, match="not a readable"):
         load_result(bad)

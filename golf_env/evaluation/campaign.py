@@ -438,11 +438,12 @@ def _worker_init() -> None:
 
 
 def run(campaign: Campaign, store: Store, workers: int | None = None, scheduler: str | None = None,
-        dask_workers: int | None = None, progress: bool = True) -> dict:
+        dask_workers: int | None = None, progress: bool = True, scheduler_timeout: float = 8.0) -> dict:
     """Run the campaign's pending tasks into ``store``: in this process (``workers=1``), on a local
     process pool of ``workers`` processes (default: one per core), on a local Dask cluster of
-    ``dask_workers`` processes, or on the Dask cluster at ``scheduler`` (tcp://HOST:PORT). Returns
-    the counts {swings, done_before, ran, seconds}."""
+    ``dask_workers`` processes, or on the Dask cluster at ``scheduler`` (tcp://HOST:PORT; ConfigError
+    when none answers within ``scheduler_timeout`` s). Returns the counts {swings, done_before, ran,
+    seconds}."""
     pending = store.pending()
     total = campaign.n_swings
     before = total - sum(len(t) for t in pending)
@@ -457,7 +458,7 @@ def run(campaign: Campaign, store: Store, workers: int | None = None, scheduler:
 
     try:
         if scheduler or dask_workers:
-            _run_dask(spec, pending, finished, scheduler, dask_workers)
+            _run_dask(spec, pending, finished, scheduler, dask_workers, scheduler_timeout)
         else:
             n = workers if workers is not None else (os.cpu_count() or 1)
             if n > 1 and len(pending) > 1:
@@ -481,7 +482,7 @@ def run(campaign: Campaign, store: Store, workers: int | None = None, scheduler:
     return {"swings": total, "done_before": before, "ran": total - before, "seconds": time.perf_counter() - t0}
 
 
-def _run_dask(spec, pending, finished, scheduler, n_workers) -> None:
+def _run_dask(spec, pending, finished, scheduler, n_workers, timeout: float = 8.0) -> None:
     try:
         from dask.distributed import Client, LocalCluster, as_completed
     except ImportError:
@@ -489,7 +490,11 @@ def _run_dask(spec, pending, finished, scheduler, n_workers) -> None:
                           "--scheduler" if scheduler else "--workers") from None
     cluster = None
     if scheduler:
-        client = Client(scheduler, timeout="20s")
+        try:
+            client = Client(scheduler, timeout=f"{timeout}s")
+        except (OSError, TimeoutError) as exc:
+            raise ConfigError(f"no Dask scheduler answered at {scheduler} within {timeout:g} s ({type(exc).__name__}; "
+                              "is it running? --scheduler-timeout waits longer)", "command line", "--scheduler") from None
     else:
         cluster = LocalCluster(n_workers=int(n_workers), threads_per_worker=1, processes=True, host="127.0.0.1",
                                dashboard_address=None)

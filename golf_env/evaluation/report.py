@@ -71,11 +71,29 @@ def comparisons(rows, campaign: Campaign) -> dict:
     return out
 
 
+#: a text cell starting with one of these is a formula to a spreadsheet (OWASP's CSV injection list)
+_FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
+
+
 def _csv_value(v) -> str:
+    """A CSV cell: floats by ``repr``; text quoted where it must be, and a text cell that a spreadsheet
+    would run as a formula (``= + - @``, tab, carriage return first) neutralised with a leading ``'``."""
     if isinstance(v, float):
         return repr(v)
     s = str(v)
-    return '"' + s.replace('"', '""') + '"' if any(ch in s for ch in ',"\n') else s
+    if s.startswith(_FORMULA_START):
+        s = "'" + s
+    return '"' + s.replace('"', '""') + '"' if any(ch in s for ch in ',"\n\r') else s
+
+
+_MD_ESCAPES = {"&": "&amp;", "<": "&lt;", ">": "&gt;", "|": "\\|", "\\": "\\\\", "`": "\\`", "*": "\\*",
+               "_": "\\_", "[": "\\[", "]": "\\]", "\n": " ", "\r": " "}
+
+
+def md(text) -> str:
+    """A name (a club's, a swing source's) as literal Markdown text: HTML escaped, a table's ``|`` and
+    Markdown's emphasis, link and code characters backslash-escaped, line breaks as spaces."""
+    return "".join(_MD_ESCAPES.get(ch, ch) for ch in str(text))
 
 
 def write_csv(rows, path) -> None:
@@ -110,11 +128,13 @@ def markdown(campaign: Campaign, summ: dict, comp: dict, timing: dict, plots: li
     """The report.md text."""
     from golf_env.ball.flight import LYU_2018
 
-    clubs = [c.name for c in campaign.club_specs]
+    names = [c.name for c in campaign.club_specs]
+    clubs = [md(c) for c in names]
     air = campaign.air
     L = ["# Virtual robot test", ""]
     L.append(f"Clubs: {', '.join(clubs)}. Swing sources: "
-             + ", ".join(f"{s.name} ({SOURCE_KINDS[s.kind]}{' in ' + s.env if s.env else ''})" for s in campaign.sources)
+             + ", ".join(f"{md(s.name)} ({SOURCE_KINDS[s.kind]}{' in ' + md(s.env) if s.env else ''})"
+                         for s in campaign.sources)
              + f". Repeats per robot profile or policy: {campaign.repeats} (a recording swings once). Seed {campaign.seed}; "
                f"campaign key `{campaign.key()}`.")
     L.append("")
@@ -132,8 +152,8 @@ def markdown(campaign: Campaign, summ: dict, comp: dict, timing: dict, plots: li
              "(* p < 0.05). Angles follow the TrackMan signs for a right-handed golfer (open face, in-to-out path, "
              "fade spin and right of the target line positive).")
     for s in campaign.sources:
-        L += ["", f"## {s.name}", ""]
-        hits = ", ".join(f"{c} {summ[c][s.name]['impacts']}/{summ[c][s.name]['swings']}" for c in clubs)
+        L += ["", f"## {md(s.name)}", ""]
+        hits = ", ".join(f"{md(c)} {summ[c][s.name]['impacts']}/{summ[c][s.name]['swings']}" for c in names)
         L.append(f"Impacts: {hits}.")
         L.append("")
         L.append("| metric | " + " | ".join(clubs) + " |")
@@ -142,7 +162,7 @@ def markdown(campaign: Campaign, summ: dict, comp: dict, timing: dict, plots: li
             if k in _NOT_TABLED:
                 continue
             cells = []
-            for c in clubs:
+            for c in names:
                 st = summ[c][s.name][k]
                 cell = _fmt(st["mean"], k)
                 if math.isfinite(st["sd"]):
@@ -150,12 +170,12 @@ def markdown(campaign: Campaign, summ: dict, comp: dict, timing: dict, plots: li
                 cells.append(cell)
             L.append(f"| {k} | " + " | ".join(cells) + " |")
         if len(clubs) > 1:
-            L += ["", f"Differences from {clubs[0]} ({s.name}):", ""]
+            L += ["", f"Differences from {clubs[0]} ({md(s.name)}):", ""]
             L.append("| metric | " + " | ".join(f"{c} - {clubs[0]}" for c in clubs[1:]) + " |")
             L.append("|---|" + "---|" * (len(clubs) - 1))
             for k in HEADLINE:
                 cells = []
-                for c in clubs[1:]:
+                for c in names[1:]:
                     w = comp[s.name][c][k]
                     star = "*" if w["significant"] else ""
                     p = "n/a" if not math.isfinite(w["p"]) else f"{w['p']:.3g}"
@@ -206,8 +226,8 @@ def recorded_markdown(comp: dict, campaign: Campaign) -> list:
          "The layout of Sandhu et al. (2010), Table 2: each recorded grip motion drives each club; the measured "
          "column is the head that the motion-capture pipeline recovered from the face markers.", ""]
     for name, d in comp.items():
-        L += [f"**{name}**", "", "| at impact | " + " | ".join(f"{c} simulated" for c in clubs)
-              + " | measured | " + " | ".join(f"{c} - measured" for c in clubs) + " |",
+        L += [f"**{md(name)}**", "", "| at impact | " + " | ".join(f"{md(c)} simulated" for c in clubs)
+              + " | measured | " + " | ".join(f"{md(c)} - measured" for c in clubs) + " |",
               "|---|" + "---|" * (2 * len(clubs) + 1)]
         for k in RECORDED:
             m = d["measured"].get(k, math.nan)

@@ -52,6 +52,9 @@ def clubs():
     (HERE / "club-syntax.yaml").write_text("name: broken\nshaft: [1.143, 0.18\nhead: {mass: 0.2\n")
     (HERE / "club-alias-bomb.yaml").write_text(alias_bomb())
     (HERE / "club-deep.yaml").write_text("name: " + "[" * 200 + "]" * 200 + "\n")
+    # a duplicated key: YAML keeps the last silently; a club file must give each field once
+    text = yaml.safe_dump(base, sort_keys=False)
+    (HERE / "club-duplicate-key.yaml").write_text(text.replace("  length:", "  length: 2.0\n  length:", 1))
     club("length-negative", "shaft", "length", -1.143)
     club("length-huge", "shaft", "length", 1e300)
     club("length-text", "shaft", "length", "long")
