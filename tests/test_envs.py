@@ -502,3 +502,28 @@ def test_the_torque_laws_joint_accelerations_replay_its_swing():
     assert b["club_speed_mps"] == pytest.approx(a["club_speed_mps"], rel=1e-3)
     for k in ("face_angle_deg", "club_path_deg", "attack_angle_deg", "dynamic_loft_deg"):
         assert b[k] == pytest.approx(a[k], abs=0.05), k
+
+
+def test_each_observation_entry_is_its_quantity_over_its_scale():
+    """Every named entry of the RobotSwing observation, from the physics' own state by an independent
+    route (the model's tip map, the club's face point), over the scale the docstring tables: a swapped
+    pair or a wrong scale fails here."""
+    env = gym.make(ID).unwrapped
+    env.reset(seed=4)
+    for _ in range(90):  # well into the downswing: every quantity is moving
+        obs, *_ = env.step(np.array([0.6, 0.1, 0.05], dtype=np.float32))
+    ph = env.physics
+    arm, club, w_arm, w_club = ph.joints.state[0]
+    tip, _ = ph.model.tip_displacement(ph.club.q[:1])
+    tip_rate, _ = ph.model.tip_displacement(ph.club.qd[:1])  # linear in q: the rate map is the same
+    want = {0: (np.sin(arm), 1), 1: (np.cos(arm), 1), 2: (np.sin(club - arm), 1), 3: (np.cos(club - arm), 1),
+            4: (ph.roll[0], 2), 5: (w_arm, 20), 6: (w_club, 50), 7: (ph.roll_rate[0], 20),
+            8: (tip[0, 0], 0.05), 9: (tip[0, 1], 0.05), 10: (tip_rate[0, 0], 2), 11: (tip_rate[0, 1], 2),
+            18: (ph.time[0] / env.task.time_limit, 1)}
+    fc, fv = ph.club.face_center()[0], ph.club.face_velocity()[0]
+    want.update({12 + a: (fc[a], 1) for a in range(3)})
+    want.update({15 + a: (fv[a], 30) for a in range(3)})
+    assert set(want) == set(range(env.observation_space.shape[0]))
+    for k, (value, scale) in want.items():
+        assert obs[k] == pytest.approx(np.clip(value / scale, -10, 10), rel=1e-5, abs=1e-6), k
+    assert 30 * np.linalg.norm(obs[15:18]) > 10.0 and abs(obs[5]) > 0.2  # moving fast: not a check of zeros

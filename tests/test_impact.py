@@ -146,3 +146,31 @@ def test_a_face_crossing_the_ball_plane_away_from_the_target_is_no_impact():
     rep = find_impact(r)
     assert not rep.impact and "NO IMPACT" in rep.table()
     assert find_impact(simulate(motion=DefaultSwing())).impact
+
+
+def test_the_crossing_detector_and_its_unpolished_root_on_a_track_with_a_known_crossing():
+    """A face track whose x is an exact cubic in time crossing -R_b at a known instant between two
+    nodes: the detector names the node before the crossing, and the Hermite root (before any Newton
+    polish, which would hide an off-by-one node) is the crossing to rounding."""
+    from golf_env.constants import BALL_RADIUS
+    from golf_env.impact import WINDOW, _roots, detect
+
+    dt, t_cross = 1e-3, 0.23737
+    t = np.arange(0.0, 0.3, dt)
+    a, b = 45.0, 300.0  # x(t) = -R_b + a (t - tc) + b (t - tc)^3: a crossing toward the target at tc
+    x = -BALL_RADIUS + a * (t - t_cross) + b * (t - t_cross) ** 3
+    v = a + 3 * b * (t - t_cross) ** 2
+    face = np.zeros((1, t.size, 6))
+    face[0, :, 0], face[0, :, 3] = x, v
+    face[0, :, 1] = 0.001  # near the ball
+    # a backswing before: moving away first, so the top is found before the crossing
+    back = t < 0.05
+    face[0, back, 0] = -1.0 - 5.0 * t[back]
+    face[0, back, 3] = -5.0
+    top, cross = np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64)
+    detect(face, np.array([t.size]), BALL_RADIUS, WINDOW, top, cross)
+    k = int(cross[0])
+    assert t[k] < t_cross <= t[k + 1] and k == int(np.floor(t_cross / dt))
+    t_root = np.array([t[k]])
+    _roots(face, cross, t[None], BALL_RADIUS, t_root)
+    assert t_root[0] == pytest.approx(t_cross, abs=1e-12)

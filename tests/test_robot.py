@@ -1,6 +1,8 @@
 """Swing robots and their profiles: calibration to speed for every catalogue driver, forward
 kinematics, the passive-wrist pendulum's energy, handedness, repeatability, bad profile files."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import yaml
@@ -294,3 +296,19 @@ def test_joint_stepper_with_torque_inputs_swings_the_flexible_club_like_the_robo
     T = 0.5 * ((I1 + m2 * r * r) * rate[..., 0] ** 2 + 2 * m2 * r * l2 * np.cos(ang[..., 0] - ang[..., 1])
                * rate[..., 0] * rate[..., 1] + I2 * rate[..., 1] ** 2)
     assert np.max(np.abs(T - T[:, :1]) / T[:, :1]) < 1e-9
+
+
+def test_a_profile_in_mph_and_the_same_in_m_per_s_ask_for_the_same_speed(tmp_path):
+    """target.club_speed_mph and target.club_speed_mps are one target: 109 mph is 48.727 m/s (the mph
+    is exactly 0.44704 m/s); read as the other unit, the target would be 2.24x off."""
+    from golf_env.robots.profile import load_profile
+
+    root = Path(__file__).resolve().parents[1] / "robot_profiles"
+    text = (root / "iron-byron.yaml").read_text()
+    assert "club_speed_mph: 109.0" in text
+    p_mps = tmp_path / "iron-byron-mps.yaml"
+    p_mps.write_text(text.replace("club_speed_mph: 109.0", "club_speed_mps: 48.72736"))
+    a, b = load_profile("iron-byron"), load_profile(p_mps)
+    assert a.target_speed == pytest.approx(48.72736, rel=1e-9)
+    assert b.target_speed == pytest.approx(a.target_speed, rel=1e-9)
+    assert a.target_speed_mph == pytest.approx(109.0, rel=1e-12)
