@@ -3,6 +3,10 @@ of N robots and clubs), and the share of a PPO training run spent in the environ
 
     python benchmarks/bench_env.py [--steps 2000] [--ppo-steps 32768] [--head-model exact first-order]
 
+Anchors measured in the same run: Gymnasium's Pendulum-v1 through gym.make, and 256 of them in a
+SyncVectorEnv; each line prints its ratio to them (the issue's targets: a single env at least
+Pendulum's rate, 1,024 vectorised members at least 300k steps/s).
+
 Each env step is one 2 ms control interval: the robot's joints (RK4 at 0.1 ms), the rig's forward
 kinematics at the club's 5 stage times, two RK4 steps of the flexible club, the observation, the
 reward; episodes end at the strike and are reset (the vector env's NEXT_STEP autoreset; SAME_STEP for PPO).
@@ -21,8 +25,10 @@ ID = "golf_env/RobotSwing-v1"
 ACTION = np.array([0.2, 0.3, 0.0], dtype=np.float32)  # a swing that strikes the ball
 
 
-def single(steps: int, head: str) -> float:
-    env = gym.make(ID, head_model=head).unwrapped
+def single(steps: int, head: str, made: bool = False) -> float:
+    """Steps/s of one env (``made``: through gym.make's wrappers, as a user steps it)."""
+    env = gym.make(ID, head_model=head)
+    env = env if made else env.unwrapped
     env.reset(seed=0)
     for _ in range(50):
         env.step(ACTION)
@@ -33,6 +39,30 @@ def single(steps: int, head: str) -> float:
         if term or trunc:
             env.reset()
     return steps / (time.perf_counter() - t0)
+
+
+def pendulum(steps: int) -> float:
+    """The anchor: Gymnasium's Pendulum-v1 through gym.make, steps/s (a fixed action, reset when done)."""
+    env = gym.make("Pendulum-v1")
+    env.reset(seed=0)
+    a = np.array([0.5], dtype=np.float32)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        _, _, term, trunc, _ = env.step(a)
+        if term or trunc:
+            env.reset()
+    return steps / (time.perf_counter() - t0)
+
+
+def pendulum_sync(n: int, steps: int) -> float:
+    """The vector anchor: n Pendulum-v1 in a SyncVectorEnv, member steps/s."""
+    env = gym.vector.SyncVectorEnv([lambda: gym.make("Pendulum-v1") for _ in range(n)])
+    env.reset(seed=0)
+    a = np.full((n, 1), 0.5, dtype=np.float32)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        env.step(a)
+    return n * steps / (time.perf_counter() - t0)
 
 
 def vector(n: int, steps: int, head: str) -> float:
@@ -79,9 +109,17 @@ def main():
     import numba
 
     print(f"{ID}: 2 ms control steps, driver-S on iron-byron's robot, numba threads {numba.get_num_threads()}")
-    for label, fn in [("single env:       ", lambda h: single(args.steps, h))] + [
-            (f"vector, {n:5d} envs:", lambda h, n=n: vector(n, max(20, args.steps // n * 4), h)) for n in (64, 256, 1024)]:
-        print(f"  {label} " + "   ".join(f"{fn(h):9.0f} steps/s ({h})" for h in args.head_model))
+    pend = pendulum(4 * args.steps)
+    pend_vec = pendulum_sync(256, max(20, args.steps // 64))
+    print(f"  anchors: Pendulum-v1 through gym.make {pend:9.0f} steps/s; 256 of them in a SyncVectorEnv "
+          f"{pend_vec:9.0f} steps/s")
+    for label, fn, ref, name in [("single env, unwrapped:     ", lambda h: single(args.steps, h), pend, "Pendulum"),
+                                 ("single env, via gym.make:  ", lambda h: single(args.steps, h, made=True), pend,
+                                  "Pendulum")] + [
+            (f"vector, {n:5d} envs:         ", lambda h, n=n: vector(n, max(20, args.steps // n * 4), h), pend_vec,
+             "256 Pendulums") for n in (64, 256, 1024)]:
+        rates = {h: fn(h) for h in args.head_model}
+        print(f"  {label} " + "   ".join(f"{r:9.0f} steps/s ({h}, {r / ref:5.2f}x {name})" for h, r in rates.items()))
     for h in args.head_model if args.ppo_steps else ():
         wall, share, rate = ppo_share(args.ppo_steps, h)
         print(f"  PPO (32 envs, n_steps 128, 10 epochs, {h}): {args.ppo_steps} steps in {wall:.1f} s ({rate:.0f} steps/s), "

@@ -706,8 +706,22 @@ def _one_line(text: str) -> str:
     return " ".join(str(text).split())
 
 
+def _exit_on_signal(signum, frame) -> None:
+    """SIGTERM and SIGHUP end the command as Ctrl-C does: its ``with`` blocks and finalisers run (a
+    result folder's partial files are removed, a viewer's meshcat server is killed)."""
+    raise SystemExit(128 + signum)
+
+
 def main(argv=None) -> int:
     """Run a command; every failure becomes one line on stderr and exit status 2 (see the module docstring)."""
+    import signal
+
+    if argv is None:  # the command itself (not a caller's main([...])): its signals end it cleanly
+        for sig in (signal.SIGTERM, signal.SIGHUP):
+            try:
+                signal.signal(sig, _exit_on_signal)
+            except ValueError:  # not the main thread: keep the defaults
+                pass
     argv = sys.argv[1:] if argv is None else list(argv)
     debug = "--debug" in argv
     try:

@@ -438,3 +438,60 @@ def test_view_fails_cleanly_on_a_missing_result_or_a_missing_extra(result_dir, t
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "golf_env[viz]" in err[0] and "internal error" not in err[0]
     assert not list(tmp_path.glob(".s.partial*"))
+
+
+def _children(pid: int) -> list:
+    """The pids whose parent is ``pid`` (Linux /proc)."""
+    out = []
+    for d in Path("/proc").iterdir():
+        if d.name.isdigit():
+            try:
+                ppid = int((d / "stat").read_text().rsplit(")", 1)[1].split()[1])
+            except (OSError, IndexError, ValueError):
+                continue
+            if ppid == pid:
+                out.append(int(d.name))
+    return out
+
+
+def _gone(pid: int, within: float = 15.0) -> bool:
+    import time
+
+    end = time.monotonic() + within
+    while time.monotonic() < end:
+        try:
+            state = (Path("/proc") / str(pid) / "stat").read_text().rsplit(")", 1)[1].split()[0]
+        except OSError:
+            return True
+        if state == "Z":  # exited, not yet reaped by its (dead) parent's reaper
+            return True
+        time.sleep(0.1)
+    return False
+
+
+@pytest.mark.parametrize("signame", ["SIGTERM", "SIGHUP", "SIGINT", "SIGKILL"])
+def test_the_served_viewer_s_meshcat_server_ends_with_its_parent(result_dir, tmp_path, signame):
+    """`golf-env view --serve` killed by SIGTERM, SIGHUP, Ctrl-C or even SIGKILL: its meshcat server
+    does not outlive it (a with-block and finaliser on the first three, the kernel's parent-death
+    signal on the last)."""
+    import signal
+    import subprocess
+    import sys
+
+    pytest.importorskip("meshcat")
+    if not Path("/proc/self/stat").exists():
+        pytest.skip("needs Linux's /proc")
+    proc = subprocess.Popen([sys.executable, "-m", "golf_env.cli", "view", str(result_dir), "--serve"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    try:
+        line = proc.stdout.readline()
+        assert "meshcat viewer at http://127.0.0.1" in line, proc.stderr.read() if proc.poll() is not None else line
+        servers = [c for c in _children(proc.pid)
+                   if "meshcat_server" in (Path("/proc") / str(c) / "cmdline").read_text()]
+        assert len(servers) == 1
+        proc.send_signal(getattr(signal, signame))
+        proc.wait(timeout=30)
+        assert _gone(servers[0]), f"the meshcat server {servers[0]} outlived its parent after {signame}"
+    finally:
+        if proc.poll() is None:
+            proc.kill()

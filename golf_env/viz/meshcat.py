@@ -76,6 +76,16 @@ def _kill(proc) -> None:
         proc.stdout.close()
 
 
+def _die_with_parent() -> None:
+    """In the server's process before it runs (Linux): the kernel sends it SIGTERM when its parent dies,
+    however the parent dies (SIGKILL included), so no server outlives the command that started it."""
+    if sys.platform.startswith("linux"):
+        import ctypes
+        import signal
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGTERM))  # PR_SET_PDEATHSIG
+
+
 class MeshcatServer:
     """A meshcat server process on free loopback ports, owned by this object: ``close()`` (or leaving a
     ``with`` block, or the interpreter's exit) kills it and waits for it."""
@@ -86,7 +96,8 @@ class MeshcatServer:
         self.proc = subprocess.Popen(
             [sys.executable, "-u", "-m", "golf_env.viz.meshcat_server", "--zmq-port", str(self.zmq_port),
              "--web-port", str(self.web_port)], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
-            stdin=subprocess.DEVNULL, env=env, bufsize=0)  # unbuffered: select() sees every line
+            stdin=subprocess.DEVNULL, env=env, bufsize=0,  # unbuffered: select() sees every line
+            preexec_fn=_die_with_parent)
         self._finalizer = weakref.finalize(self, _kill, self.proc)
         urls = {}
         out = self.proc.stdout
