@@ -23,7 +23,7 @@ def load(model_dir: Path):
     from golf_env.envs.rollout import load_policy
 
     meta = json.loads((model_dir / "hyperparams.json").read_text())
-    return load_policy(model_dir / "model.zip", meta["algo"]), meta
+    return load_policy(model_dir / "model.zip", meta["env"], meta["algo"]), meta
 
 
 def run_policy(model, env_id: str, env_kwargs: dict, episodes: int, seed: int = 1000):

@@ -16,7 +16,7 @@ model = Path(__file__).resolve().parents[1] / "agents" / "results" / "robotswing
 out = Path(sys.argv[1] if len(sys.argv) > 1 else "out/example-policy")
 rc = main(["robot-test", "--policy", str(model), "--env", "golf_env/RobotSwing-v0", "--clubs", "driver-S,driver-X",
            "--repeats", "3", "--processes", "1", "--no-plots", "--out", str(out), "--overwrite"])
-tab = policy_strikes(load_policy(model), "golf_env/RobotSwing-v0", "driver-S", seeds=[1, 2, 3])
+tab = policy_strikes(load_policy(model, "golf_env/RobotSwing-v0"), "golf_env/RobotSwing-v0", "driver-S", seeds=[1, 2, 3])
 print(f"policy on driver-S, seeds 1-3: club speed {tab.metrics['club_speed_mps'].round(2).tolist()} m/s, "
       f"face {tab.metrics['face_angle_deg'].round(2).tolist()} deg, {int(tab.impact.sum())} of 3 struck")
 sys.exit(rc)

@@ -83,7 +83,8 @@ def test_robot_test_takes_a_trained_policy_as_a_source(tiny_model, tmp_path, cap
     camp = Campaign(clubs=["driver-S"], sources=[policy_source(tiny_model, "golf_env/RobotSwing-v1")], repeats=3)
     seeds = [camp.seed_of(0, 0, r) for r in range(3)]
     assert [int(r["seed"]) for r in sorted(pol, key=lambda r: int(r["repeat"]))] == seeds
-    tab = policy_strikes(load_policy(tiny_model), "golf_env/RobotSwing-v1", camp.club_specs[0], seeds)
+    tab = policy_strikes(load_policy(tiny_model, "golf_env/RobotSwing-v1"), "golf_env/RobotSwing-v1",
+                         camp.club_specs[0], seeds)
     for r in pol:
         i = int(r["repeat"])
         assert int(r["impact"]) == int(tab.impact[i])
@@ -106,4 +107,79 @@ def test_a_policy_source_is_refused_clearly(tiny_model, tmp_path, capsys):
     with pytest.raises(ConfigError, match="not a stable-baselines3 model"):
         from golf_env.envs.rollout import load_policy
 
-        load_policy(bad)
+        load_policy(bad, "golf_env/RobotSwing-v1")
+
+
+def test_a_policy_loads_as_data_and_acts_as_the_model_would(tiny_model):
+    """The weights through torch.load(weights_only=True), the architecture from the zip's JSON, the spaces
+    from the environment: the same deterministic actions as stable-baselines3's own load (of our file)."""
+    from stable_baselines3 import PPO
+
+    from golf_env.envs.rollout import load_policy
+
+    ours = load_policy(tiny_model, "golf_env/RobotSwing-v1")
+    theirs = PPO.load(tiny_model, device="cpu")
+    obs = np.random.default_rng(0).uniform(-3, 3, (16, 19)).astype(np.float32)
+    np.testing.assert_array_equal(ours.predict(obs, deterministic=True)[0], theirs.predict(obs, deterministic=True)[0])
+    with pytest.raises(ConfigError, match=r"observation_space of shape \[19\]; golf_env/ClubFitting-v1's is"):
+        load_policy(tiny_model, "golf_env/ClubFitting-v1")
+
+
+class _Payload:
+    """Pickled, this object would create the marker file when unpickled."""
+
+    def __init__(self, marker):
+        self.marker = str(marker)
+
+    def __reduce__(self):
+        return (open, (self.marker, "w"))
+
+
+def _crafted(src, dst, marker, weights_too: bool):
+    """A copy of the model zip with a pickle payload in its data's serialized entries (and, with
+    ``weights_too``, as its policy.pth)."""
+    import base64
+    import json
+    import pickle
+    import zipfile
+
+    import torch
+
+    with zipfile.ZipFile(src) as z:
+        files = {n: z.read(n) for n in z.namelist()}
+    data = json.loads(files["data"])
+    blob = base64.b64encode(pickle.dumps(_Payload(marker))).decode()
+    for key in ("observation_space", "lr_schedule", "clip_range"):
+        data[key] = {":type:": "<class 'object'>", ":serialized:": blob}
+    files["data"] = json.dumps(data).encode()
+    if weights_too:
+        import io
+
+        buf = io.BytesIO()
+        torch.save({"weights": _Payload(marker)}, buf)
+        files["policy.pth"] = buf.getvalue()
+    with zipfile.ZipFile(dst, "w") as z:
+        for n, b in files.items():
+            z.writestr(n, b)
+
+
+def test_a_crafted_model_file_runs_nothing(tiny_model, tmp_path, capsys):
+    """A model zip whose data entries and weights hold pickle payloads: the payload in data is never
+    unpickled (the policy loads and acts, nothing is run); a payload in policy.pth is refused in one line
+    naming the file and policy.pth. The marker file the payload would create never appears."""
+    from golf_env.cli import main
+    from golf_env.envs.rollout import load_policy
+
+    marker = tmp_path / "pwned"
+    _crafted(tiny_model, tmp_path / "data_payload.zip", marker, weights_too=False)
+    policy = load_policy(tmp_path / "data_payload.zip", "golf_env/RobotSwing-v1")
+    assert policy.predict(np.zeros((1, 19), np.float32), deterministic=True)[0].shape == (1, 3)
+    assert not marker.exists()
+    _crafted(tiny_model, tmp_path / "both_payload.zip", marker, weights_too=True)
+    with pytest.raises(ConfigError, match=r"both_payload\.zip: field 'policy\.pth': its policy\.pth is not plain tensors"):
+        load_policy(tmp_path / "both_payload.zip", "golf_env/RobotSwing-v1")
+    rc = main(["robot-test", "--policy", str(tmp_path / "both_payload.zip"), "--env", "golf_env/RobotSwing-v1",
+               "--clubs", "driver-S", "--repeats", "1", "--processes", "1", "--no-plots", "--out", str(tmp_path / "rt")])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "policy.pth" in err
+    assert not marker.exists()

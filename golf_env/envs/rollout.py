@@ -1,6 +1,6 @@
 """A trained policy as a swing source: its episodes on a club, closed loop, measured as every swing is.
 
-    policy = load_policy("runs/ppo/model.zip")                  # a stable-baselines3 model (PPO, SAC, ...)
+    policy = load_policy("runs/ppo/model.zip", "golf_env/RobotSwing-v1")  # a stable-baselines3 model, as data
     table = policy_strikes(policy, "golf_env/RobotSwing-v1", club, seeds=[1, 2, 3])
 
 Each seed is one episode of the environment (``env_kwargs`` plus ``club``): reset with that seed
@@ -45,23 +45,88 @@ def _algorithm_of(path: Path) -> str:
     raise ConfigError(f"names no policy of {', '.join(ALGORITHMS)}", str(path), "--policy")
 
 
-def load_policy(path, algorithm: str | None = None):
-    """A saved stable-baselines3 model (``model.save``'s zip), its algorithm read from the file unless
-    given; errors name the file."""
+#: the policy class each algorithm saves (stable-baselines3's MlpPolicy of it)
+_POLICY_CLASSES = {"PPO": ("stable_baselines3.common.policies", "ActorCriticPolicy"),
+                   "A2C": ("stable_baselines3.common.policies", "ActorCriticPolicy"),
+                   "SAC": ("stable_baselines3.sac.policies", "SACPolicy"),
+                   "TD3": ("stable_baselines3.td3.policies", "TD3Policy"),
+                   "DDPG": ("stable_baselines3.td3.policies", "TD3Policy")}
+#: the saved model's settings the policy is rebuilt from, when plain JSON in its ``data``
+_POLICY_SETTINGS = ("use_sde",)
+
+
+def load_policy(path, env_id: str, algorithm: str | None = None):
+    """The policy network of a saved stable-baselines3 model (``model.save``'s zip) for the environment
+    ``env_id``, its algorithm read from the file unless given, **loaded as data only**: the weights with
+    ``torch.load(weights_only=True)`` (tensors, nothing else), the architecture from the plain-JSON
+    entries of the zip's ``data`` (``policy_kwargs``), the spaces from the environment. Nothing in the
+    file is unpickled: stable-baselines3's own ``load`` would run the serialized (cloudpickle) objects
+    its ``data`` holds, so a shared model file could run code. Returns the policy (``predict`` as a
+    model's); errors name the file."""
+    import io
+    import json
+
     path = Path(path)
     if not path.is_file():
         raise ConfigError("no such file: expected a stable-baselines3 model zip (agents/train.py writes "
                           "model.zip)", str(path), "--policy")
     algorithm = (algorithm or _algorithm_of(path)).upper()
+    if algorithm not in _POLICY_CLASSES:
+        raise ConfigError(f"algorithm {algorithm!r}: expected one of {', '.join(_POLICY_CLASSES)}", str(path), "--policy")
     try:
-        import stable_baselines3 as sb3
+        import torch
+        import stable_baselines3  # noqa: F401
     except ImportError as exc:
         raise ImportError(f"a trained policy needs stable-baselines3: pip install 'golf_env[rl]' ({exc})") from None
-    cls = getattr(sb3, algorithm)
+    src = str(path)
     try:
-        return cls.load(str(path), device="cpu")
-    except (ValueError, KeyError, RuntimeError, zipfile.BadZipFile) as exc:
-        raise ConfigError(f"cannot be loaded as a {algorithm} model: {exc}", str(path), "--policy") from None
+        with zipfile.ZipFile(path) as z:
+            data = json.loads(z.read("data").decode("utf-8"))
+            weights = z.read("policy.pth")
+    except (OSError, KeyError, UnicodeDecodeError, ValueError, zipfile.BadZipFile) as exc:
+        raise ConfigError(f"is not a stable-baselines3 model (a .zip with 'data' and 'policy.pth'): {exc}", src,
+                          "--policy") from None
+    kwargs = data.get("policy_kwargs") or {}
+    if not isinstance(kwargs, dict) or ":serialized:" in kwargs or not _plain(kwargs):
+        raise ConfigError("its policy_kwargs hold Python objects (an activation class?); rebuilding them would mean "
+                          "unpickling the file, which golf_env never does: train with JSON-able policy_kwargs",
+                          src, "policy_kwargs")
+    settings = {k: data[k] for k in _POLICY_SETTINGS if k in data and _plain(data[k])}
+    try:
+        state = torch.load(io.BytesIO(weights), map_location="cpu", weights_only=True)
+    except Exception as exc:  # noqa: BLE001 - torch raises UnpicklingError and others on anything but tensors
+        raise ConfigError(f"its policy.pth is not plain tensors (refused, nothing of it run: "
+                          f"{type(exc).__name__})", src, "policy.pth") from None
+    import importlib
+
+    import golf_env  # noqa: F401  (registers the ids)
+
+    env = gym.make(env_id)
+    obs_space, act_space = env.observation_space, env.action_space
+    env.close()
+    for name, space in (("observation_space", obs_space), ("action_space", act_space)):
+        saved = data.get(name, {}).get("_shape") if isinstance(data.get(name), dict) else None
+        if saved is not None and str(list(space.shape)) != str(saved).replace(" ", ""):
+            raise ConfigError(f"was trained with a {name} of shape {saved}; {env_id}'s is {list(space.shape)}", src, name)
+    module, cls_name = _POLICY_CLASSES[algorithm]
+    cls = getattr(importlib.import_module(module), cls_name)
+    try:
+        policy = cls(obs_space, act_space, lambda _: 0.0, **kwargs, **settings)
+        policy.load_state_dict(state)
+    except (TypeError, ValueError, RuntimeError, KeyError) as exc:
+        raise ConfigError(f"cannot be loaded as a {algorithm} policy for {env_id}: {' '.join(str(exc).split())[:300]}",
+                          src, "--policy") from None
+    policy.set_training_mode(False)
+    return policy
+
+
+def _plain(x) -> bool:
+    """JSON data only (dicts, lists, numbers, strings, bools, None), no serialized object inside."""
+    if isinstance(x, dict):
+        return ":serialized:" not in x and all(isinstance(k, str) and _plain(v) for k, v in x.items())
+    if isinstance(x, list):
+        return all(_plain(v) for v in x)
+    return x is None or isinstance(x, (bool, int, float, str))
 
 
 def check_swing_env(env_id: str) -> None:

@@ -290,7 +290,7 @@ def run_task(spec: dict, task: Task) -> list:
         from golf_env.envs.rollout import load_policy, policy_strikes
 
         seeds = [camp.seed_of(task.club, task.source, r) for r in reps]
-        table = policy_strikes(load_policy(src.ref), src.env, club, seeds)
+        table = policy_strikes(load_policy(src.ref, src.env), src.env, club, seeds)
         head = club.head
     else:
         from golf_env.motion.sampled import SampledGripMotion
