@@ -25,33 +25,29 @@ ID = "golf_env/RobotSwing-v1"
 ACTION = np.array([0.2, 0.3, 0.0], dtype=np.float32)  # a swing that strikes the ball
 
 
-def single(steps: int, head: str, made: bool = False) -> float:
-    """Steps/s of one env (``made``: through gym.make's wrappers, as a user steps it)."""
-    env = gym.make(ID, head_model=head)
-    env = env if made else env.unwrapped
+def _stepped(env, action, steps: int, warm: int = 0) -> float:
+    """Steps/s of ``env`` stepped with ``action`` (reset when an episode ends), after ``warm`` steps."""
     env.reset(seed=0)
-    for _ in range(50):
-        env.step(ACTION)
+    for _ in range(warm):
+        env.step(action)
     env.reset(seed=0)
     t0 = time.perf_counter()
     for _ in range(steps):
-        _, _, term, trunc, _ = env.step(ACTION)
+        _, _, term, trunc, _ = env.step(action)
         if term or trunc:
             env.reset()
     return steps / (time.perf_counter() - t0)
+
+
+def single(steps: int, head: str, made: bool = False) -> float:
+    """Steps/s of one env (``made``: through gym.make's wrappers, as a user steps it)."""
+    env = gym.make(ID, head_model=head)
+    return _stepped(env if made else env.unwrapped, ACTION, steps, warm=50)
 
 
 def pendulum(steps: int) -> float:
     """The anchor: Gymnasium's Pendulum-v1 through gym.make, steps/s (a fixed action, reset when done)."""
-    env = gym.make("Pendulum-v1")
-    env.reset(seed=0)
-    a = np.array([0.5], dtype=np.float32)
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        _, _, term, trunc, _ = env.step(a)
-        if term or trunc:
-            env.reset()
-    return steps / (time.perf_counter() - t0)
+    return _stepped(gym.make("Pendulum-v1"), np.array([0.5], dtype=np.float32), steps)
 
 
 def pendulum_sync(n: int, steps: int) -> float:
