@@ -2,9 +2,11 @@
 of the same club (the profile the environment's robot comes from).
 
     python agents/evaluate.py runs/ppo [--episodes 20]
+    python agents/evaluate.py agents/results            # the shipped policy (or its .zip)
 
 Reads MODEL_DIR/model.zip and MODEL_DIR/hyperparams.json (written by agents/train.py: algorithm, env
-id, env kwargs); prints the policy's impact metrics (mean +- sd over the episodes that struck, and
+id, env kwargs), or a model NAME.zip beside its NAME.json (the shipped layout, agents/results/), given
+as the zip or as the folder holding one such pair; prints the policy's impact metrics (mean +- sd over the episodes that struck, and
 how many failed, by reason) next to the profile's, and the club speed as a share of the profile's.
 """
 
@@ -19,11 +21,28 @@ KEYS = ("club_speed_mps", "face_angle_deg", "club_path_deg", "attack_angle_deg",
         "impact_toe_offset_m", "impact_high_offset_m", "hand_speed_mps", "downswing_time_s")
 
 
-def load(model_dir: Path):
+def model_files(where: Path) -> tuple:
+    """(model zip, its JSON config) of a train.py run folder, a NAME.zip with its NAME.json, or a folder
+    holding exactly one such pair (SystemExit with the reason otherwise)."""
+    if where.is_dir() and (where / "model.zip").is_file() and (where / "hyperparams.json").is_file():
+        return where / "model.zip", where / "hyperparams.json"
+    if where.suffix == ".zip" and where.with_suffix(".json").is_file():
+        return where, where.with_suffix(".json")
+    if where.is_dir():
+        pairs = [(z, z.with_suffix(".json")) for z in sorted(where.glob("*.zip")) if z.with_suffix(".json").is_file()]
+        if len(pairs) == 1:
+            return pairs[0]
+        raise SystemExit(f"{where}: expected agents/train.py's model.zip and hyperparams.json, or one NAME.zip beside "
+                         f"its NAME.json; found {len(pairs)} such pairs")
+    raise SystemExit(f"{where}: not a train.py run folder, nor a model .zip beside its .json config")
+
+
+def load(where: Path):
     from golf_env.envs.rollout import load_policy
 
-    meta = json.loads((model_dir / "hyperparams.json").read_text())
-    return load_policy(model_dir / "model.zip", meta["env"], meta["algo"]), meta
+    model, config = model_files(where)
+    meta = json.loads(config.read_text())
+    return load_policy(model, meta["env"], meta["algo"]), meta
 
 
 def run_policy(model, env_id: str, env_kwargs: dict, episodes: int, seed: int = 1000):
@@ -55,7 +74,8 @@ def scripted(env):
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("model_dir", type=Path)
+    ap.add_argument("model_dir", type=Path, help="a train.py run folder, a model .zip beside its .json, or a folder "
+                                                 "of one such pair (agents/results)")
     ap.add_argument("--episodes", type=int, default=20)
     args = ap.parse_args(argv)
     model, meta = load(args.model_dir)

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
-ALGOS = ("ppo", "sac")
+ALGOS = ("ppo", "sac", "td3")
 
 
 def hyperparams(algo: str, env_id: str, path: Path | None = None) -> dict:
@@ -35,7 +35,7 @@ def hyperparams(algo: str, env_id: str, path: Path | None = None) -> dict:
 def build(algo: str, env_id: str, hp: dict, seed: int, out: Path, env_kwargs: dict):
     import gymnasium as gym
     import torch.nn as nn
-    from stable_baselines3 import PPO, SAC
+    from stable_baselines3 import PPO, SAC, TD3
     from stable_baselines3.common.vec_env import VecMonitor
 
     import golf_env  # noqa: F401  (registers the environments)
@@ -50,7 +50,7 @@ def build(algo: str, env_id: str, hp: dict, seed: int, out: Path, env_kwargs: di
     vec = gym.make_vec(env_id, num_envs=n_envs, autoreset_mode=gym.vector.AutoresetMode.SAME_STEP, **env_kwargs)
     venv = VecMonitor(Sb3VecEnv(vec), str(out / "monitor.csv"))
     venv.seed(seed)
-    cls = {"ppo": PPO, "sac": SAC}[algo]
+    cls = {"ppo": PPO, "sac": SAC, "td3": TD3}[algo]
     return cls(policy, venv, seed=seed, verbose=0, device="cpu", **hp), n_envs
 
 

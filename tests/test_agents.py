@@ -30,3 +30,27 @@ def test_train_evaluate_and_robot_test_a_saved_policy(tmp_path):
                         "--no-plots", "--out", str(tmp_path / "rt")], capture_output=True, text=True, timeout=900)
     assert r.returncode == 0, r.stderr
     assert "policy:ppo" in r.stdout and "iron-byron" in r.stdout
+
+
+def test_evaluate_reads_the_shipped_layout_and_td3_trains(tmp_path):
+    """agents/evaluate.py on agents/results (NAME.zip beside NAME.json): the shipped policy on the env it
+    was trained on (RobotSwing-v0's first-order head) strikes at its recorded ~86 % of iron-byron's
+    speed; agents/train.py trains TD3 too."""
+    pytest.importorskip("stable_baselines3")
+    r = subprocess.run([sys.executable, str(ROOT / "agents/evaluate.py"), str(ROOT / "agents/results"), "--episodes",
+                        "2"], capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, r.stderr
+    assert "ppo policy on golf_env/RobotSwing-v0: 2 of 2 episodes struck the ball" in r.stdout
+    share = float(r.stdout.split("club speed: ")[1].split(" %")[0])
+    assert 84.0 < share < 89.0
+    hp = tmp_path / "td3.yml"  # the shipped settings, starting to learn early enough for a short run
+    hp.write_text((ROOT / "agents/hyperparams/td3.yml").read_text().replace("learning_starts: 5000",
+                                                                            "learning_starts: 200"))
+    run = tmp_path / "td3"
+    r = subprocess.run([sys.executable, str(ROOT / "agents/train.py"), "--algo", "td3", "--steps", "800",
+                        "--hyperparams", str(hp), "--out", str(run)], capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, r.stderr
+    assert json.loads((run / "hyperparams.json").read_text())["algo"] == "td3" and (run / "model.zip").is_file()
+    r = subprocess.run([sys.executable, str(ROOT / "agents/evaluate.py"), str(run), "--episodes", "1"],
+                       capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0 and "td3 policy on golf_env/RobotSwing-v1" in r.stdout, r.stderr

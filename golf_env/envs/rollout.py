@@ -98,6 +98,7 @@ def load_policy(path, env_id: str, algorithm: str | None = None):
         raise ConfigError(f"its policy.pth is not plain tensors (refused, nothing of it run: "
                           f"{type(exc).__name__})", src, "policy.pth") from None
     import importlib
+    import inspect
 
     import golf_env  # noqa: F401  (registers the ids)
 
@@ -110,6 +111,8 @@ def load_policy(path, env_id: str, algorithm: str | None = None):
             raise ConfigError(f"was trained with a {name} of shape {saved}; {env_id}'s is {list(space.shape)}", src, name)
     module, cls_name = _POLICY_CLASSES[algorithm]
     cls = getattr(importlib.import_module(module), cls_name)
+    accepted = inspect.signature(cls.__init__).parameters
+    settings = {k: v for k, v in settings.items() if k in accepted}  # TD3's policy takes no use_sde
     try:
         policy = cls(obs_space, act_space, lambda _: 0.0, **kwargs, **settings)
         policy.load_state_dict(state)
