@@ -481,8 +481,11 @@ def test_the_served_viewer_s_meshcat_server_ends_with_its_parent(result_dir, tmp
     pytest.importorskip("meshcat")
     if not Path("/proc/self/stat").exists():
         pytest.skip("needs Linux's /proc")
+    # as from a terminal: Ctrl-C's signal not ignored (a background job, as CI may run the suite, inherits
+    # SIGINT ignored, and Python then never raises KeyboardInterrupt)
     proc = subprocess.Popen([sys.executable, "-m", "golf_env.cli", "view", str(result_dir), "--serve"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         line = proc.stdout.readline()
         assert "meshcat viewer at http://127.0.0.1" in line, proc.stderr.read() if proc.poll() is not None else line
