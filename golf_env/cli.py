@@ -189,10 +189,10 @@ def _cmd_mocap(args) -> int:
               f"ends at frame {tr['frame']} ({tr['time_s']:.3f} s), the margin the filters need"
               + (f"; trimmed after it: gaps in {', '.join(lost)}" if lost else ""))
     st = cmp["start"]
-    print(f"start: {st['method']} at {st['time_s']:.3f} s (butt {st['butt_speed_mps']:.2f} m/s); calibration "
-          f"assumptions: {len(cal['assumptions'])} (in comparison.json, each with its sensitivity)"
-          if cal["method"] in ("address", "capture") else
-          f"start: {st['method']} at {st['time_s']:.3f} s (butt {st['butt_speed_mps']:.2f} m/s)")
+    line = f"start: {st['method']} at {st['time_s']:.3f} s (butt {st['butt_speed_mps']:.2f} m/s)"
+    if cal["method"] in ("address", "capture"):
+        line += f"; calibration assumptions: {len(cal['assumptions'])} (in comparison.json, each with its sensitivity)"
+    print(line)
     meas, sim = cmp["measured"], cmp["simulated"]
     sens = cal.get("sensitivity_per_deg")
     print(f"{'at impact':<22} {'measured':>10} {'simulated':>10}" + ("   per deg of lie / face error at address"
@@ -269,11 +269,10 @@ def _scheduler(text: str) -> str:
 
     try:
         u = urlsplit(text)
-        port = u.port
-    except ValueError:
-        port = None
-        u = None
-    if u is None or u.scheme not in SCHEDULER_SCHEMES or not u.hostname or port is None:
+        ok = u.scheme in SCHEDULER_SCHEMES and bool(u.hostname) and u.port is not None
+    except ValueError:  # a port that is not a number
+        ok = False
+    if not ok:
         raise argparse.ArgumentTypeError(f"expected a Dask scheduler address {'|'.join(SCHEDULER_SCHEMES)}://HOST:PORT, "
                                          f"got {text!r}")
     return text

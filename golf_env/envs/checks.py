@@ -17,8 +17,8 @@ def checked_action(action, shape: tuple, env_id: str) -> np.ndarray:
         raise ValueError(f"{env_id}: expected an action of shape {tuple(shape)}, got shape {a.shape}")
     if not np.all(np.isfinite(a)):
         bad = np.argwhere(~np.isfinite(a))
-        raise ValueError(f"{env_id}: the action has non-finite entries at {bad.tolist()} ({a[~np.isfinite(a)].tolist()}); "
-                         "actions are finite numbers in [-1, 1]")
+        raise ValueError(f"{env_id}: the action has non-finite entries at {bad.tolist()} "
+                         f"({a[~np.isfinite(a)].tolist()}); actions are finite numbers in [-1, 1]")
     return a
 
 

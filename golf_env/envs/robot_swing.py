@@ -511,11 +511,11 @@ class RobotSwingVectorEnv(gym.vector.VectorEnv):
 
     def __init__(self, num_envs: int = 1, max_episode_steps: int | None = None,
                  autoreset_mode=gym.vector.AutoresetMode.NEXT_STEP, **kwargs):
+        modes = (gym.vector.AutoresetMode.NEXT_STEP, gym.vector.AutoresetMode.SAME_STEP)
         try:
             autoreset_mode = gym.vector.AutoresetMode(autoreset_mode)
         except ValueError:
-            raise gym.error.Error(f"autoreset_mode {autoreset_mode!r}: expected one of "
-                                  f"{[m.value for m in (gym.vector.AutoresetMode.NEXT_STEP, gym.vector.AutoresetMode.SAME_STEP)]}")
+            raise gym.error.Error(f"autoreset_mode {autoreset_mode!r}: expected one of {[m.value for m in modes]}") from None
         if autoreset_mode == gym.vector.AutoresetMode.DISABLED:
             raise gym.error.Error("autoreset_mode DISABLED is not supported: members reset themselves (NEXT_STEP or "
                                   "SAME_STEP)")

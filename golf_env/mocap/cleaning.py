@@ -69,8 +69,8 @@ def patch_gaps(ms: MarkerSet, max_gap: float = 0.025, frame0: int = 0) -> tuple[
             length = (b - a + 1) * dt
             if length > max_gap + 1e-9 or a == 0 or b == len(ms.t) - 1:
                 where = "at the start" if a == 0 else "at the end" if b == len(ms.t) - 1 else ""
-                raise ConfigError(f"marker '{name}' is missing in frames {a + frame0}-{b + frame0} ({length * 1e3:.0f} ms"
-                                  f"{', ' if where else ''}"
+                raise ConfigError(f"marker '{name}' is missing in frames {a + frame0}-{b + frame0} "
+                                  f"({length * 1e3:.0f} ms{', ' if where else ''}"
                                   f"{where}), longer than the {max_gap * 1e3:.0f} ms that can be patched "
                                   "(raise max_gap to allow it)", ms.source, name)
             # a cubic fitted by least squares to the samples around the gap (as many on each side as

@@ -278,12 +278,11 @@ def _seen_frames(still: MarkerSet, grip_markers, head_markers, what: str):
     return g[ok], h[ok]
 
 
-def _calibration_at_pose(still: MarkerSet, club, grip_markers, head_markers, R_lab_C, butt, R_lab_H,
-                         fc, what: str) -> ClubMarkerCalibration:
+def _calibration_at_pose(g, h, club, grip_markers, head_markers, R_lab_C, butt, R_lab_H, fc) -> ClubMarkerCalibration:
     """The calibration that places the club at a pose in the lab (club frame ``R_lab_C`` with its butt
-    at ``butt``; the head frame ``R_lab_H`` with its face centre at ``fc``) over the frames ``still``:
-    each cluster's mean pose there ties it to the club."""
-    g, h = _seen_frames(still, grip_markers, head_markers, what)
+    at ``butt``; the head frame ``R_lab_H`` with its face centre at ``fc``) over the frames where the
+    grip and head clusters ``g``, ``h`` (n, 3, 3) are seen (``_seen_frames``): each cluster's mean pose
+    there ties it to the club."""
     gs, Rg, pg, rms_g = _cluster_pose(g)
     hs, Rh, ph, rms_h = _cluster_pose(h)
     n_H = np.asarray(club.head.face_normal)
@@ -299,8 +298,9 @@ def calibration_from_address(still: MarkerSet, club, grip_markers, head_markers,
     club frame against the grip and head clusters. ``lie_error_deg`` / ``face_error_deg`` shift the
     assumption (for the sensitivity of the results to it)."""
     R_WC, butt_W, R_WH, fc_W = address_pose(club, lie_error_deg, face_error_deg)
-    return _calibration_at_pose(still, club, grip_markers, head_markers, R_LW.T @ R_WC, R_LW.T @ butt_W + origin,
-                                R_LW.T @ R_WH, R_LW.T @ fc_W + origin, "address")
+    g, h = _seen_frames(still, grip_markers, head_markers, "address")
+    return _calibration_at_pose(g, h, club, grip_markers, head_markers, R_LW.T @ R_WC, R_LW.T @ butt_W + origin,
+                                R_LW.T @ R_WH, R_LW.T @ fc_W + origin)
 
 
 #: the errors of the capture-alone calibration's assumptions, for its sensitivities: lie, face (which is
@@ -336,4 +336,4 @@ def calibration_from_capture(still: MarkerSet, club, grip_markers, head_markers,
     tip = axis_point + ((ph - axis_point) @ x - e["tip_along_shaft"]) * x
     butt = tip - club.shaft.length * x
     fc = tip + R_lab_H @ np.asarray(club.head.face_center)
-    return _calibration_at_pose(still, club, grip_markers, head_markers, R_lab_C, butt, R_lab_H, fc, "capture")
+    return _calibration_at_pose(g, h, club, grip_markers, head_markers, R_lab_C, butt, R_lab_H, fc)

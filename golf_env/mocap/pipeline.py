@@ -30,10 +30,12 @@ from golf_env.constants import BALL_RADIUS, IMPACT_WINDOW
 from golf_env.errors import ConfigError
 from golf_env.impact import MAX_SPEED, face_metrics, find_impact
 from golf_env.mocap import cleaning
-from golf_env.mocap.club_frame import (CAL_MARKERS, calibrate_club_markers, calibration_from_address,
+from golf_env.mocap.club_frame import (CAL_MARKERS, CAPTURE_ASSUMPTIONS, calibrate_club_markers,
+                                       calibration_from_address,
                                        calibration_from_capture, calibration_from_marker_set, club_frames,
                                        face_track, kabsch)
 from golf_env.mocap.markers import MarkerSet, bridged, nanmean, nanmedian
+from golf_env.motion.base import TranslatedGripMotion
 from golf_env.motion.sampled import SampledGripMotion
 from golf_env.simulate import simulate
 
@@ -63,10 +65,10 @@ class RecoveredSwing:
         (nothing to smear), at the face centre's crossing of x = -R_b toward the target near the ball,
         from the filtered track's last 14 ms (``pre_impact_fit``). The velocity and face normal there."""
         x = self.face_center
-        i = None
         if self.contact_time is not None:
             t_star = self.contact_time
-        else:
+            v, n = pre_impact_read(self.t, *self.head_pose, t_star)
+        else:  # no strike in the markers to smear: the filtered track at the crossing
             g = x[:, 0] + ball_radius
             near = np.all(np.abs(x[:, 1:]) < IMPACT_WINDOW, axis=1)
             idx = np.nonzero((g[:-1] < 0) & (g[1:] >= 0) & near[:-1])[0]
@@ -74,12 +76,9 @@ class RecoveredSwing:
                 raise ConfigError("the measured face centre never passes the ball toward the target: is the capture "
                                   "cut before impact?", self.grip.source, "head markers")
             i = int(idx[-1])
-            t_star = self.t[i] + (-g[i] / (g[i + 1] - g[i])) * (self.t[i + 1] - self.t[i])
-        if self.contact_time is not None:
-            v, n = pre_impact_read(self.t, *self.head_pose, t_star)
-        else:  # no strike in the markers to smear: the filtered track at the crossing
+            u = -g[i] / (g[i + 1] - g[i])
+            t_star = self.t[i] + u * (self.t[i + 1] - self.t[i])
             _, v = pre_impact_fit(self.t, x, t_star)
-            u = (t_star - self.t[i]) / (self.t[i + 1] - self.t[i])
             n = self.face_normal[i] + u * (self.face_normal[i + 1] - self.face_normal[i])
             n = n / np.linalg.norm(n)
         out = {"time_s": float(t_star), **face_metrics(n, v)}
@@ -204,8 +203,8 @@ def check_units(ms: MarkerSet, grip_markers, head_markers, club) -> None:
 
 
 def check_vertical(ms: MarkerSet, grip_markers, head_markers, still: slice) -> None:
-    """The club at the still address (or the first frames) hangs from grip to head along the capture's (declared or
-    inferred) vertical: from the head cluster to the grip cluster, the vertical is the largest
+    """The club at the still address (or the first frames) hangs from grip to head along the capture's
+    (declared or inferred) vertical: from the head cluster to the grip cluster, the vertical is the largest
     component and rises at least :data:`MIN_ADDRESS_RISE_DEG` (a club at address is inclined by about
     its lie, 55-65 deg; along a horizontal axis it would rise at most ~35 deg). A ConfigError names
     the file, where the vertical came from, and the axis the data suggest."""
@@ -341,8 +340,8 @@ class Prepared:
     still: slice
     strike: Strike
     log: dict
+    raw: MarkerSet  # ``sub`` before the filter (swaps fixed, gaps patched)
     start: str = "still address"
-    raw: MarkerSet | None = None  # ``sub`` before the filter (swaps fixed, gaps patched)
 
     @property
     def split(self) -> int | None:
@@ -403,8 +402,8 @@ def prepare(capture: MarkerSet, club, grip_markers, head_markers, max_gap: float
     sub.labels = used
     sub, log["gaps_patched"] = cleaning.patch_gaps(sub, max_gap, frame0=first)
     raw = sub.copy()
-    log["strike_frame"] = strike.frame + first if strike.seen else None
     split = strike.frame if strike.seen else None
+    log["strike_frame"] = None if split is None else split + first
     sub = cleaning.velocity_filter(sub, list(grip_markers), f_hi=f_hi, cluster=True)
     sub = cleaning.velocity_filter(sub, list(head_markers), f_hi=f_hi_head, split_frame=split, cluster=True)
     still, start = reference_frames(sub, grip_markers)
@@ -414,7 +413,7 @@ def prepare(capture: MarkerSet, club, grip_markers, head_markers, max_gap: float
         if extra in capture.labels:
             full.labels.append(extra)
             full.xyz = np.concatenate([full.xyz, capture.get([extra])], axis=1)
-    return Prepared(sub, full, still, strike, log, start, raw)
+    return Prepared(sub, full, still, strike, log, raw, start)
 
 
 def calibration_route(capture: MarkerSet, calibration: MarkerSet | None, marker_set, address: bool = False) -> str:
@@ -546,7 +545,7 @@ def finish(prep: Prepared, cal, capture: MarkerSet, start: str = "address", addr
     log.update(log_extra or {})
     log["calibration"] = cal.residuals
     fc_lab, n_lab = face_track(sub, cal)
-    R_h, p_h, _ = kabsch(cal.head_shape, (prep.raw if prep.raw is not None else sub).get(cal.head_markers))  # unfiltered head cluster
+    R_h, p_h, _ = kabsch(cal.head_shape, prep.raw.get(cal.head_markers))  # the unfiltered head cluster
     contact = prep.strike.time_s if prep.strike.seen else None
     ball_at = (pre_impact_fit(sub.t, p_h + np.einsum("nij,j->ni", R_h, cal.face_center), contact)[0]
                if contact is not None else None)
@@ -663,8 +662,6 @@ def assumption_sensitivity(prep: Prepared, capture: MarkerSet, club, grip_marker
     capture route's cluster placements) of error in the calibration's assumptions (central
     differences of +-``SENSITIVITY_STEPS``): {"sensitivity_per_deg": {...}, "sensitivity_per_mm": {...}}
     (the latter for the capture route)."""
-    from golf_env.mocap.club_frame import CAPTURE_ASSUMPTIONS
-
     names = ("lie", "face") if route == "address" else CAPTURE_ASSUMPTIONS
     out = {"sensitivity_per_deg": {}} if route == "address" else {"sensitivity_per_deg": {}, "sensitivity_per_mm": {}}
     for name in names:
@@ -688,8 +685,6 @@ def start_cost(rec: RecoveredSwing, club, sim: dict, start: str) -> dict:
     quasi-static equilibrium under gravity and the frame's acceleration (DESIGN's start on a moving
     club: the shaft's vibration at that instant, unknown, is taken as none). The cost is measured as
     the change in the simulated impact when the start moves :data:`START_PROBE` later."""
-    from golf_env.motion.base import TranslatedGripMotion
-
     g = rec.grip
     k = g.kinematics(np.array([g.t_start]))
     later = TranslatedGripMotion(g)

@@ -20,7 +20,7 @@ from golf_env.club.catalog import get_club
 from golf_env.club.head import address_rotation
 from golf_env.dynamics.outputs import shaft_centreline
 from golf_env.impact import find_impact
-from golf_env.mocap.markers import MarkerSet
+from golf_env.mocap.markers import MarkerSet, write_c3d
 from golf_env.motion.base import GripMotion, HeldGripMotion, TranslatedGripMotion
 from golf_env.motion.robot import PendulumDrive, SwingRobot
 from golf_env.simulate import simulate
@@ -387,8 +387,6 @@ AS_IT_COMES = dict(rate=360.0, strike=0.3, triad=offset_triad(), lead_in=0.028, 
 def capture_file(path, club=None, units: str = "mm", vertical: str = "y", **kw) -> SyntheticCapture:
     """``synthetic_capture(club, **kw)`` written to the C3D ``path`` as labs write theirs (``units``,
     the ``vertical`` axis); returns the capture with its truth."""
-    from golf_env.mocap.markers import write_c3d
-
     cap = synthetic_capture(club, **kw)
     write_c3d(path, cap.captured, units=units, vertical=vertical)
     return cap
