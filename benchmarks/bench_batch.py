@@ -20,7 +20,7 @@ from golf_env.dynamics import ClubModel, ModelOptions
 from golf_env.dynamics.model import DEFAULT_HEAD, HEAD_MODELS
 from golf_env.impact import impact_table
 from golf_env.motion import DefaultSwing, MotionBatch
-from golf_env.simulate import simulate_batch
+from golf_env.simulate import DEFAULT_DT, DEFAULT_INTEGRATOR, simulate_batch
 
 
 def main():
@@ -42,7 +42,7 @@ def main():
         batch = MotionBatch(DefaultSwing(model.club), speed_scale=1 + 0.01 * rng.standard_normal(n),
                             time_shift=0.002 * rng.standard_normal(n), offset=0.003 * rng.standard_normal((n, 3)))
         impact_table(simulate_batch(model=model, motions=batch.subset(np.arange(min(80, n))), keep="report"))  # warm-up
-        print(f"{n} jittered default swings, driver-S, {head} head, {model.n_modes} modes, dt = 1 ms, "
+        print(f"{n} jittered default swings, driver-S, {head} head, {model.n_modes} modes, dt = {DEFAULT_DT * 1e3:g} ms ({DEFAULT_INTEGRATOR}), "
               f"median of {args.repeats}")
         for threads in (1, all_threads):
             numba.set_num_threads(threads)

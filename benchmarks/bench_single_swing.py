@@ -74,7 +74,7 @@ def main():
         ("  find_impact() on its result", lambda: find_impact(result), "ms"),
         (f"grip CSV ({rows} rows) + find_impact()", lambda: find_impact(simulate(model=model, motion=csv_motion)), "ms"),
         ("ClubPhysics.step, 1 RK4 step + face read", physics_step(1, True), "us"),
-        ("ClubPhysics.step, 10 steps (10 ms) + face", physics_step(10, True), "us"),
+        ("ClubPhysics.step, 10 steps + face read", physics_step(10, True), "us"),
         ("  the same from FrameKinematics (packs)", physics_step(10, False), "us"),
     ]
     print(f"default club {model.club.name}, {model.n_modes} modes, dt = {DEFAULT_DT * 1e3:g} ms, {N} steps "

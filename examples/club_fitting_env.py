@@ -1,4 +1,4 @@
-"""golf_env/ClubFitting-v1, the one-step fitting environment, searched by brute force: iron-byron's swing
+"""golf_env/ClubFitting-v2, the one-step fitting environment, searched by brute force: iron-byron's swing
 (set up on driver-S) with lofts from 8 to 14 deg and three shaft stiffnesses: the carry, the offline
 distance and the reward of each fit (carry over the base club's, less 0.02 per metre offline).
 
@@ -9,7 +9,7 @@ import gymnasium as gym
 
 import golf_env  # noqa: F401
 
-env = gym.make("golf_env/ClubFitting-v1").unwrapped
+env = gym.make("golf_env/ClubFitting-v2").unwrapped
 env.reset(seed=0)
 print(f"base club {env.base.name} on {env.profile.name}: carry {env.base_result['carry_yd']:.1f} yd, "
       f"launch {env.base_result['launch_angle_deg']:.1f} deg, spin {env.base_result['back_spin_rpm']:.0f} rpm")

@@ -1,4 +1,4 @@
-"""golf_env/SwingTuning-v1 on a recorded swing: the shipped capture through the mocap pipeline, then
+"""golf_env/SwingTuning-v2 on a recorded swing: the shipped capture through the mocap pipeline, then
 the one-step tuning environment: the recorded swing as it is, with more tempo, and with the face
 rolled open, each measured at impact.
 
@@ -24,7 +24,7 @@ folder.mkdir(parents=True, exist_ok=True)
 rec, cmp = process_capture(data / "synthetic_swing.c3d", get_club(), ["GRIP1", "GRIP2", "GRIP3"],
                            ["HEAD1", "HEAD2", "HEAD3"], data / "synthetic_calibration.c3d")
 write_recording(folder, rec, cmp)
-env = gym.make("golf_env/SwingTuning-v1", base=str(folder), target_speed_mph=110.0)
+env = gym.make("golf_env/SwingTuning-v2", base=str(folder), target_speed_mph=110.0)
 env.reset(seed=0)
 for label, action in (("as recorded", [0, 0, 0, 0]), ("tempo +10 %", [1, 0, 0, 0]), ("tempo +5 %", [0.5, 0, 0, 0]),
                       ("face rolled 2.5 deg open", [0, 0.5, 0, 0]), ("released 2.5 deg earlier", [0, 0, -0.5, 0])):

@@ -25,7 +25,7 @@ from golf_env.club.spec import ClubSpec
 from golf_env.dynamics.drive import N_DRIVE, FrameKinematics, n_steps, pack_frames, stage_times
 from golf_env.dynamics.model import ClubModel, ModelOptions
 from golf_env.dynamics.outputs import club_energies, grip_wrench, head_point, head_rotation, head_state
-from golf_env.dynamics.physics import DEFAULT_DT, DIVERGED, STOPPED, ClubPhysics
+from golf_env.dynamics.physics import DEFAULT_DT, DEFAULT_INTEGRATOR, DIVERGED, STOPPED, ClubPhysics
 from golf_env.errors import ConfigError, SimulationError
 from golf_env.files import MAX_NPZ_BYTES
 from golf_env.motion import get_motion
@@ -277,14 +277,15 @@ def check_hand(motion, club: ClubSpec) -> None:
                           f"({club.head.handedness}-handed); use club.mirrored()", motion.name, "handedness")
 
 
-def _physics(model, n, dt, full_history: bool, parallel) -> ClubPhysics:
-    phys = ClubPhysics(model, n, dt, parallel=parallel)
+def _physics(model, n, dt, full_history: bool, parallel, integrator: str) -> ClubPhysics:
+    phys = ClubPhysics(model, n, dt, parallel=parallel, integrator=integrator)
     phys.stop_after = -1 if full_history else STOP_AFTER
     return phys
 
 
 def simulate(club="driver-S", motion="default", *, dt: float = DEFAULT_DT, options: ModelOptions | None = None,
-             model: ClubModel | None = None, initial_state=None, full_history: bool = False) -> SwingResult:
+             model: ClubModel | None = None, initial_state=None, full_history: bool = False,
+             integrator: str = DEFAULT_INTEGRATOR) -> SwingResult:
     """Simulate one swing.
 
     Parameters
@@ -294,11 +295,13 @@ def simulate(club="driver-S", motion="default", *, dt: float = DEFAULT_DT, optio
     motion : GripMotion or str
         A motion, or a name understood by ``golf_env.motion.get_motion`` ("default", a CSV path).
     dt : float
-        RK4 step (s).
+        Integrator step (s; default 2 ms).
     options : ModelOptions, optional
         Discretisation and physics switches.
     model : ClubModel, optional
         A prebuilt model (skips assembly; ``club`` and ``options`` are then ignored).
+    integrator : str
+        ``"etdrk4"`` (default) or ``"rk4"`` (``ClubPhysics``).
     initial_state : None, "quasi-static", "rest" or array (2m,)
         Start in quasi-static equilibrium under gravity and the initial frame acceleration (default),
         undeformed at rest relative to C, or from given modal [q, qd].
@@ -311,7 +314,7 @@ def simulate(club="driver-S", motion="default", *, dt: float = DEFAULT_DT, optio
     N = n_steps(mot.duration, dt, mot.name)
     kin = mot.kinematics(stage_times(mot.t_start, N, dt)).map(lambda a: a[None])
     frames = pack_frames(kin)
-    phys = _physics(mdl, 1, dt, full_history, parallel=False)
+    phys = _physics(mdl, 1, dt, full_history, False, integrator)
     phys.reset(frames, state=initial_state, t0=mot.t_start)
     hist = phys.step(frames, history=True)
     phys.raise_if_diverged(f"club {mdl.club.name} on motion {mot.name}")
@@ -390,7 +393,8 @@ def as_batch(motions, club: ClubSpec) -> BatchMotion:
 
 def simulate_batch(club="driver-S", motions=(), *, dt: float = DEFAULT_DT, options: ModelOptions | None = None,
                    model: ClubModel | None = None, parallel: bool = True, initial_state=None, keep: str = "impact",
-                   on_divergence: str = "raise", chunk: int = CHUNK, threads: int | None = None) -> BatchResult:
+                   on_divergence: str = "raise", chunk: int = CHUNK, threads: int | None = None,
+                   integrator: str = DEFAULT_INTEGRATOR) -> BatchResult:
     """Simulate many swings of one club together.
 
     ``motions`` is a ``BatchMotion`` (``MotionBatch``, a robot's repeats: evaluated in one vectorised
@@ -401,7 +405,7 @@ def simulate_batch(club="driver-S", motions=(), *, dt: float = DEFAULT_DT, optio
     (fastest, least memory). ``on_divergence``: "raise" (SimulationError) or "mask" (the member is
     flagged in ``status`` and the others go on). Members go in chunks of ``chunk`` (cache-sized: the
     motion is evaluated and integrated chunk by chunk) over ``threads`` workers (default: numba's
-    thread count; ``parallel=False`` means one).
+    thread count; ``parallel=False`` means one). ``dt`` and ``integrator`` as in ``simulate``.
     """
     if keep not in KEEP:
         raise ValueError(f"keep must be one of {KEEP}, got {keep!r}")
@@ -434,7 +438,7 @@ def simulate_batch(club="driver-S", motions=(), *, dt: float = DEFAULT_DT, optio
     def run(idx, inner_parallel):
         part = motions if idx.size == B else motions.subset(idx)
         frames = part.frames(np.minimum(stage_times(t0[idx, None], N, dt), t_end[idx, None]))
-        phys = _physics(mdl, idx.size, dt, keep == "all", inner_parallel)
+        phys = _physics(mdl, idx.size, dt, keep == "all", inner_parallel, integrator)
         phys.last_node[:] = N_b[idx]
         phys.reset(frames, t0=t0[idx], state=initial_state)
         h = phys.step(frames, history=True if history else "face")

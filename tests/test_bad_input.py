@@ -117,11 +117,24 @@ def test_csv_missing_columns_is_rejected(tmp_path):
         SampledGripMotion.from_csv(p)
 
 
+def violent_swing():
+    """The default downswing at 5x its speed (25x its loads): the club model diverges."""
+    from golf_env.motion import DefaultSwing, MotionBatch
+    from golf_env.motion.base import BatchMember
+
+    return BatchMember(MotionBatch(DefaultSwing(), speed_scale=np.array([5.0])), 0)
+
+
 def test_diverging_integration_raises_simulation_error():
-    # a 2 ms step is far beyond RK4's stability limit for the club's 600 Hz mode
     with pytest.raises(SimulationError) as e:
-        simulate("driver-S", "default", dt=2e-3)
+        simulate("driver-S", violent_swing())
     assert e.value.time > 0 and "diverged" in str(e.value)
+
+
+def test_classic_rk4_beyond_its_stability_bound_is_refused():
+    # a 2 ms step puts the 9th mode (296 Hz) at dt omega = 3.7, beyond classic RK4's 2.83
+    with pytest.raises(ConfigError, match=r"driver-S: field 'dt': classic RK4 is unstable.*expected dt < 1.5"):
+        simulate("driver-S", "default", dt=2e-3, integrator="rk4")
 
 
 def run_cli(*args, cwd=None):
@@ -173,8 +186,8 @@ def test_more_modes_than_the_model_has_is_refused_not_clipped():
 def test_a_diverging_swing_names_the_club_and_the_motion():
     from golf_env.dynamics.model import ModelOptions
 
-    with pytest.raises(SimulationError, match=r"club driver-S on motion default-swing.*step 0.001 s"):
-        simulate("driver-S", "default", options=ModelOptions(n_modes=12))  # the 12th mode is beyond RK4 at 1 ms
+    with pytest.raises(SimulationError, match=r"club driver-S on motion default-swing x1\[0\]; step 0.002 s"):
+        simulate("driver-S", violent_swing(), options=ModelOptions(n_modes=12))
 
 
 def test_every_printed_number_is_finite_or_the_command_fails(tmp_path):

@@ -20,7 +20,7 @@ from golf_env.motion.robot import law_torques
 from golf_env.robots import load_profile
 from golf_env.simulate import simulate
 
-ID = "golf_env/RobotSwing-v2"
+ID = "golf_env/RobotSwing-v3"
 
 
 def law_policy(env):
@@ -48,7 +48,7 @@ def rollout(env, policy, seed=0, steps=400):
     return np.array(out), r, term, trunc, info
 
 
-@pytest.mark.parametrize("env_id", [ID, "golf_env/ClubFitting-v1", "golf_env/SwingTuning-v1"])
+@pytest.mark.parametrize("env_id", [ID, "golf_env/ClubFitting-v2", "golf_env/SwingTuning-v2"])
 def test_gymnasium_and_sb3_checkers_pass_without_warnings(env_id):
     from gymnasium.utils.env_checker import check_env
     from stable_baselines3.common.env_checker import check_env as sb3_check
@@ -167,10 +167,10 @@ def test_human_mode_shows_a_live_viewer_and_close_stops_its_server():
 
 def test_registered_on_import_and_by_module_prefix():
     code = ("import golf_env, sys; assert 'gymnasium' not in sys.modules; import gymnasium as gym; "
-            "e = gym.make('golf_env/RobotSwing-v2'); print(e.spec.max_episode_steps)")
+            "e = gym.make('golf_env/RobotSwing-v3'); print(e.spec.max_episode_steps)")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.strip() == "400", r.stderr
-    code = "import gymnasium as gym; e = gym.make('golf_env:golf_env/RobotSwing-v2'); print(type(e.unwrapped).__name__)"
+    code = "import gymnasium as gym; e = gym.make('golf_env:golf_env/RobotSwing-v3'); print(type(e.unwrapped).__name__)"
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.strip() == "RobotSwingEnv", r.stderr
 
@@ -358,14 +358,14 @@ def test_gymnasium_vector_wrappers_run_on_the_next_step_vector_env():
 def test_club_fitting_v1_terminates_its_one_step_without_a_truncation_and_passes_the_checker():
     from gymnasium.utils.env_checker import check_env
 
-    env = gym.make("golf_env/ClubFitting-v1")
+    env = gym.make("golf_env/ClubFitting-v2")
     check_env(env.unwrapped)
     env.reset(seed=0)
     _, _, terminated, truncated, _ = env.step(env.action_space.sample())
     assert terminated and not truncated
 
 
-@pytest.mark.parametrize("env_id, n", [(ID, 3), ("golf_env/SwingTuning-v1", 3), ("golf_env/ClubFitting-v1", 3)])
+@pytest.mark.parametrize("env_id, n", [(ID, 3), ("golf_env/SwingTuning-v2", 3), ("golf_env/ClubFitting-v2", 3)])
 def test_bad_actions_finished_episodes_and_unknown_reset_options_are_refused(env_id, n):
     """Non-finite actions raise ValueError naming the entries; a wrong shape names the expected one;
     stepping a finished episode raises ResetNeeded until reset; unknown reset options are refused."""
@@ -385,7 +385,7 @@ def test_bad_actions_finished_episodes_and_unknown_reset_options_are_refused(env
         if term or trunc:
             done = True
             break
-        if i == 3 and env_id != "golf_env/ClubFitting-v1":  # mid-swing (RobotSwing's compiled step): the same
+        if i == 3 and env_id != "golf_env/ClubFitting-v2":  # mid-swing (RobotSwing's compiled step): the same
             t = env.physics.time.copy()
             with pytest.raises(ValueError, match=r"non-finite entries at \[\[2\]\]"):
                 env.step(np.array([0.5, 0.0, np.inf], dtype=np.float32))
@@ -449,15 +449,21 @@ def test_the_sb3_adapter_reaches_the_batch_per_member_and_refuses_a_subset():
     venv.close()
 
 
-def test_versions_keep_the_first_order_head_under_v0_and_name_v1_for_the_removed_ones():
+def test_versions_keep_their_head_and_integrator_and_name_the_newest_for_the_removed_ones():
     v0 = gym.make("golf_env/RobotSwing-v0").unwrapped
-    v1 = gym.make(ID).unwrapped
+    v3 = gym.make(ID).unwrapped
     assert v0.spec.kwargs["head_model"] == "first-order"
-    assert v0.physics.model.options.exact_head is False and v1.physics.model.options.exact_head is True
+    assert v0.physics.model.options.exact_head is False and v3.physics.model.options.exact_head is True
     assert gym.make_vec("golf_env/RobotSwing-v0", num_envs=2).metadata["autoreset_mode"] == \
         gym.vector.AutoresetMode.SAME_STEP
-    for old in ("golf_env/SwingTuning-v0", "golf_env/ClubFitting-v0"):
-        with pytest.raises(gym.error.DeprecatedEnv, match=old.replace("-v0", "-v1")):
+    # v3 steps the club once per control step by exponential RK4; the older versions twice by classic RK4
+    assert (v3.physics.k, v3.physics.club.integrator, v3.physics.club.dt) == (1, "etdrk4", 2e-3)
+    for old in ("golf_env/RobotSwing-v0", "golf_env/RobotSwing-v1", "golf_env/RobotSwing-v2"):
+        with pytest.warns(DeprecationWarning, match="out of date"):
+            ph = gym.make(old).unwrapped.physics
+        assert (ph.k, ph.club.integrator, ph.club.dt) == (2, "rk4", 1e-3), old
+    for old, new in (("golf_env/SwingTuning-v0", "-v2"), ("golf_env/ClubFitting-v0", "-v2")):
+        with pytest.raises(gym.error.DeprecatedEnv, match=old.replace("-v0", new)):
             gym.make(old)
 
 
@@ -477,8 +483,8 @@ def test_ppo_trains_on_the_batched_env():
     assert ep and all(np.isfinite(e["r"]) for e in ep)
 
 
-# ---- ClubFitting-v1 -----------------------------------------------------------------------------------
-FIT = "golf_env/ClubFitting-v1"
+# ---- ClubFitting-v2 -----------------------------------------------------------------------------------
+FIT = "golf_env/ClubFitting-v2"
 
 
 def test_club_fitting_rewards_follow_club_physics():
@@ -509,9 +515,9 @@ def test_club_fitting_rewards_follow_club_physics():
         env.step(np.array([np.nan, np.inf, -np.inf], dtype=np.float32))
 
 
-# ---- SwingTuning-v1 -----------------------------------------------------------------------------------
+# ---- SwingTuning-v2 -----------------------------------------------------------------------------------
 def test_swing_tuning_with_no_correction_is_the_profiles_swing():
-    tune = gym.make("golf_env/SwingTuning-v1", reset_noise_scale=0.0)
+    tune = gym.make("golf_env/SwingTuning-v2", reset_noise_scale=0.0)
     *_, r_t, term, _, info_t = rollout(tune, lambda obs: np.zeros(3, dtype=np.float32))
     law = gym.make(ID, reset_noise_scale=0.0)
     *_, info_l = rollout(law, law_policy(law))
@@ -560,7 +566,7 @@ def test_the_torque_laws_joint_accelerations_replay_its_swing():
     control instant, the angles to O(h^2) within each interval)."""
     from golf_env.envs.robot_swing import ACCELERATION_MAX
 
-    law = gym.make("golf_env/SwingTuning-v1", reset_noise_scale=0.0).unwrapped
+    law = gym.make("golf_env/SwingTuning-v2", reset_noise_scale=0.0).unwrapped
     law.reset(seed=0)
     states = [law.physics.joints.state[0].copy()]
     while True:

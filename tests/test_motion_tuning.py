@@ -1,4 +1,4 @@
-"""SwingTuning-v1 on a grip-motion base (a grip CSV or a recorded swing): the corrections' kinematics
+"""SwingTuning-v2 on a grip-motion base (a grip CSV or a recorded swing): the corrections' kinematics
 are consistent (analytic derivatives against finite differences), zero correction is the base swing
 exactly, the tempo speeds the club up and the roll opens the face, and both checkers pass."""
 
@@ -57,7 +57,7 @@ def recorded(tmp_path_factory):
 
 
 def test_zero_correction_is_the_recorded_swing_and_the_knobs_move_it_the_right_way(recorded):
-    env = gym.make("golf_env/SwingTuning-v1", base=str(recorded)).unwrapped
+    env = gym.make("golf_env/SwingTuning-v2", base=str(recorded)).unwrapped
     obs, _ = env.reset(seed=0)
     ref = find_impact(simulate(env.club, env.motion))
     _, r0, term, trunc, info = env.step(np.zeros(4, dtype=np.float32))
@@ -84,7 +84,7 @@ def test_motion_base_passes_both_checkers(recorded):
     from gymnasium.utils.env_checker import check_env
     from stable_baselines3.common.env_checker import check_env as sb3_check
 
-    env = gym.make("golf_env/SwingTuning-v1", base=str(recorded / "grip.csv"))
+    env = gym.make("golf_env/SwingTuning-v2", base=str(recorded / "grip.csv"))
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         check_env(env.unwrapped, skip_render_check=True)
@@ -99,4 +99,4 @@ def test_motion_base_passes_both_checkers(recorded):
     with pytest.raises(ValueError, match="non-finite entries"):
         env.unwrapped.step(np.array([np.nan, np.inf, -np.inf, 1.0], dtype=np.float32))
     with pytest.raises(Exception, match="grip CSV or a 'golf-env mocap' result folder"):
-        gym.make("golf_env/SwingTuning-v1", base=str(recorded / "none.csv"))
+        gym.make("golf_env/SwingTuning-v2", base=str(recorded / "none.csv"))

@@ -127,10 +127,10 @@ def test_diverging_member_is_masked_while_the_others_go_on(default_model):
     assert np.array_equal(phys.q[1], q1) and np.array_equal(phys.q[0], alone.q[-1]) is False
     phys.reset(kin, mask=np.array([False, True, False]))
     assert phys.status[1] == RUNNING and phys.time[1] == pytest.approx(motion.t_start)
+    violent = MotionBatch(motion, speed_scale=np.array([5.0, 5.0]))  # 5x the speed: 25x the loads
     with pytest.raises(Exception, match="diverged"):
-        simulate_batch(model=default_model, motions=MotionBatch(motion, n=2), on_divergence="raise",
-                       dt=0.02)
-    masked = simulate_batch(model=default_model, motions=MotionBatch(motion, n=2), on_divergence="mask", dt=0.02)
+        simulate_batch(model=default_model, motions=violent, on_divergence="raise")
+    masked = simulate_batch(model=default_model, motions=violent, on_divergence="mask")
     assert np.all(masked.diverged)
     assert all(not r.impact and "diverged" in r.reason for r in find_impacts(masked))
 

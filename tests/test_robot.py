@@ -284,7 +284,7 @@ def test_joint_stepper_with_torque_inputs_swings_the_flexible_club_like_the_robo
             speed_at, node = phys.club_speed()[0], int(phys.node[0])
             break
         assert np.all(np.isfinite(start))
-    ref = simulate(model=model, motion=robot, full_history=True)
+    ref = simulate(model=model, motion=robot, full_history=True, dt=1e-3)
     ref_node = int(np.searchsorted(ref.t, find_impact(ref)["time_s"]))  # the node just after the strike
     assert node == ref_node
     assert speed_at == pytest.approx(ref.club_speed[node], rel=2e-3)  # measured 0.03 %

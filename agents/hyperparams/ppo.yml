@@ -1,7 +1,7 @@
 # rl-baselines3-zoo format: keys are env ids; values the algorithm's keyword arguments plus the zoo's
-# n_envs / n_timesteps / policy (python -m rl_zoo3.train --algo ppo --env golf_env/RobotSwing-v2
+# n_envs / n_timesteps / policy (python -m rl_zoo3.train --algo ppo --env golf_env/RobotSwing-v3
 # --gym-packages golf_env --conf-file agents/hyperparams/ppo.yml). agents/train.py reads the same file.
-golf_env/RobotSwing-v2:
+golf_env/RobotSwing-v3:
   n_envs: 32
   n_timesteps: !!float 1e6
   policy: 'MlpPolicy'
@@ -29,7 +29,7 @@ golf_env/RobotSwing-v0:
   ent_coef: 0.0
   policy_kwargs: "dict(log_std_init=-1.0, net_arch=dict(pi=[128, 128], vf=[128, 128]))"
 # the residual on a robot profile's own law, per control step like RobotSwing: the same settings
-golf_env/SwingTuning-v1:
+golf_env/SwingTuning-v2:
   n_envs: 32
   n_timesteps: !!float 1e6
   policy: 'MlpPolicy'
@@ -43,7 +43,7 @@ golf_env/SwingTuning-v1:
   ent_coef: 0.0
   policy_kwargs: "dict(log_std_init=-1.0, net_arch=dict(pi=[128, 128], vf=[128, 128]))"
 # one step (one whole swing) per episode: a contextual bandit, each step a few milliseconds of simulation
-golf_env/ClubFitting-v1:
+golf_env/ClubFitting-v2:
   n_envs: 4
   n_timesteps: !!float 2e3
   policy: 'MlpPolicy'

@@ -1,5 +1,5 @@
 # rl-baselines3-zoo format (see ppo.yml)
-golf_env/RobotSwing-v2:
+golf_env/RobotSwing-v3:
   n_envs: 8
   n_timesteps: !!float 3e5
   policy: 'MlpPolicy'
@@ -27,7 +27,7 @@ golf_env/RobotSwing-v0:
   gradient_steps: 8
   policy_kwargs: "dict(log_std_init=-2.0, net_arch=[256, 256])"
 # the residual on a robot profile's own law, per control step like RobotSwing
-golf_env/SwingTuning-v1:
+golf_env/SwingTuning-v2:
   n_envs: 8
   n_timesteps: !!float 3e5
   policy: 'MlpPolicy'
@@ -41,7 +41,7 @@ golf_env/SwingTuning-v1:
   gradient_steps: 8
   policy_kwargs: "dict(log_std_init=-2.0, net_arch=[256, 256])"
 # one step (one whole swing) per episode: a contextual bandit
-golf_env/ClubFitting-v1:
+golf_env/ClubFitting-v2:
   n_envs: 2
   n_timesteps: !!float 2e3
   policy: 'MlpPolicy'

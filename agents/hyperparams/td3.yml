@@ -1,5 +1,5 @@
 # rl-baselines3-zoo format (see ppo.yml); TD3's deterministic policy explores through the zoo's action noise
-golf_env/RobotSwing-v2:
+golf_env/RobotSwing-v3:
   n_envs: 8
   n_timesteps: !!float 3e5
   policy: 'MlpPolicy'
@@ -13,7 +13,7 @@ golf_env/RobotSwing-v2:
   gradient_steps: 8
   policy_kwargs: "dict(net_arch=[256, 256])"
 # the residual on a robot profile's own law, per control step like RobotSwing
-golf_env/SwingTuning-v1:
+golf_env/SwingTuning-v2:
   n_envs: 8
   n_timesteps: !!float 3e5
   policy: 'MlpPolicy'
@@ -27,7 +27,7 @@ golf_env/SwingTuning-v1:
   gradient_steps: 8
   policy_kwargs: "dict(net_arch=[256, 256])"
 # one step (one whole swing) per episode: a contextual bandit
-golf_env/ClubFitting-v1:
+golf_env/ClubFitting-v2:
   n_envs: 2
   n_timesteps: !!float 2e3
   policy: 'MlpPolicy'

@@ -1,9 +1,35 @@
-"""Fixed-step RK4 for a batch of modal club states, with the face centre and the impact detector
-updated at every step (numba kernels).
+"""Fixed-step exponential RK4 (or classic RK4) for a batch of modal club states, with the face centre
+and the impact detector updated at every step (numba kernels).
 
 The modal system of ``ClubModel`` is
 
     q'' = F(d) - (D + G(omega)) q' - (Omega^2 + K(d)) q,
+
+(with the exact head, the head's exact inertia and the shaft's exact potential on top:
+``golf_env.dynamics.exact_head``).
+
+**Schemes** (:data:`SCHEMES`; ``ClubPhysics(integrator=...)``):
+
+* ``"etdrk4"`` (the default, at :data:`DEFAULT_STEP` ["etdrk4"] = 2 ms): each mode's own damped
+  oscillator ``q_i'' = -omega_i^2 q_i - D_i q_i'`` (the diagonal of the linear model, ``L``) is
+  integrated exactly and everything else, ``N(t, q, q') = q'' + omega^2 q + D q'`` (the drive, the
+  coupling terms, the exact head), by Krogstad's fourth-order exponential Runge-Kutta method with the
+  same four stage evaluations as RK4: S. Krogstad (2005), *Generalized integrating factor methods for
+  stiff PDEs*, J. Comput. Phys. 203:72-88 (its "ETDRK4-B")::
+
+      a = E(h/2) y + h/2 phi1(h/2) N(y)
+      b = a + h phi2(h/2) (N(a) - N(y))
+      c = E(h) y + h phi1(h) N(y) + 2 h phi2(h) (N(b) - N(y))
+      y+ = E(h) y + h [(phi1 - 3 phi2 + 4 phi3) N(y) + 2 (phi2 - 2 phi3) (N(a) + N(b)) + (4 phi3 - phi2) N(c)]
+
+  with ``E(t) = exp(t L)`` and ``phi_k(t) = phi_k(t L)`` 2x2 per mode (``etd_coefficients``). The top
+  modes (~300 Hz) no longer bound the step (RK4 is stable only for h omega < 2.83: 1.5 ms), and a
+  mode under a constant load is integrated exactly. Measured on the 32 validation cases (4 drivers x 8
+  motions, undamped from rest) against classic RK4 at 0.125 ms: at 2 ms every impact metric within
+  4.2e-4 deg, 1.1e-4 m/s and 2.6e-3 mm (classic RK4 at 1 ms: 4.0e-3 deg, 5.4e-4 m/s, 2.3e-3 mm);
+  at 3 ms 4.0e-3 deg and 0.014 mm; Cox & Matthews' ETDRK4 (J. Comput. Phys. 176:430, 2002), whose
+  stage c reuses a, was ten times less accurate at 2 ms (4.1e-3 deg, 0.048 mm) and was not kept.
+* ``"rk4"``: classic RK4 (the default before; kept for the environments' older versions), at 1 ms.
 
 with the drive coefficients ``d(t)`` (``golf_env.dynamics.drive``) computed here from the club
 frame's kinematics at every RK4 stage time: an interval of ``k`` steps needs ``2k + 1`` samples
@@ -50,6 +76,17 @@ LANES = 64
 BLAS_MIN = 8
 #: the slow-minimum threshold of the top-of-backswing rule (fraction of the peak face speed)
 SLOW_FRACTION = 0.05
+
+#: the integrators of the kernel (module docstring), the first the default
+SCHEMES = ("etdrk4", "rk4")
+#: each scheme's default step (s)
+DEFAULT_STEP = {"etdrk4": 2e-3, "rk4": 1e-3}
+#: classic RK4's stability bound on h omega for an undamped oscillator (2 sqrt 2)
+RK4_LIMIT = 2.0 * np.sqrt(2.0)
+# columns of etd_coefficients (per mode): E(h/2) and E(h) (2x2, row-major), then the second columns
+# (q and q' rows) of phi1(h/2), phi2(h/2), phi1(h), phi2(h) and the update's W1, W2, W3
+ETD_EH, ETD_E, ETD_P1H, ETD_P2H, ETD_P1, ETD_P2, ETD_W1, ETD_W2, ETD_W3 = 0, 4, 8, 10, 12, 14, 16, 18, 20
+N_ETD = 22
 
 # member status codes
 RUNNING, DIVERGED, STOPPED = 0, 1, 2
@@ -312,7 +349,7 @@ def _integrate(y, ydd, minv, k0, status, di, df, yprev, Yc,
                fr, g, h, first,
                w2, damp, Kf, KfT, Ff, FfT, Gf, GfT,
                pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L,
-               xpack,
+               xpack, etd,
                ball_radius, window, stop_after, strike_speed, last,
                Y, Ydd, Dn, FTr, n_done, dcur, kcur, dnorm, lanes, c_lo, c_hi):
     """Advance every RUNNING member of the chunks ``c_lo`` to ``c_hi`` (exclusive; chunk c holds the
@@ -417,29 +454,76 @@ def _integrate(y, ydd, minv, k0, status, di, df, yprev, Yc,
                 _accel(L, q, v, w2, Aw, Gw, fw, a1)
             else:
                 _stage(b0, L, fr[2 * n - 1], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
-                for p in range(m * L):
-                    v2[p] = v[p] + hh * a1[p]
-                    qt[p] = q[p] + hh * v[p]
-                _accel(L, qt, v2, w2, Aw, Gw, fw, a2)
-                if xv is not None:  # the exact head's accelerations from the headless ones (a compile-time branch)
-                    exact_head_accel(L, qt, v2, dn, xv, a2, xs, False)
-                for p in range(m * L):
-                    v3[p] = v[p] + hh * a2[p]
-                    qt[p] = q[p] + hh * v2[p]
-                _accel(L, qt, v3, w2, Aw, Gw, fw, a3)
-                if xv is not None:
-                    exact_head_accel(L, qt, v3, dn, xv, a3, xs, False)
-                _stage(b0, L, fr[2 * n], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
-                for p in range(m * L):
-                    vt[p] = v[p] + h * a3[p]
-                    qt[p] = q[p] + h * v3[p]
-                _accel(L, qt, vt, w2, Aw, Gw, fw, a4)
-                if xv is not None:
-                    exact_head_accel(L, qt, vt, dn, xv, a4, xs, False)
-                for p in range(m * L):
-                    q[p] += h / 6.0 * (v[p] + 2.0 * v2[p] + 2.0 * v3[p] + vt[p])
-                    v[p] += h / 6.0 * (a1[p] + 2.0 * a2[p] + 2.0 * a3[p] + a4[p])
-                _accel(L, q, v, w2, Aw, Gw, fw, a1)
+                if etd.shape[0] > 0:  # Krogstad's ETDRK4 on the modes' damped oscillators (module docstring)
+                    for i in range(m):  # stage a = E(h/2) y + h/2 phi1(h/2) N(y)
+                        for l in range(L):
+                            p = i * L + l
+                            n1 = a1[p] + w2[i] * q[p] + damp[i] * v[p]
+                            qt[p] = etd[i, ETD_EH] * q[p] + etd[i, ETD_EH + 1] * v[p] + hh * etd[i, ETD_P1H] * n1
+                            v2[p] = etd[i, ETD_EH + 2] * q[p] + etd[i, ETD_EH + 3] * v[p] + hh * etd[i, ETD_P1H + 1] * n1
+                    _accel(L, qt, v2, w2, Aw, Gw, fw, a2)
+                    if xv is not None:
+                        exact_head_accel(L, qt, v2, dn, xv, a2, xs, False)
+                    for i in range(m):  # N(a); stage b = a + h phi2(h/2) (N(a) - N(y))
+                        for l in range(L):
+                            p = i * L + l
+                            a2[p] += w2[i] * qt[p] + damp[i] * v2[p]
+                            dN = a2[p] - (a1[p] + w2[i] * q[p] + damp[i] * v[p])
+                            qt[p] += h * etd[i, ETD_P2H] * dN
+                            v3[p] = v2[p] + h * etd[i, ETD_P2H + 1] * dN
+                    _accel(L, qt, v3, w2, Aw, Gw, fw, a3)
+                    if xv is not None:
+                        exact_head_accel(L, qt, v3, dn, xv, a3, xs, False)
+                    _stage(b0, L, fr[2 * n], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
+                    for i in range(m):  # N(b); stage c = E(h) y + h phi1(h) N(y) + 2 h phi2(h) (N(b) - N(y))
+                        for l in range(L):
+                            p = i * L + l
+                            a3[p] += w2[i] * qt[p] + damp[i] * v3[p]
+                            n1 = a1[p] + w2[i] * q[p] + damp[i] * v[p]
+                            dN = 2.0 * (a3[p] - n1)
+                            qt[p] = (etd[i, ETD_E] * q[p] + etd[i, ETD_E + 1] * v[p]
+                                     + h * (etd[i, ETD_P1] * n1 + etd[i, ETD_P2] * dN))
+                            vt[p] = (etd[i, ETD_E + 2] * q[p] + etd[i, ETD_E + 3] * v[p]
+                                     + h * (etd[i, ETD_P1 + 1] * n1 + etd[i, ETD_P2 + 1] * dN))
+                    _accel(L, qt, vt, w2, Aw, Gw, fw, a4)
+                    if xv is not None:
+                        exact_head_accel(L, qt, vt, dn, xv, a4, xs, False)
+                    for i in range(m):  # y' = E(h) y + h (W1 N(y) + W2 (N(a) + N(b)) + W3 N(c))
+                        for l in range(L):
+                            p = i * L + l
+                            n1 = a1[p] + w2[i] * q[p] + damp[i] * v[p]
+                            n23 = a2[p] + a3[p]
+                            n4 = a4[p] + w2[i] * qt[p] + damp[i] * vt[p]
+                            qn = etd[i, ETD_E] * q[p] + etd[i, ETD_E + 1] * v[p] + h * (
+                                etd[i, ETD_W1] * n1 + etd[i, ETD_W2] * n23 + etd[i, ETD_W3] * n4)
+                            v[p] = etd[i, ETD_E + 2] * q[p] + etd[i, ETD_E + 3] * v[p] + h * (
+                                etd[i, ETD_W1 + 1] * n1 + etd[i, ETD_W2 + 1] * n23 + etd[i, ETD_W3 + 1] * n4)
+                            q[p] = qn
+                    _accel(L, q, v, w2, Aw, Gw, fw, a1)
+                else:  # classic RK4
+                    for p in range(m * L):
+                        v2[p] = v[p] + hh * a1[p]
+                        qt[p] = q[p] + hh * v[p]
+                    _accel(L, qt, v2, w2, Aw, Gw, fw, a2)
+                    if xv is not None:  # the exact head's accelerations from the headless ones (a compile-time branch)
+                        exact_head_accel(L, qt, v2, dn, xv, a2, xs, False)
+                    for p in range(m * L):
+                        v3[p] = v[p] + hh * a2[p]
+                        qt[p] = q[p] + hh * v2[p]
+                    _accel(L, qt, v3, w2, Aw, Gw, fw, a3)
+                    if xv is not None:
+                        exact_head_accel(L, qt, v3, dn, xv, a3, xs, False)
+                    _stage(b0, L, fr[2 * n], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
+                    for p in range(m * L):
+                        vt[p] = v[p] + h * a3[p]
+                        qt[p] = q[p] + h * v3[p]
+                    _accel(L, qt, vt, w2, Aw, Gw, fw, a4)
+                    if xv is not None:
+                        exact_head_accel(L, qt, vt, dn, xv, a4, xs, False)
+                    for p in range(m * L):
+                        q[p] += h / 6.0 * (v[p] + 2.0 * v2[p] + 2.0 * v3[p] + vt[p])
+                        v[p] += h / 6.0 * (a1[p] + 2.0 * a2[p] + 2.0 * a3[p] + a4[p])
+                    _accel(L, q, v, w2, Aw, Gw, fw, a1)
             if xv is not None:  # (both branches) the node's exact-head accelerations, its mass factored anew
                 exact_head_accel(L, q, v, dn, xv, a1, xs, True)
             # per-member bookkeeping at node n of the interval (global node k0 + n)
@@ -524,6 +608,37 @@ if _HAVE_NUMBA:
     integrate_serial = numba.njit(cache=True, nogil=True)(_integrate)
 else:  # pragma: no cover
     integrate_serial = _integrate
+
+
+def _phi(A, t):
+    """exp(t A) and phi_1, phi_2, phi_3 (t A) of a 2x2 A, from one exponential of the augmented matrix
+    [[t A, I, 0, 0], [0, 0, I, 0], [0, 0, 0, I], 0] (no cancellation for small t A)."""
+    from scipy.linalg import expm
+
+    Z = np.zeros((8, 8))
+    Z[:2, :2] = t * A
+    for k in range(3):
+        Z[2 * k:2 * k + 2, 2 * k + 2:2 * k + 4] = np.eye(2)
+    X = expm(Z)
+    return X[:2, :2], X[:2, 2:4], X[:2, 4:6], X[:2, 6:8]
+
+
+def etd_coefficients(omega2, damping, h: float) -> np.ndarray:
+    """(m, N_ETD) the ETDRK4 coefficients of each mode's oscillator L = [[0, 1], [-omega_i^2, -D_i]] for
+    the step h (s): columns ``ETD_*`` (module docstring). Only the second columns of the phi functions
+    are kept: N acts on the velocity alone."""
+    w2, d = np.asarray(omega2, dtype=float), np.asarray(damping, dtype=float)
+    out = np.zeros((w2.size, N_ETD))
+    for i in range(w2.size):
+        A = np.array([[0.0, 1.0], [-w2[i], -d[i]]])
+        Eh, P1h, P2h, _ = _phi(A, 0.5 * h)
+        E, P1, P2, P3 = _phi(A, h)
+        out[i, ETD_EH:ETD_EH + 4] = Eh.ravel()
+        out[i, ETD_E:ETD_E + 4] = E.ravel()
+        for col, P in ((ETD_P1H, P1h), (ETD_P2H, P2h), (ETD_P1, P1), (ETD_P2, P2), (ETD_W1, P1 - 3 * P2 + 4 * P3),
+                       (ETD_W2, 2 * (P2 - 2 * P3)), (ETD_W3, 4 * P3 - P2)):
+            out[i, col:col + 2] = P[:, 1]
+    return out
 
 
 def system_arrays(model):

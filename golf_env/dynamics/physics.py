@@ -28,9 +28,13 @@ from golf_env.dynamics.exact_head import exact_pack
 from golf_env.dynamics.drive import FRAME, N_COEFF, N_DRIVE, FrameKinematics, drives_of_frames, pack_frames
 from golf_env.dynamics.model import ClubModel
 from golf_env.dynamics.outputs import club_energies, grip_wrench, head_rotation, shaft_centreline
-from golf_env.errors import SimulationError
+from golf_env.errors import ConfigError, SimulationError
 
-DEFAULT_DT = 1e-3  # s
+#: the default integrator (``integrator.SCHEMES``) and its step (s)
+DEFAULT_INTEGRATOR = ig.SCHEMES[0]
+DEFAULT_DT = ig.DEFAULT_STEP[DEFAULT_INTEGRATOR]
+
+
 #: a crossing slower than this (m/s) never stops a swing early (a waggle or a slow pass at address)
 STRIKE_SPEED_MIN = 5.0
 
@@ -82,7 +86,7 @@ class History:
 
 
 class ClubPhysics:
-    """n clubs of one model, advanced together with fixed-step RK4.
+    """n clubs of one model, advanced together with a fixed-step integrator (exponential RK4 by default).
 
     Parameters
     ----------
@@ -90,7 +94,11 @@ class ClubPhysics:
     n : int
         Batch size.
     dt : float
-        RK4 step (s).
+        Step (s; default 2 ms, the default integrator's).
+    integrator : str
+        ``"etdrk4"`` (default: each mode's oscillator exact, the rest fourth order) or ``"rk4"`` (classic
+        RK4, stable only while dt times the top mode's angular frequency stays below 2.83: a ConfigError
+        says so otherwise); ``golf_env.dynamics.integrator``.
     ball_radius, window : float
         The impact rule's numbers (m) for the streaming detector.
     parallel : bool, optional
@@ -105,12 +113,20 @@ class ClubPhysics:
     """
 
     def __init__(self, model: ClubModel, n: int = 1, dt: float = DEFAULT_DT, ball_radius: float = BALL_RADIUS,
-                 window: float = IMPACT_WINDOW, parallel: bool | None = None, lanes: int = ig.LANES):
+                 window: float = IMPACT_WINDOW, parallel: bool | None = None, lanes: int = ig.LANES,
+                 integrator: str = DEFAULT_INTEGRATOR):
         if n < 1:
             raise ValueError(f"ClubPhysics needs n >= 1 members, got {n}")
         if not dt > 0:
             raise ValueError(f"dt must be positive, got {dt}")
-        self.model, self.n, self.dt = model, int(n), float(dt)
+        if integrator not in ig.SCHEMES:
+            raise ValueError(f"integrator must be one of {', '.join(ig.SCHEMES)}, got {integrator!r}")
+        w_top = float(np.sqrt(np.max(model.omega2)))
+        if integrator == "rk4" and dt * w_top >= ig.RK4_LIMIT:
+            raise ConfigError(f"classic RK4 is unstable at this step for the club's top mode ({w_top / (2 * np.pi):.0f} "
+                              f"Hz: dt omega = {dt * w_top:.2f}, the bound 2.83): expected dt < {ig.RK4_LIMIT / w_top:.2e}"
+                              f" s, or integrator 'etdrk4'", model.club.name, "dt")
+        self.model, self.n, self.dt, self.integrator = model, int(n), float(dt), integrator
         self.ball_radius, self.window = float(ball_radius), float(window)
         self.lanes = int(lanes)
         self.parallel = (n > lanes) if parallel is None else bool(parallel)
@@ -140,11 +156,13 @@ class ClubPhysics:
         self.last_node = np.full(n, np.iinfo(np.int64).max, dtype=np.int64)
         # the kernel's arguments that are the same arrays at every call (updated in place)
         self._exact = model.derived("exact_pack", lambda: exact_pack(model))  # None: the linear model's head
+        self._etd = (model.derived(("etd", self.dt), lambda: ig.etd_coefficients(model.omega2, model.damping, self.dt))
+                     if integrator == "etdrk4" else np.zeros((0, ig.N_ETD)))
         #: the exact head's inverse mass matrix at each member's current node (kept for its next step)
         self._minv = np.zeros((n, m, m) if self._exact is not None else (0, m, m))
         self._state = (self.y, self.ydd, self._minv, self.node, self.status, self._di, self._df, self._yprev,
                        self.bracket)
-        self._const = (*self._sys, *self._pm, self._exact, self.ball_radius, self.window)
+        self._const = (*self._sys, *self._pm, self._exact, self._etd, self.ball_radius, self.window)
         self._outs = (self._n_done, self._dcur, self._kcur, self._dnorm)
 
     # ---- state -----------------------------------------------------------------------------------

@@ -39,3 +39,12 @@ def check_running(done: bool, env_id: str) -> None:
     """Gymnasium's ResetNeeded when the episode has ended: step again only after ``reset``."""
     if done:
         raise gym.error.ResetNeeded(f"{env_id}: the episode has ended; call reset() before step()")
+
+
+def check_integrator(integrator) -> str:
+    """The club integrator's name (``golf_env.dynamics.integrator.SCHEMES``), or a Gymnasium error."""
+    from golf_env.dynamics.integrator import SCHEMES
+
+    if integrator not in SCHEMES:
+        raise gym.error.Error(f"integrator must be one of {list(SCHEMES)}, got {integrator!r}")
+    return integrator

@@ -1,4 +1,4 @@
-"""``golf_env/ClubFitting-v1``: one step of club fitting. Given a swing, choose the shaft's stiffness
+"""``golf_env/ClubFitting-v2``: one step of club fitting. Given a swing, choose the shaft's stiffness
 and the head's CG depth and loft; the ball's carry and line are the reward.
 
 The swing is a robot profile set up on the base club (calibrated to its target speed on it); the
@@ -16,6 +16,8 @@ from gymnasium.utils import EzPickle
 from golf_env.ball.flight import Air, fly
 from golf_env.ball.launch import strike_launch
 from golf_env.club.catalog import load_club
+from golf_env.dynamics.physics import DEFAULT_DT, DEFAULT_INTEGRATOR
+from golf_env.envs.checks import check_integrator
 from golf_env.envs.one_swing import OneSwingEnv
 from golf_env.errors import GolfEnvError
 from golf_env.impact import METRICS, impact_table
@@ -71,8 +73,10 @@ class ClubFittingEnv(OneSwingEnv, EzPickle):
     | `humidity_pct`, `wind_mps`, `wind_from_deg` | float | `0, 0, 0` | humidity (%), wind at 10 m and where it blows from (0 = head wind, 90 = from the right) |
     | `render_mode` | str | `None` | `"rgb_array"` or `"human"`: the last swing's club at the strike |
     | `width`, `height`, `camera` | int, int, str | `480, 360, "face-on"` | `rgb_array` frames |
+    | `sim_dt`, `integrator` | float, str | `2e-3, "etdrk4"` | the club's step (s) and integrator (as `RobotSwing-v3`) |
 
     ## Version History
+    * v2: the club integrated by exponential RK4 at 2 ms (`integrator`, `sim_dt`; v1: classic RK4 at 1 ms).
     * v1: the exact head (the club model's default); its one step terminates without a TimeLimit
       truncation (v0 returned both).
     * v0: initial version (the first-order head); gone: `gym.make` names v1.
@@ -83,15 +87,16 @@ class ClubFittingEnv(OneSwingEnv, EzPickle):
                  offline_weight: float = 0.02, miss_penalty: float = 1.0, temperature_c: float = 15.0,
                  altitude_m: float = 0.0, render_mode: str | None = None, width: int = 480, height: int = 360,
                  camera: str = "face-on", humidity_pct: float = 0.0, wind_mps: float = 0.0,
-                 wind_from_deg: float = 0.0):
+                 wind_from_deg: float = 0.0, sim_dt: float = DEFAULT_DT, integrator: str = DEFAULT_INTEGRATOR):
         EzPickle.__init__(self, club, profile, ei_scale_range, cg_depth_range_mm, loft_range_deg, carry_weight,
                           offline_weight, miss_penalty, temperature_c, altitude_m, render_mode, width, height, camera,
-                          humidity_pct, wind_mps, wind_from_deg)
+                          humidity_pct, wind_mps, wind_from_deg, sim_dt, integrator)
+        self._sim = {"dt": float(sim_dt), "integrator": check_integrator(integrator)}
         self._init_rendering(render_mode, width, height, camera)
         self._shown = None  # the swing render() draws: the base club's until a step fits one
         self.profile = load_profile(profile)
         self.base = self.profile.mounted(load_club(club))
-        self.cal = self.profile.calibrate(self.base)
+        self.cal = self.profile.calibrate(self.base, **self._sim)
         self.ranges = (tuple(map(float, ei_scale_range)), tuple(map(float, cg_depth_range_mm)),
                        tuple(map(float, loft_range_deg)))
         if not 0 < self.ranges[0][0] < self.ranges[0][1]:
@@ -130,7 +135,7 @@ class ClubFittingEnv(OneSwingEnv, EzPickle):
         """Impact, launch and flight of the profile's robot, as set up on the base club, swinging ``club``."""
         cal = self.cal
         robot = self.profile.robot(club, cal.scale, cal.placement, cal.attack_input_deg)
-        result = simulate(club, robot)
+        result = simulate(club, robot, **self._sim)
         self._shown = result
         table = impact_table(result)
         if not table.impact[0]:

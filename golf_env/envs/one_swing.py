@@ -1,4 +1,4 @@
-"""The common frame of the one-step environments (``ClubFitting-v1``, ``SwingTuning-v1`` on a recorded
+"""The common frame of the one-step environments (``ClubFitting-v2``, ``SwingTuning-v2`` on a recorded
 base): each step is one whole simulated swing; the observation is the same every episode; the
 render modes draw the last swing's club at its strike (the base swing's before any step)."""
 

@@ -25,7 +25,8 @@ from golf_env.constants import BALL_RADIUS
 from golf_env.dynamics import ClubPhysics
 from golf_env.dynamics.drive import FRAME
 from golf_env.dynamics.integrator import DI_CROSS, integrate_serial
-from golf_env.dynamics.physics import DIVERGED, STEPPER_DONE, STEPPER_FACE, STOPPED, thread_pool
+from golf_env.dynamics.physics import (DEFAULT_DT, DEFAULT_INTEGRATOR, DIVERGED, STEPPER_DONE, STEPPER_FACE, STOPPED,
+                                      thread_pool)
 from golf_env.impact import HEAD_STATE, METRICS, polish_strikes
 from golf_env.motion.robot import PendulumJoints, pendulum_advance, rig_joint_frames
 from golf_env.motion.splines import cubic_hermite_root, quintic_hermite_state
@@ -53,9 +54,13 @@ class SwingRobotPhysics:
         The calibrated robot whose rig, pendulum parameters and top-of-backswing pose are used.
     n : int
     sim_dt : float
-        The club's RK4 step (s).
+        The club's integrator step (s).
     ctrl_dt : float
         The control interval (s), a whole number of ``sim_dt``.
+    action_mode, options : str, ModelOptions
+        The actions' meaning (``ACTION_MODES``) and the club model's options.
+    integrator : str
+        The club's integrator (``ClubPhysics``).
 
     State (leading axis n): ``joints.state`` (arm angle, club angle, their rates; rad, rad/s),
     ``roll`` and ``roll_rate`` (rad, rad/s), ``time`` (s from the top), ``club`` (the ClubPhysics),
@@ -68,8 +73,8 @@ class SwingRobotPhysics:
     #: the same numbers, tests/test_envs.py)
     compiled_step = True
 
-    def __init__(self, club, robot, n: int = 1, sim_dt: float = 1e-3, ctrl_dt: float = 2e-3,
-                 action_mode: str = "torque", options=None):
+    def __init__(self, club, robot, n: int = 1, sim_dt: float = DEFAULT_DT, ctrl_dt: float = 2e-3,
+                 action_mode: str = "torque", options=None, integrator: str = DEFAULT_INTEGRATOR):
         k = ctrl_dt / sim_dt
         if not (k >= 1 and abs(k - round(k)) < 1e-9):
             raise ValueError(f"ctrl_dt ({ctrl_dt} s) must be a whole number of sim_dt ({sim_dt} s)")
@@ -82,11 +87,11 @@ class SwingRobotPhysics:
         self.rig = robot.rig
         drive = robot.drive
         self.model = model_for(club, options)  # (options: the club model's ModelOptions, default its own)
-        # the joints' RK4 at the club's half step (the stage spacing): 0.5 ms, ~1e-6 rad on a swing
+        # the joints' RK4 at the club's half step (the stage spacing): 1 ms at the default 2 ms
         self.joints = PendulumJoints(club, self.rig.plane, self.rig.arm_length, arm_mass=drive.arm_mass,
                                      arm_inertia=drive.arm_inertia, n=self.n, substep=0.5 * self.sim_dt)
         self.top = np.array([drive.arm_top, drive.arm_top + drive.beta0, 0.0, 0.0])
-        self.club = ClubPhysics(self.model, self.n, self.sim_dt)
+        self.club = ClubPhysics(self.model, self.n, self.sim_dt, integrator=integrator)
         self.club.stop_after = 2
         n_s = 2 * self.k + 1
         self._stage = 0.5 * self.sim_dt * np.arange(n_s)

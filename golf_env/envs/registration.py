@@ -13,11 +13,18 @@ import importlib.abc
 import importlib.util
 import sys
 
-ROBOT_SWING = "golf_env/RobotSwing-v2"
+ROBOT_SWING = "golf_env/RobotSwing-v3"
+#: the shaft's break strain on classic RK4 at 1 ms, kept as it was
+ROBOT_SWING_V2 = "golf_env/RobotSwing-v2"
 #: the exact head without the shaft's break strain (a violent swing could diverge instead), kept as it was
 ROBOT_SWING_V1 = "golf_env/RobotSwing-v1"
-CLUB_FITTING = "golf_env/ClubFitting-v1"
-SWING_TUNING = "golf_env/SwingTuning-v1"
+CLUB_FITTING = "golf_env/ClubFitting-v2"
+SWING_TUNING = "golf_env/SwingTuning-v2"
+#: the versions before the exponential integrator, kept as they were (classic RK4 at 1 ms)
+CLUB_FITTING_V1 = "golf_env/ClubFitting-v1"
+SWING_TUNING_V1 = "golf_env/SwingTuning-v1"
+#: the club's integration of every version before v3 (RobotSwing) and v2 (the others)
+RK4_1MS = {"sim_dt": 1e-3, "integrator": "rk4"}
 #: the first-order head's RobotSwing, kept as it was for the policies trained on it (the shipped PPO)
 ROBOT_SWING_V0 = "golf_env/RobotSwing-v0"
 #: control steps of an episode before truncation: a safety net beyond the task's own time limit
@@ -28,36 +35,48 @@ VERSIONS = {
     ROBOT_SWING_V0: "the first-order head (head_model='first-order'), same-step autoreset in the vector env",
     ROBOT_SWING_V1: "the exact head (the club model's default since it became one), Gymnasium's vector info "
                     "(impact metrics nested, NEXT_STEP autoreset by default)",
-    ROBOT_SWING: "the shaft breaks: a bending strain past BREAK_STRAIN (0.8 %) ends the episode as a failure, "
-                 "'overload', with the whole miss penalty (v1 went on until the model diverged)",
-    SWING_TUNING: "the exact head; v0 (the first-order head) is gone: Gymnasium names v1 when v0 is asked for",
-    CLUB_FITTING: "the exact head, terminated without a TimeLimit truncation on its one step; v0 is gone",
+    ROBOT_SWING_V2: "the shaft breaks: a bending strain past BREAK_STRAIN (0.8 %) ends the episode as a failure, "
+                    "'overload', with the whole miss penalty (v1 went on until the model diverged)",
+    ROBOT_SWING: "the club integrated by exponential RK4 at 2 ms (integrator='etdrk4', sim_dt=2e-3: one club step "
+                 "per control step; v2 and older: classic RK4 at 1 ms), and the robot calibrated with it",
+    SWING_TUNING_V1: "the exact head; v0 (the first-order head) is gone: Gymnasium names v1 when v0 is asked for",
+    CLUB_FITTING_V1: "the exact head, terminated without a TimeLimit truncation on its one step; v0 is gone",
+    SWING_TUNING: "the club integrated by exponential RK4 at 2 ms (v1: classic RK4 at 1 ms)",
+    CLUB_FITTING: "the club integrated by exponential RK4 at 2 ms (v1: classic RK4 at 1 ms)",
 }
 
 
 def register_envs() -> None:
     """Register every environment id (idempotent). SwingTuning-v0 and ClubFitting-v0 are not registered:
-    Gymnasium's own DeprecatedEnv error then names their v1."""
+    Gymnasium's own DeprecatedEnv error then names their newest version."""
     import gymnasium as gym
 
     if ROBOT_SWING not in gym.registry:
         gym.register(id=ROBOT_SWING, entry_point="golf_env.envs.robot_swing:RobotSwingEnv",
                      vector_entry_point="golf_env.envs.robot_swing:RobotSwingVectorEnv",
                      max_episode_steps=ROBOT_SWING_STEPS)
+    if ROBOT_SWING_V2 not in gym.registry:
+        gym.register(id=ROBOT_SWING_V2, entry_point="golf_env.envs.robot_swing:RobotSwingEnv",
+                     vector_entry_point="golf_env.envs.robot_swing:RobotSwingVectorEnv",
+                     max_episode_steps=ROBOT_SWING_STEPS, kwargs=dict(RK4_1MS))
     if ROBOT_SWING_V1 not in gym.registry:
         gym.register(id=ROBOT_SWING_V1, entry_point="golf_env.envs.robot_swing:RobotSwingEnv",
                      vector_entry_point="golf_env.envs.robot_swing:RobotSwingVectorEnv",
-                     max_episode_steps=ROBOT_SWING_STEPS, kwargs={"break_strain": None})
+                     max_episode_steps=ROBOT_SWING_STEPS, kwargs={"break_strain": None, **RK4_1MS})
     if ROBOT_SWING_V0 not in gym.registry:
         gym.register(id=ROBOT_SWING_V0, entry_point="golf_env.envs.robot_swing:RobotSwingEnv",
                      vector_entry_point="golf_env.envs.robot_swing:vector_v0",
-                     max_episode_steps=ROBOT_SWING_STEPS, kwargs={"head_model": "first-order", "break_strain": None})
-    if SWING_TUNING not in gym.registry:
-        gym.register(id=SWING_TUNING, entry_point="golf_env.envs.swing_tuning:make",
-                     vector_entry_point="golf_env.envs.vector:swing_tuning", max_episode_steps=ROBOT_SWING_STEPS)
-    if CLUB_FITTING not in gym.registry:
-        gym.register(id=CLUB_FITTING, entry_point="golf_env.envs.club_fitting:ClubFittingEnv",
-                     vector_entry_point="golf_env.envs.vector:club_fitting")
+                     max_episode_steps=ROBOT_SWING_STEPS,
+                     kwargs={"head_model": "first-order", "break_strain": None, **RK4_1MS})
+    for sid, kw in ((SWING_TUNING, {}), (SWING_TUNING_V1, RK4_1MS)):
+        if sid not in gym.registry:
+            gym.register(id=sid, entry_point="golf_env.envs.swing_tuning:make",
+                         vector_entry_point="golf_env.envs.vector:swing_tuning", max_episode_steps=ROBOT_SWING_STEPS,
+                         kwargs=dict(kw))
+    for cid, kw in ((CLUB_FITTING, {}), (CLUB_FITTING_V1, RK4_1MS)):
+        if cid not in gym.registry:
+            gym.register(id=cid, entry_point="golf_env.envs.club_fitting:ClubFittingEnv",
+                         vector_entry_point="golf_env.envs.vector:club_fitting", kwargs=dict(kw))
 
 
 class _AfterGymnasium(importlib.abc.MetaPathFinder):

@@ -1,4 +1,4 @@
-"""``golf_env/RobotSwing-v2``: a policy drives the swing robot from the top of the backswing.
+"""``golf_env/RobotSwing-v3``: a policy drives the swing robot from the top of the backswing.
 
 The physics (``golf_env.envs.physics.SwingRobotPhysics``) is the passive-wrist robot of a profile
 holding a flexible club; the task (``SwingTask``) turns its state into observations, rewards and
@@ -21,8 +21,8 @@ from golf_env.club.catalog import load_club
 from golf_env.club.shaft import BREAK_STRAIN
 from golf_env.constants import MPH
 from golf_env.dynamics.model import DEFAULT_HEAD, HEAD_MODELS, MAX_TIP_SLOPE_DEG, ModelOptions, shaft_loads_kernel
-from golf_env.dynamics.physics import DIVERGED
-from golf_env.envs.checks import check_options, check_running, checked_action
+from golf_env.dynamics.physics import DEFAULT_DT, DEFAULT_INTEGRATOR, DIVERGED
+from golf_env.envs.checks import check_integrator, check_options, check_running, checked_action
 from golf_env.envs.physics import (ACTION_MODES, INTERVAL_COUNT, INTERVAL_LIVE, INTERVAL_TAU, INTERVAL_W1,
                                    SwingRobotPhysics, robot_interval)
 from golf_env.envs.rendering import RENDER_MODES, EnvRenderer
@@ -419,9 +419,11 @@ def joint_actions(hub, wrist, roll_rate, scales) -> np.ndarray:
 def _arguments(club, profile, sim_dt, ctrl_dt, target_speed_mph, target_face_deg, target_path_deg, speed_weight,
                face_weight, path_weight, strike_weight, miss_penalty, shaping_weight, time_limit, hub_torque_max,
                wrist_torque_max, roll_rate_max, reset_noise_scale, action_mode="torque",
-               acceleration_max=ACCELERATION_MAX, head_model=DEFAULT_HEAD, break_strain=BREAK_STRAIN):
+               acceleration_max=ACCELERATION_MAX, head_model=DEFAULT_HEAD, break_strain=BREAK_STRAIN,
+               integrator=DEFAULT_INTEGRATOR):
     """The common construction of both env classes: (club, robot, task, action scales, noise, the club
-    model's options)."""
+    model's options); the robot is calibrated with the club's own step and integrator."""
+    check_integrator(integrator)
     if head_model not in HEAD_MODELS:
         raise gym.error.Error(f"head_model must be one of {list(HEAD_MODELS)}, got {head_model!r}")
     if break_strain is not None and not (isinstance(break_strain, (int, float)) and 0.0 < break_strain < 0.1):
@@ -431,7 +433,7 @@ def _arguments(club, profile, sim_dt, ctrl_dt, target_speed_mph, target_face_deg
     if prof.style != "passive-wrist":
         raise gym.error.Error(f"RobotSwing drives a passive-wrist robot; profile {prof.name!r} is {prof.style}")
     spec = prof.mounted(spec)
-    cal = prof.calibrate(spec)
+    cal = prof.calibrate(spec, dt=sim_dt, integrator=integrator)
     robot = prof.robot(spec, cal.scale, cal.placement, cal.attack_input_deg)
     drive = robot.drive
     target = (target_speed_mph * MPH) if target_speed_mph else prof.target_speed
@@ -457,8 +459,9 @@ _DOC_ARGS = """
     |---|---|---|---|
     | `club` | str | `"driver-S"` | catalogue name or club YAML |
     | `profile` | str | `"iron-byron"` | passive-wrist robot profile: its rig, pendulum and calibrated placement |
-    | `sim_dt` | float | `1e-3` | the club's RK4 step (s) |
+    | `sim_dt` | float | `2e-3` | the club's integrator step (s) |
     | `ctrl_dt` | float | `2e-3` | the control interval (s), a multiple of `sim_dt` (250-1000 Hz) |
+    | `integrator` | str | `"etdrk4"` | the club's integrator (`golf_env.dynamics.integrator`): `"etdrk4"` (exponential RK4, each mode's oscillator exact), or `"rk4"` (classic RK4 at 1 ms, as v2 and older) |
     | `target_speed_mph` | float | the profile's | club speed the reward is relative to |
     | `target_face_deg`, `target_path_deg` | float | `0.0` | face angle and club path the reward wants |
     | `speed_weight` | float | `1.0` | the strike's reward per club speed over the target |
@@ -538,6 +541,9 @@ class RobotSwingEnv(gym.Env, EzPickle):
     ## Arguments
     """ + _DOC_ARGS + """
     ## Version History
+    * v3: the club integrated by exponential RK4 (`integrator="etdrk4"`) at `sim_dt` 2 ms, one club step per
+      control step (v2 and older: classic RK4 at 1 ms, two steps); the robot is calibrated with the
+      club's own step and integrator. Impact metrics move by < 0.004 deg against v2 (v2's own step error).
     * v2: the shaft breaks: a bending strain past `break_strain` (`BREAK_STRAIN`, 0.8 %, graphite's) or
       the tip bent past `MAX_TIP_SLOPE_DEG` (40 deg, the model's valid range) ends the episode as a
       failure, `info["failure"] == "overload"`, with the whole miss penalty; v1 went on until the
@@ -551,7 +557,8 @@ class RobotSwingEnv(gym.Env, EzPickle):
 
     metadata = {"render_modes": RENDER_MODES, "render_fps": 50}
 
-    def __init__(self, club: str = "driver-S", profile: str = "iron-byron", sim_dt: float = 1e-3, ctrl_dt: float = 2e-3,
+    def __init__(self, club: str = "driver-S", profile: str = "iron-byron", sim_dt: float = DEFAULT_DT,
+                 ctrl_dt: float = 2e-3,
                  target_speed_mph: float | None = None, target_face_deg: float = 0.0, target_path_deg: float = 0.0,
                  speed_weight: float = 1.0, face_weight: float = 0.03, path_weight: float = 0.03,
                  strike_weight: float = 0.03, miss_penalty: float = 1.0, shaping_weight: float = 0.0,
@@ -560,21 +567,21 @@ class RobotSwingEnv(gym.Env, EzPickle):
                  acceleration_max=ACCELERATION_MAX, head_model: str = DEFAULT_HEAD, render_mode: str | None = None,
                  width: int = 480,
                  height: int = 360, camera: str = "down-the-line", render_exaggerate: float = 1.0,
-                 break_strain: float | None = BREAK_STRAIN):
+                 break_strain: float | None = BREAK_STRAIN, integrator: str = DEFAULT_INTEGRATOR):
         EzPickle.__init__(self, club, profile, sim_dt, ctrl_dt, target_speed_mph, target_face_deg, target_path_deg,
                           speed_weight, face_weight, path_weight, strike_weight, miss_penalty, shaping_weight,
                           time_limit, hub_torque_max, wrist_torque_max, roll_rate_max, reset_noise_scale, action_mode,
                           acceleration_max, head_model, render_mode, width, height, camera, render_exaggerate,
-                          break_strain)
+                          break_strain, integrator)
         self._renderer = EnvRenderer(render_mode, width, height, camera, render_exaggerate)
         self.club, self.robot, self.task, self._scales, self._noise, options = _arguments(
             club, profile, sim_dt, ctrl_dt, target_speed_mph, target_face_deg, target_path_deg, speed_weight,
             face_weight, path_weight, strike_weight, miss_penalty, shaping_weight, time_limit, hub_torque_max,
             wrist_torque_max, roll_rate_max, reset_noise_scale, action_mode, acceleration_max, head_model,
-            break_strain)
+            break_strain, integrator)
         self.action_mode = action_mode
         self.profile = str(profile)  # the robot profile (a name or a YAML) whose robot this env drives
-        self.physics = SwingRobotPhysics(self.club, self.robot, 1, sim_dt, ctrl_dt, action_mode, options)
+        self.physics = SwingRobotPhysics(self.club, self.robot, 1, sim_dt, ctrl_dt, action_mode, options, integrator)
         self.dt = float(ctrl_dt)
         self.render_mode = render_mode
         self._new_episode = True
@@ -682,7 +689,7 @@ def _put_nested(info: dict, key: str, fields: dict, mask, n: int) -> None:
 
 class RobotSwingVectorEnv(gym.vector.VectorEnv):
     """``num_envs`` RobotSwing robots stepped as one batch (one ``SwingRobotPhysics`` of n members),
-    the vector entry point of ``golf_env/RobotSwing-v2`` (``gym.make_vec``).
+    the vector entry point of ``golf_env/RobotSwing-v3`` (``gym.make_vec``).
 
     Autoreset as Gymnasium defines it (``autoreset_mode``, in ``metadata["autoreset_mode"]``):
     ``NEXT_STEP`` (Gymnasium's default) returns a finished member's last observation, and on the next
@@ -712,7 +719,7 @@ class RobotSwingVectorEnv(gym.vector.VectorEnv):
         render_mode = kwargs.pop("render_mode", None)
         if render_mode not in (None, "rgb_array"):
             raise gym.error.Error(f"render_mode {render_mode!r}: the vector RobotSwing renders 'rgb_array' (a frame "
-                                  "per member); for 'human' make a single RobotSwing-v2")
+                                  "per member); for 'human' make a single RobotSwing-v3")
         render_keys = ("width", "height", "camera", "render_exaggerate")
         render_args = {k: kwargs.pop(k) for k in render_keys if k in kwargs}
         defaults = {k: p.default for k, p in inspect.signature(RobotSwingEnv.__init__).parameters.items()
@@ -731,7 +738,7 @@ class RobotSwingVectorEnv(gym.vector.VectorEnv):
         self.num_envs = int(num_envs)
         self.action_mode = args["action_mode"]
         self.physics = SwingRobotPhysics(self.club, self.robot, self.num_envs, args["sim_dt"], args["ctrl_dt"],
-                                         self.action_mode, options)
+                                         self.action_mode, options, args["integrator"])
         self.dt = float(args["ctrl_dt"])
         self.max_episode_steps = (int(max_episode_steps) if max_episode_steps is not None
                                   else int(round(args["time_limit"] / self.dt)) + 100)

@@ -1,7 +1,7 @@
 """A trained policy as a swing source: its episodes on a club, closed loop, measured as every swing is.
 
-    policy = load_policy("runs/ppo/model.zip", "golf_env/RobotSwing-v2")  # a stable-baselines3 model, as data
-    table = policy_strikes(policy, "golf_env/RobotSwing-v2", club, seeds=[1, 2, 3])
+    policy = load_policy("runs/ppo/model.zip", "golf_env/RobotSwing-v3")  # a stable-baselines3 model, as data
+    table = policy_strikes(policy, "golf_env/RobotSwing-v3", club, seeds=[1, 2, 3])
 
 Each seed is one episode of the environment (``env_kwargs`` plus ``club``): reset with that seed
 (the start state's noise is the robot's repeatability), the policy's deterministic action at every
@@ -25,7 +25,8 @@ from golf_env.files import read_json
 from golf_env.impact import METRICS, ImpactReport, ImpactTable
 
 #: the environments whose episodes are swings of a club (a policy for ClubFitting chooses clubs)
-SWING_ENVS = ("golf_env/RobotSwing-v2", "golf_env/RobotSwing-v1", "golf_env/RobotSwing-v0", "golf_env/SwingTuning-v1")
+SWING_ENVS = ("golf_env/RobotSwing-v3", "golf_env/RobotSwing-v2", "golf_env/RobotSwing-v1", "golf_env/RobotSwing-v0",
+              "golf_env/SwingTuning-v2", "golf_env/SwingTuning-v1")
 #: the stable-baselines3 algorithms a saved model may be
 ALGORITHMS = ("PPO", "SAC", "TD3", "A2C", "DDPG")
 
@@ -59,6 +60,11 @@ _POLICY_SETTINGS = ("use_sde",)
 #: keywords a saved policy's environment may differ in: the club it swings (the robot test's point) and
 #: how frames are drawn
 _FREE_KEYWORDS = ("club", "render_mode", "width", "height", "camera", "render_exaggerate")
+
+
+#: keywords added after policies were first saved, with the value every environment had before them: a
+#: policy that did not record one was trained with that value
+_BEFORE_RECORDED = {"sim_dt": 1e-3, "integrator": "rk4"}
 
 
 def env_settings(env_id: str, env_kwargs: dict | None = None) -> dict:
@@ -109,7 +115,8 @@ def check_policy_env(path, env_id: str, env_kwargs: dict | None = None) -> None:
             if k not in _FREE_KEYWORDS and now.get(k, v) != v:
                 raise ConfigError(f"the policy was trained with {k}={v!r}; {env_id} here has {k}={now[k]!r}",
                                   str(cfg), f"env_settings.kwargs.{k}")
-        extra = sorted(set(now) - set(settings["kwargs"]) - set(_FREE_KEYWORDS))
+        extra = sorted(k for k in set(now) - set(settings["kwargs"]) - set(_FREE_KEYWORDS)
+                       if not (k in _BEFORE_RECORDED and now[k] == _BEFORE_RECORDED[k]))
         if extra:
             raise ConfigError(f"{env_id} has keywords the policy's environment did not record ({', '.join(extra)}): "
                               "it was trained on an older version", str(cfg), "env_settings.kwargs")
@@ -211,7 +218,7 @@ def env_profile(env_id: str) -> str:
     params = inspect.signature(creator).parameters
     if "profile" in params:
         return str(params["profile"].default)
-    env = gym.make(env_id)  # a factory (SwingTuning-v1's make): the env it builds by default names it
+    env = gym.make(env_id)  # a factory (SwingTuning-v2's make): the env it builds by default names it
     try:
         return env.unwrapped.profile
     finally:

@@ -1,10 +1,10 @@
-"""``golf_env/SwingTuning-v1``: bounded corrections to a base swing toward a target delivery (club
+"""``golf_env/SwingTuning-v2``: bounded corrections to a base swing toward a target delivery (club
 speed, face angle, path and attack angle) with the mounted club.
 
 * A robot profile base (``profile=``, default iron-byron; ``SwingTuningEnv``): the profile's torque law
   drives its calibrated passive-wrist robot and the policy adds corrections to the hub torque, the
   wrist torque and the forearm roll rate at every control step. The physics, the observation and
-  the strike are ``RobotSwing-v2``'s; with zero corrections the swing is the profile's.
+  the strike are ``RobotSwing-v3``'s; with zero corrections the swing is the profile's.
 * A grip-motion base (``base=`` a grip CSV or a ``golf-env mocap`` folder; ``MotionTuningEnv``): a
   recorded motion is open-loop data, so the policy chooses once (one step) a tempo and a club
   rotation over the downswing (``golf_env.motion.corrections``).
@@ -21,7 +21,8 @@ from gymnasium import spaces
 from gymnasium.utils import EzPickle
 
 from golf_env.constants import MPH
-from golf_env.envs.checks import check_running, checked_action
+from golf_env.dynamics.physics import DEFAULT_DT, DEFAULT_INTEGRATOR
+from golf_env.envs.checks import check_integrator, check_running, checked_action
 from golf_env.envs.one_swing import OneSwingEnv
 from golf_env.envs.robot_swing import RobotSwingEnv, SwingTask, joint_actions
 from golf_env.errors import ConfigError, GolfEnvError
@@ -36,23 +37,23 @@ class SwingTuningEnv(RobotSwingEnv):
     """Tune a robot's swing toward a target delivery with bounded corrections to its torque law.
 
     ## Description
-    As `RobotSwing-v2`, but the profile's own torque law drives the robot and the action is a
+    As `RobotSwing-v3`, but the profile's own torque law drives the robot and the action is a
     correction added to it: `residual_scale` of the full action range per unit action (the law's
     commands plus the correction are clipped to the robot's limits). Zero action swings the profile.
 
     ## Action Space
     `Box(-1, 1, (3,), float32)`: corrections to the hub-torque, wrist-torque and roll-rate actions of
-    `RobotSwing-v2` (each `residual_scale` x the action at +-1).
+    `RobotSwing-v3` (each `residual_scale` x the action at +-1).
 
     ## Observation Space
-    `RobotSwing-v2`'s (19 float32).
+    `RobotSwing-v3`'s (19 float32).
 
     ## Rewards
-    `RobotSwing-v2`'s, with an attack-angle factor exp(-attack_weight |attack - target_attack|); the
+    `RobotSwing-v3`'s, with an attack-angle factor exp(-attack_weight |attack - target_attack|); the
     targets default to the profile's delivery (its target speed, square face, zero path, its attack).
 
     ## Episode End
-    `RobotSwing-v2`'s.
+    `RobotSwing-v3`'s.
 
     ## Arguments
     | Parameter | Type | Default | Description |
@@ -63,9 +64,10 @@ class SwingTuningEnv(RobotSwingEnv):
     | `target_face_deg`, `target_path_deg` | float | `0.0` | face angle and path |
     | `target_attack_deg` | float | the profile's | attack angle |
     | `attack_weight` | float | `0.03` | the attack factor's weight per deg |
-    | other keywords | | | as `RobotSwing-v2` |
+    | other keywords | | | as `RobotSwing-v3` |
 
     ## Version History
+    * v2: the club integrated by exponential RK4 at 2 ms (`integrator`, `sim_dt`; v1: classic RK4 at 1 ms).
     * v1: the exact head (the club model's default).
     * v0: initial version (the first-order head; grip-CSV and recorded bases: `MotionTuningEnv`, with
       `base=`); gone: `gym.make` names v1.
@@ -113,7 +115,7 @@ class MotionTuningEnv(OneSwingEnv, EzPickle):
     """Tune a recorded (or any sampled) grip motion toward a target delivery: one step.
 
     ## Description
-    `golf_env/SwingTuning-v1` with `base=` a grip CSV or a `golf-env mocap` result folder (its
+    `golf_env/SwingTuning-v2` with `base=` a grip CSV or a `golf-env mocap` result folder (its
     `grip.csv`). A recorded motion is open-loop data, so the corrections are a coach's changes to
     the whole downswing, chosen once: the action sets the tempo from the top of the backswing and a
     club rotation about the butt that grows from the top to full size at the base's impact
@@ -131,7 +133,7 @@ class MotionTuningEnv(OneSwingEnv, EzPickle):
     and the four targets, each over a scale (`MOTION_OBSERVATION`); the same every episode.
 
     ## Rewards
-    `RobotSwing-v2`'s strike reward (`SwingTask.strike_terms`) with the attack factor; a swing that
+    `RobotSwing-v3`'s strike reward (`SwingTask.strike_terms`) with the attack factor; a swing that
     misses costs `miss_penalty` (`info["failure"]`).
 
     ## Episode End
@@ -147,11 +149,13 @@ class MotionTuningEnv(OneSwingEnv, EzPickle):
     | `target_attack_deg` | float | the base's | attack angle |
     | `tempo_range` | float | `0.1` | tempo change at action +-1 |
     | `rotation_max_deg` | tuple | `(5, 5, 3)` | the rotations at action +-1 (roll, release, plane) |
-    | `speed_weight`, `face_weight`, `path_weight`, `attack_weight`, `strike_weight` | float | `1, 0.03, 0.03, 0.03, 0.03` | as `RobotSwing-v2` |
+    | `speed_weight`, `face_weight`, `path_weight`, `attack_weight`, `strike_weight` | float | `1, 0.03, 0.03, 0.03, 0.03` | as `RobotSwing-v3` |
     | `miss_penalty` | float | `1.0` | reward of a miss |
     | `render_mode`, `width`, `height`, `camera` | | `None, 480, 360, "face-on"` | the corrected swing's club at the strike |
+    | `sim_dt`, `integrator` | float, str | `2e-3, "etdrk4"` | the club's step (s) and integrator (as `RobotSwing-v3`) |
 
     ## Version History
+    * v2: the club integrated by exponential RK4 at 2 ms (`integrator`, `sim_dt`; v1: classic RK4 at 1 ms).
     * v1: the exact head (the club model's default).
     * v0: initial version (the first-order head); gone: `gym.make` names v1.
     """
@@ -161,10 +165,12 @@ class MotionTuningEnv(OneSwingEnv, EzPickle):
                  tempo_range: float = 0.1, rotation_max_deg=(5.0, 5.0, 3.0), speed_weight: float = 1.0,
                  face_weight: float = 0.03, path_weight: float = 0.03, attack_weight: float = 0.03,
                  strike_weight: float = 0.03, miss_penalty: float = 1.0, render_mode: str | None = None,
-                 width: int = 480, height: int = 360, camera: str = "face-on"):
+                 width: int = 480, height: int = 360, camera: str = "face-on", sim_dt: float = DEFAULT_DT,
+                 integrator: str = DEFAULT_INTEGRATOR):
         EzPickle.__init__(self, base, club, target_speed_mph, target_face_deg, target_path_deg, target_attack_deg,
                           tempo_range, rotation_max_deg, speed_weight, face_weight, path_weight, attack_weight,
-                          strike_weight, miss_penalty, render_mode, width, height, camera)
+                          strike_weight, miss_penalty, render_mode, width, height, camera, sim_dt, integrator)
+        self._sim = {"dt": float(sim_dt), "integrator": check_integrator(integrator)}
         from golf_env.club.catalog import load_club
         from golf_env.motion.sampled import SampledGripMotion
 
@@ -205,7 +211,7 @@ class MotionTuningEnv(OneSwingEnv, EzPickle):
 
     def _strike(self, motion):
         """(metrics dict or None for a miss, the SwingResult) of the club on ``motion``."""
-        result = simulate(self.model.club, motion, model=self.model)
+        result = simulate(self.model.club, motion, model=self.model, **self._sim)
         table = impact_table(result)
         if not table.impact[0]:
             return None, result
@@ -239,7 +245,7 @@ class MotionTuningEnv(OneSwingEnv, EzPickle):
 
 
 def make(base: str | None = None, **kwargs):
-    """``golf_env/SwingTuning-v1``'s entry point: a robot profile base (``profile=``, the default
+    """``golf_env/SwingTuning-v2``'s entry point: a robot profile base (``profile=``, the default
     iron-byron) -> ``SwingTuningEnv``, per control step; ``base=`` a grip CSV or a ``golf-env mocap``
     folder -> ``MotionTuningEnv``, one step."""
     if base is None:

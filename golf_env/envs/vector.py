@@ -1,5 +1,5 @@
-"""Vector entry points of the environments without a batched physics (``ClubFitting-v1``,
-``SwingTuning-v1``): Gymnasium's ``SyncVectorEnv`` of single environments, so ``gym.make_vec(id,
+"""Vector entry points of the environments without a batched physics (``ClubFitting-v2``,
+``SwingTuning-v2``): Gymnasium's ``SyncVectorEnv`` of single environments, so ``gym.make_vec(id,
 num_envs=N, autoreset_mode=...)`` and the SB3 adapter (``golf_env.envs.sb3.Sb3VecEnv``, SAME_STEP)
 train them as they train ``RobotSwing``, whose vector env steps its members as one batch instead.
 Each member is the registered environment (its ``max_episode_steps`` as a ``TimeLimit``)."""
@@ -20,7 +20,7 @@ def _sync(creator, num_envs: int, autoreset_mode, max_episode_steps, kwargs) -> 
 
 def club_fitting(num_envs: int = 1, autoreset_mode=gym.vector.AutoresetMode.NEXT_STEP,
                  max_episode_steps: int | None = None, **kwargs) -> gym.vector.SyncVectorEnv:
-    """``golf_env/ClubFitting-v1``'s vector entry point: ``num_envs`` ClubFitting envs (keyword
+    """``golf_env/ClubFitting-v2``'s vector entry point: ``num_envs`` ClubFitting envs (keyword
     arguments theirs), Gymnasium's autoreset (``autoreset_mode``)."""
     from golf_env.envs.club_fitting import ClubFittingEnv
 
@@ -29,7 +29,7 @@ def club_fitting(num_envs: int = 1, autoreset_mode=gym.vector.AutoresetMode.NEXT
 
 def swing_tuning(num_envs: int = 1, autoreset_mode=gym.vector.AutoresetMode.NEXT_STEP,
                  max_episode_steps: int | None = None, **kwargs) -> gym.vector.SyncVectorEnv:
-    """``golf_env/SwingTuning-v1``'s vector entry point: ``num_envs`` SwingTuning envs (``base=`` and the
+    """``golf_env/SwingTuning-v2``'s vector entry point: ``num_envs`` SwingTuning envs (``base=`` and the
     other keyword arguments theirs), Gymnasium's autoreset (``autoreset_mode``)."""
     from golf_env.envs.swing_tuning import make
 

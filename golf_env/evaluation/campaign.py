@@ -38,6 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
+from golf_env.dynamics.physics import DEFAULT_DT, DEFAULT_INTEGRATOR
 from golf_env.errors import ConfigError
 from golf_env.files import read_json
 from golf_env.ball.flight import FLIGHT_FIELDS, Air, fly
@@ -165,18 +166,20 @@ class Task:
 @dataclass
 class Campaign:
     """Clubs (catalogue names or club YAMLs) x sources x ``repeats`` (robot profiles; recordings swing
-    once), seeded by ``seed``, in air ``air``, with the club model's step ``dt``."""
+    once), seeded by ``seed``, in air ``air``, with the club model's step ``dt`` and ``integrator``
+    (``golf_env.dynamics.ClubPhysics``)."""
 
     clubs: list
     sources: list
     repeats: int = 10
     seed: int = 0
     air: Air = field(default_factory=Air)
-    dt: float = 1e-3
+    dt: float = DEFAULT_DT
     chunk: int = CHUNK
     #: parameter sweep: {name: [values]} over ``ClubSpec.variant``'s ei_scale, cg_depth_mm, loft_deg;
     #: every club is swung in every combination
     sweep: dict = field(default_factory=dict)
+    integrator: str = DEFAULT_INTEGRATOR
 
     def __post_init__(self):
         from golf_env.club.catalog import load_club
@@ -225,7 +228,7 @@ class Campaign:
                 "club_refs": list(self.clubs), "sweep": self.sweep,
                 "sources": [s.to_dict() for s in self.sources],
                 "repeats": self.repeats, "seed": int(self.seed), "dt": float(self.dt), "chunk": int(self.chunk),
-                "air": self.air.spec()}
+                "integrator": self.integrator, "air": self.air.spec()}
 
     def identity(self) -> dict:
         """The spec without the recordings' paths: a recording is known by its content, wherever it lies
@@ -283,8 +286,9 @@ def run_task(spec: dict, task: Task) -> list:
         prof = load_profile(src.ref)
         seeds = [camp.seed_of(task.club, task.source, r) for r in reps]
         mounted = prof.mounted(club)
-        batch = prof.sample(len(reps), club=mounted, seeds=seeds, dt=camp.dt)
-        res = simulate_batch(mounted, batch, dt=camp.dt, keep="report", on_divergence="mask", parallel=False)
+        batch = prof.sample(len(reps), club=mounted, seeds=seeds, dt=camp.dt, integrator=camp.integrator)
+        res = simulate_batch(mounted, batch, dt=camp.dt, keep="report", on_divergence="mask", parallel=False,
+                             integrator=camp.integrator)
         head = mounted.head
     elif src.kind == "policy":
         from golf_env.envs.rollout import load_policy, policy_strikes
@@ -298,7 +302,8 @@ def run_task(spec: dict, task: Task) -> list:
         seeds = [0 for _ in reps]
         motion = SampledGripMotion.from_csv(src.ref)
         mounted = club.for_hand(motion.handedness) if motion.handedness else club
-        res = simulate_batch(mounted, [motion], dt=camp.dt, keep="report", on_divergence="mask", parallel=False)
+        res = simulate_batch(mounted, [motion], dt=camp.dt, keep="report", on_divergence="mask", parallel=False,
+                             integrator=camp.integrator)
         head = mounted.head
     if src.kind != "policy":
         table = impact_table(res)
@@ -327,7 +332,7 @@ def _campaign_from_spec(spec: dict) -> Campaign:
         camp = Campaign(clubs=spec["club_refs"], sweep=spec["sweep"],
                         sources=[SwingSource(**s) for s in spec["sources"]],
                         repeats=spec["repeats"], seed=spec["seed"], dt=spec["dt"], chunk=spec["chunk"],
-                        air=Air(**spec["air"]))
+                        air=Air(**spec["air"]), integrator=spec["integrator"])
         if camp.spec() != spec:
             raise ConfigError("a club or source changed on disk while the campaign ran", "campaign", "spec")
         _SPEC_CACHE.clear()

@@ -91,7 +91,8 @@ def nominal_swings(campaign: Campaign) -> dict:
         prof = load_profile(s.ref)
         for c in campaign.club_specs:
             club = prof.mounted(c)
-            res = simulate(club, prof.motion(club, dt=campaign.dt), dt=campaign.dt)
+            res = simulate(club, prof.motion(club, dt=campaign.dt, integrator=campaign.integrator), dt=campaign.dt,
+                           integrator=campaign.integrator)
             out[(c.name, s.name)] = (res, impact_table(res))
     return out
 

@@ -152,7 +152,7 @@ def markdown(campaign: Campaign, summ: dict, comp: dict, timing: dict, plots: li
     L.append(f"Air: {air.describe()}. Launch: "
              "impulse-momentum impact of the rigid head on the ball (COR from the club file, friction 0.4, ball "
              f"rolling at separation when friction allows). Flight: {LYU_2018.name}; {flight_check(LYU_2018)} "
-             f"Club model step {campaign.dt * 1e3:g} ms.")
+             f"Club model step {campaign.dt * 1e3:g} ms ({campaign.integrator}).")
     L.append("")
     L.append(f"{timing['swings']} swings ({timing['ran']} simulated in this run, {timing['done_before']} resumed from "
              f"the store) with launch and flight in {timing['seconds']:.2f} s, calibrations and worker start-up included; "

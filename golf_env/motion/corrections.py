@@ -1,5 +1,5 @@
 """A grip motion with bounded corrections to its downswing: a swing coach's changes to a recorded
-swing (``golf_env/SwingTuning-v1`` with a grip-CSV or recorded base).
+swing (``golf_env/SwingTuning-v2`` with a grip-CSV or recorded base).
 
     CorrectedMotion(base, t_top, t_impact, tempo=1.05, rotation_deg=(roll, release, plane))
 

@@ -21,7 +21,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from golf_env.dynamics.model import ClubModel, ModelOptions
-from golf_env.dynamics.physics import DEFAULT_DT
+from golf_env.dynamics.physics import DEFAULT_DT, DEFAULT_INTEGRATOR
 from golf_env.errors import ConfigError
 from golf_env.geometry import face_frame
 from golf_env.impact import find_impact
@@ -145,12 +145,13 @@ def _solve_scale(f, k, slope, target):
 
 
 def calibrate(profile, club, use_cache: bool = True, full_swing: bool = False, options: ModelOptions | None = None,
-              dt: float = DEFAULT_DT) -> Calibration:
+              dt: float = DEFAULT_DT, integrator: str = DEFAULT_INTEGRATOR) -> Calibration:
     """Set the drive so the flexible club meets the ball at the target speed, on the face centre,
-    at the profile's attack angle (see the module docstring)."""
+    at the profile's attack angle (see the module docstring), simulated with step ``dt`` and
+    ``integrator`` (``ClubPhysics``)."""
     club = profile.mounted(club)
     opt = options or ModelOptions()
-    key = (profile.key(), club_key(club), bool(full_swing), _digest(asdict(opt)), float(dt))
+    key = (profile.key(), club_key(club), bool(full_swing), _digest(asdict(opt)), float(dt), integrator)
     if use_cache and CALIBRATIONS.get(key) is not None:
         return CALIBRATIONS.get(key)
     model = model_for(club, opt)
@@ -167,7 +168,7 @@ def calibrate(profile, club, use_cache: bool = True, full_swing: bool = False, o
                 raise ConfigError(f"with the drive scaled by {k:.3g} toward {profile.target_speed_mph:.1f} mph the robot "
                                   f"does not reach the ball with {club.name} ({exc}): this robot cannot swing this "
                                   "club at that speed", profile.path or profile.name, "target.club_speed_mph") from None
-            rep = find_impact(simulate(model=model, motion=robot, dt=dt))
+            rep = find_impact(simulate(model=model, motion=robot, dt=dt, integrator=integrator))
             if not rep.impact:
                 raise ConfigError(f"with the drive scaled by {k:.3g} toward {profile.target_speed_mph:.1f} mph, the "
                                   f"face centre of {club.name} does not reach the ball ({rep.reason}): this robot "
@@ -211,20 +212,21 @@ def calibrate(profile, club, use_cache: bool = True, full_swing: bool = False, o
 
 
 def speed_sensitivities(profile, club, cal: Calibration, base, perturbed, options: ModelOptions | None = None,
-                        dt: float = DEFAULT_DT):
+                        dt: float = DEFAULT_DT, integrator: str = DEFAULT_INTEGRATOR):
     """(elasticity dln v/dln s of the impact speed to the drive speed, relative speed change per
-    second of release delay), measured by simulation and cached per (profile, club, options, dt)."""
+    second of release delay), measured by simulation and cached per (profile, club, options, dt,
+    integrator)."""
     opt = options or ModelOptions()
-    key = (profile.key(), club_key(club), _digest(asdict(opt)), float(dt))
+    key = (profile.key(), club_key(club), _digest(asdict(opt)), float(dt), integrator)
     found = SENSITIVITIES.get(key)
     if found is None:
         model = model_for(club, opt)
         v0 = cal.club_speed_mps
         faster = RobotBatch(base, None, [1.01], [0.0], [[0.0, 0.0, 0.0]], [0.0]).member(0)
-        e = np.log(find_impact(simulate(model=model, motion=faster, dt=dt))["club_speed_mps"] / v0) / np.log(1.01)
+        e = np.log(find_impact(simulate(model=model, motion=faster, dt=dt, integrator=integrator))["club_speed_mps"] / v0) / np.log(1.01)
         dv = 0.0
         if perturbed is not None:
-            dv = (find_impact(simulate(model=model, motion=perturbed, dt=dt))["club_speed_mps"] - v0) / TIMING_STEP / v0
+            dv = (find_impact(simulate(model=model, motion=perturbed, dt=dt, integrator=integrator))["club_speed_mps"] - v0) / TIMING_STEP / v0
         found = SENSITIVITIES.put(key, (float(e), float(dv)))
     e, dv = found
     return e, (dv if perturbed is not None else 0.0)

@@ -33,7 +33,7 @@ from golf_env.club.catalog import get_club
 from golf_env.club.properties import check_mapping, number_field, text_field
 from golf_env.constants import MPH
 from golf_env.dynamics.model import ModelOptions
-from golf_env.dynamics.physics import DEFAULT_DT
+from golf_env.dynamics.physics import DEFAULT_DT, DEFAULT_INTEGRATOR
 from golf_env.errors import ConfigError, brief
 from golf_env.files import read_yaml
 from golf_env.motion.robot import TIMING_STEP, PendulumDrive, ProgrammedDrive, RobotBatch, SwingRobot
@@ -143,22 +143,23 @@ class RobotProfile:
                           full_swing=full_swing, name=self.name)
 
     def calibrate(self, club=None, use_cache: bool = True, full_swing: bool = False,
-                  options: ModelOptions | None = None, dt: float = DEFAULT_DT) -> Calibration:
+                  options: ModelOptions | None = None, dt: float = DEFAULT_DT,
+                  integrator: str = DEFAULT_INTEGRATOR) -> Calibration:
         """This profile's calibration for ``club`` (the default driver if omitted) on the club model with
-        ``options`` and step ``dt`` (``golf_env.robots.calibration``)."""
+        ``options``, step ``dt`` and ``integrator`` (``golf_env.robots.calibration``)."""
         return calibrate(self, club if club is not None else get_club(), use_cache=use_cache, full_swing=full_swing,
-                         options=options, dt=dt)
+                         options=options, dt=dt, integrator=integrator)
 
     def motion(self, club=None, full_swing: bool = False, options: ModelOptions | None = None,
-               dt: float = DEFAULT_DT) -> SwingRobot:
+               dt: float = DEFAULT_DT, integrator: str = DEFAULT_INTEGRATOR) -> SwingRobot:
         """The calibrated swing of ``club`` (the default driver if omitted), from the top, or with
         ``full_swing`` from address through the backswing (calibrated as such)."""
         club = self.mounted(club if club is not None else get_club())
-        cal = self.calibrate(club, full_swing=full_swing, options=options, dt=dt)
+        cal = self.calibrate(club, full_swing=full_swing, options=options, dt=dt, integrator=integrator)
         return self.robot(club, cal.scale, cal.placement, cal.attack_input_deg, full_swing=full_swing)
 
     def sample(self, n: int, seed: int | None = None, club=None, options: ModelOptions | None = None,
-               dt: float = DEFAULT_DT, seeds=None) -> RobotBatch:
+               dt: float = DEFAULT_DT, seeds=None, integrator: str = DEFAULT_INTEGRATOR) -> RobotBatch:
         """n repeat swings with the profile's jitter (a batch motion for ``simulate_batch``), drawn from
         one generator seeded ``seed``; or, with ``seeds`` (n integers), member b's jitter from its own
         generator seeded ``seeds[b]``, so any one swing of a campaign re-runs alone with its seed."""
@@ -169,14 +170,14 @@ class RobotProfile:
                 raise ValueError(f"expected {n} seeds, got {len(seeds)}")
         rng = np.random.default_rng(seed)
         rep = self.repeatability
-        cal = self.calibrate(club, options=options, dt=dt)
+        cal = self.calibrate(club, options=options, dt=dt, integrator=integrator)
         base = self.robot(club, cal.scale, cal.placement, cal.attack_input_deg)
         perturbed = (self.robot(club, cal.scale, cal.placement, cal.attack_input_deg, timing=TIMING_STEP)
                      if rep.timing_sd_ms > 0 else None)
         # speed_sd_pct is the spread of the club speed at impact. The flexible club's kick makes the
         # impact speed grow a little faster than the drive speed (elasticity e = dln v / dln s), and the
         # release-timing jitter adds its own share: the drive-speed jitter is what is left, over e
-        e, dv = speed_sensitivities(self, club, cal, base, perturbed, options, dt)
+        e, dv = speed_sensitivities(self, club, cal, base, perturbed, options, dt, integrator)
         sd_v = 0.01 * rep.speed_sd_pct
         sd_t = dv * 1e-3 * rep.timing_sd_ms
         sd_speed = float(np.sqrt(max(sd_v**2 - sd_t**2, 0.0))) / e

@@ -8,6 +8,7 @@ from golf_env.files import ResultFolder
 
 def add_parser(sub) -> None:
     """Add the command's parser to the subparsers ``sub``."""
+    from golf_env.dynamics.integrator import SCHEMES
     from golf_env.simulate import DEFAULT_DT
 
     s = sub.add_parser("simulate", help="simulate one swing and report impact",
@@ -18,8 +19,10 @@ def add_parser(sub) -> None:
                    help="'default' (pendulum downswing), 'default-full' (with address and backswing), a robot "
                         "profile name or YAML (calibrated for the club), or a grip CSV")
     output_options(s, "out/simulate")
-    s.add_argument("--dt", type=number(0.0, 1e-3, "s", lo_open=True), default=DEFAULT_DT,
-                   help=f"RK4 step in s, at most 1e-3 (default {DEFAULT_DT})")
+    s.add_argument("--dt", type=number(0.0, 3e-3, "s", lo_open=True), default=DEFAULT_DT,
+                   help=f"integrator step in s, at most 3e-3 (default {DEFAULT_DT:g}; classic RK4 needs <= ~1.5e-3)")
+    s.add_argument("--integrator", choices=SCHEMES, default=SCHEMES[0],
+                   help="exponential RK4, each mode's oscillator exact (etdrk4, default), or classic RK4 (rk4)")
     s.add_argument("--modes", type=number(1, 40, "modes", integer=True), default=9,
                    help="retained modes of the club (default 9)")
     inertia_option(s)
@@ -41,11 +44,11 @@ def run(args) -> int:
             club = club.for_hand(hand)
             print(f"note: the {hand}-handed robot swings the mirror-image club {club.name}")
         opts = ModelOptions(n_modes=args.modes, **HEAD_MODELS[args.inertia])
-        result = simulate(club, motion, dt=args.dt, options=opts, full_history=True)
+        result = simulate(club, motion, dt=args.dt, options=opts, full_history=True, integrator=args.integrator)
         report = find_impact(result).check_physical(f"club {args.club}, motion {args.motion}")
         report.to_json(out / "impact.json")
         result.save(out)
-    print(f"club: {club.name}   motion: {motion.name}   dt = {args.dt * 1e3:g} ms   modes = {result.model.n_modes}")
+    print(f"club: {club.name}   motion: {motion.name}   dt = {args.dt * 1e3:g} ms ({args.integrator})   modes = {result.model.n_modes}")
     print(report.table())
     wrote(args.out, "impact.json", "swing.npz", "swing.csv", "club.yaml")
     return 0
