@@ -287,10 +287,10 @@ def _fly(y0, axes, p, tabs, ground, dt, t_max, out, track, n_track):
         if b == 0 and n_track > 0:
             for i in range(7):
                 track[0, i] = y[i]
+        _rates(y, axis, p, tabs, k1)  # then each step's end rates are the next step's first (k1)
         while t < t_max:
             for i in range(7):
                 prev[i] = y[i]
-            _rates(y, axis, p, tabs, k1)
             for i in range(7):
                 dprev[i] = k1[i]
                 tmp[i] = y[i] + 0.5 * dt * k1[i]

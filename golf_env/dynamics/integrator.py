@@ -174,6 +174,15 @@ def _accel(L, q, v, w2, Aw, Gw, fw, out):
                     out[i * L + l] -= Aw[ij + l] * q[j * L + l] + Gw[ij + l] * v[j * L + l]
 
 
+def _rhs(L, q, v, w2, Aw, Gw, fw, dn, xv, xs, out):
+    """A stage's accelerations at (q, v): the linear model's (``_accel``), then with the exact head
+    (``xv`` its unpacked arrays; None for the linear head: a compile-time branch) its accelerations
+    from them, solved with the node's kept inverse mass."""
+    _accel(L, q, v, w2, Aw, Gw, fw, out)
+    if xv is not None:
+        exact_head_accel(L, q, v, dn, xv, out, xs, False)
+
+
 def point_W(q, v, o, st, dn, kf, kb, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, out):
     """Position (out[0:3]) and velocity (out[3:6]) in W of a head point for one member: modal q, qd
     at q[o + j st], v[o + j st]; drive dn[o + k st]; the club frame packed in kf[kb] (``drive.FRAME``);
@@ -461,9 +470,7 @@ def _integrate(y, ydd, minv, k0, status, di, df, yprev, Yc,
                             n1 = a1[p] + w2[i] * q[p] + damp[i] * v[p]
                             qt[p] = etd[i, ETD_EH] * q[p] + etd[i, ETD_EH + 1] * v[p] + hh * etd[i, ETD_P1H] * n1
                             v2[p] = etd[i, ETD_EH + 2] * q[p] + etd[i, ETD_EH + 3] * v[p] + hh * etd[i, ETD_P1H + 1] * n1
-                    _accel(L, qt, v2, w2, Aw, Gw, fw, a2)
-                    if xv is not None:
-                        exact_head_accel(L, qt, v2, dn, xv, a2, xs, False)
+                    _rhs(L, qt, v2, w2, Aw, Gw, fw, dn, xv, xs, a2)
                     for i in range(m):  # N(a); stage b = a + h phi2(h/2) (N(a) - N(y))
                         for l in range(L):
                             p = i * L + l
@@ -471,9 +478,7 @@ def _integrate(y, ydd, minv, k0, status, di, df, yprev, Yc,
                             dN = a2[p] - (a1[p] + w2[i] * q[p] + damp[i] * v[p])
                             qt[p] += h * etd[i, ETD_P2H] * dN
                             v3[p] = v2[p] + h * etd[i, ETD_P2H + 1] * dN
-                    _accel(L, qt, v3, w2, Aw, Gw, fw, a3)
-                    if xv is not None:
-                        exact_head_accel(L, qt, v3, dn, xv, a3, xs, False)
+                    _rhs(L, qt, v3, w2, Aw, Gw, fw, dn, xv, xs, a3)
                     _stage(b0, L, fr[2 * n], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
                     for i in range(m):  # N(b); stage c = E(h) y + h phi1(h) N(y) + 2 h phi2(h) (N(b) - N(y))
                         for l in range(L):
@@ -485,9 +490,7 @@ def _integrate(y, ydd, minv, k0, status, di, df, yprev, Yc,
                                      + h * (etd[i, ETD_P1] * n1 + etd[i, ETD_P2] * dN))
                             vt[p] = (etd[i, ETD_E + 2] * q[p] + etd[i, ETD_E + 3] * v[p]
                                      + h * (etd[i, ETD_P1 + 1] * n1 + etd[i, ETD_P2 + 1] * dN))
-                    _accel(L, qt, vt, w2, Aw, Gw, fw, a4)
-                    if xv is not None:
-                        exact_head_accel(L, qt, vt, dn, xv, a4, xs, False)
+                    _rhs(L, qt, vt, w2, Aw, Gw, fw, dn, xv, xs, a4)
                     for i in range(m):  # y' = E(h) y + h (W1 N(y) + W2 (N(a) + N(b)) + W3 N(c))
                         for l in range(L):
                             p = i * L + l
@@ -504,22 +507,16 @@ def _integrate(y, ydd, minv, k0, status, di, df, yprev, Yc,
                     for p in range(m * L):
                         v2[p] = v[p] + hh * a1[p]
                         qt[p] = q[p] + hh * v[p]
-                    _accel(L, qt, v2, w2, Aw, Gw, fw, a2)
-                    if xv is not None:  # the exact head's accelerations from the headless ones (a compile-time branch)
-                        exact_head_accel(L, qt, v2, dn, xv, a2, xs, False)
+                    _rhs(L, qt, v2, w2, Aw, Gw, fw, dn, xv, xs, a2)
                     for p in range(m * L):
                         v3[p] = v[p] + hh * a2[p]
                         qt[p] = q[p] + hh * v2[p]
-                    _accel(L, qt, v3, w2, Aw, Gw, fw, a3)
-                    if xv is not None:
-                        exact_head_accel(L, qt, v3, dn, xv, a3, xs, False)
+                    _rhs(L, qt, v3, w2, Aw, Gw, fw, dn, xv, xs, a3)
                     _stage(b0, L, fr[2 * n], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
                     for p in range(m * L):
                         vt[p] = v[p] + h * a3[p]
                         qt[p] = q[p] + h * v3[p]
-                    _accel(L, qt, vt, w2, Aw, Gw, fw, a4)
-                    if xv is not None:
-                        exact_head_accel(L, qt, vt, dn, xv, a4, xs, False)
+                    _rhs(L, qt, vt, w2, Aw, Gw, fw, dn, xv, xs, a4)
                     for p in range(m * L):
                         q[p] += h / 6.0 * (v[p] + 2.0 * v2[p] + 2.0 * v3[p] + vt[p])
                         v[p] += h / 6.0 * (a1[p] + 2.0 * a2[p] + 2.0 * a3[p] + a4[p])
@@ -601,6 +598,7 @@ if _HAVE_NUMBA:
     _inline = numba.njit(cache=True, inline="always")
     _stage = _inline(_stage)
     _accel = _inline(_accel)
+    _rhs = _inline(_rhs)
     point_W = _inline(point_W)
     _detect_node = _inline(_detect_node)
     _put_state = _inline(_put_state)
