@@ -1,13 +1,13 @@
 """ClubPhysics: a stateful batch of flexible clubs for step-wise control (dm_control's ``Physics``).
 
 The physics knows the club and its state; it knows nothing of rewards. Its input is the club
-frame's kinematics at the RK4 stage times of each control interval, from any source (a robot rig's
+frame's kinematics at the integrator's stage times of each control interval, from any source (a robot rig's
 forward kinematics, a recorded motion, a policy): a ``FrameKinematics`` of shape (n, 2k+1), or the
 kernel's packed frames (2k+1, n, 24) (``golf_env.dynamics.drive.pack_frames``), the fast path.
 Its outputs are named accessors on the members' current nodes, each a few microseconds, and a
 per-member status instead of an exception:
 
-    physics = ClubPhysics(model, n=8, dt=1e-3)
+    physics = ClubPhysics(model, n=8)                  # exponential RK4 at 2 ms (dt=, integrator=)
     physics.reset(kinematics_at_start)                 # quasi-static equilibrium, detector armed
     physics.step(kinematics_at_stage_times)            # k steps; a diverging member is flagged
     physics.face_center(), physics.club_speed(), physics.status, physics.impact_node

@@ -9,7 +9,7 @@ no reward.
   the start ``golf_env.simulate`` uses. Its arm and wrist are the rigid double pendulum stepped with hub and wrist torques
   (``PendulumJoints``, RK4 at half the club's step); the forearm roll about the shaft follows a commanded rate,
   ramped linearly over each interval (its angle quadratic, the rate continuous).
-* The **club**: a ``ClubPhysics`` batch stepped on the rig's forward kinematics at the RK4 stage
+* The **club**: a ``ClubPhysics`` batch stepped on the rig's forward kinematics at the integrator's stage
   times of each interval, with the streaming impact detector armed.
 * The **strike**: when a member's face centre crosses the ball's plane, the physics finishes the
   two steps after it and measures the strike exactly as ``golf_env.impact`` does a simulated swing

@@ -475,7 +475,7 @@ _DOC_ARGS = """
     | `action_mode` | str | `"torque"` | `"torque"` (hub and wrist torques, roll rate) or `"acceleration"` (the arm's, wrist's and roll's angular accelerations: ideal servos) |
     | `acceleration_max` | tuple | `(400, 1500, 1000)` | rad/s^2 (arm, wrist, roll) at action +-1 in `"acceleration"` mode |
     | `break_strain` | float | `0.008` | the shaft's break strain (`None`: unchecked, as v1): the episode ends as `"overload"` beyond it or with the tip past 40 deg |
-    | `head_model` | str | `"exact"` | the club model's head (`golf-env simulate --inertia`): `"exact"`, or `"first-order"` (linear in the deflections: 1.2-1.5x the steps/s of one env, 1.8-1.9x vectorised, 1.3x PPO's, `benchmarks/bench_env.py`; face angle up to ~1 deg off on soft shafts) |
+    | `head_model` | str | `"exact"` | the club model's head (`golf-env simulate --inertia`): `"exact"`, or `"first-order"` (linear in the deflections: 1.0-1.1x the steps/s of one env, 1.5-2.5x vectorised, 1.3x PPO's, `benchmarks/bench_env.py`; face angle up to ~1 deg off on soft shafts) |
     | `render_mode` | str | `None` | `"rgb_array"` (headless frames, VTK) or `"human"` (live meshcat on 127.0.0.1) |
     | `width`, `height`, `camera` | int, int, str | `480, 360, "down-the-line"` | `rgb_array` frames; camera `"down-the-line"` or `"face-on"` |
     | `render_exaggerate` | float | `1.0` | magnify the club's deformation in the drawing |
@@ -488,7 +488,7 @@ class RobotSwingEnv(gym.Env, EzPickle):
     ## Description
     The passive-wrist robot of a profile (hub, arm, wrist hinge, forearm roll) holds a flexible club
     (the package's Rayleigh-beam model). Each step holds the hub and wrist torques and ramps the roll
-    rate over one control interval (`ctrl_dt`); the club is advanced `ctrl_dt / sim_dt` RK4 steps on
+    rate over one control interval (`ctrl_dt`); the club is advanced `ctrl_dt / sim_dt` integrator steps on
     the rig's forward kinematics. The episode ends at the strike, measured as `golf_env.impact`
     measures any swing.
 

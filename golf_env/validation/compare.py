@@ -25,6 +25,7 @@ import numpy as np
 from golf_env.club import ClubSpec
 from golf_env.constants import INCH
 from golf_env.dynamics.model import ClubModel, ModelOptions
+from golf_env.dynamics.physics import DEFAULT_DT, DEFAULT_INTEGRATOR
 from golf_env.errors import ConfigError
 from golf_env.frequency import bending_frequencies_hz
 from golf_env.impact import find_impact
@@ -107,7 +108,7 @@ def compare_swing(club, motion, n_elements: int = 16, dt: float = 1e-4, start: s
                    "within_goal": bool(abs(diff) <= GOAL[unit])}
     return {"club": club.name, "motion": motion.name, "metrics": rows, "frequency_test": guard,
             "reference": {"n_elements": n_elements, "dt_s": dt, "wall_s": ref_swing.wall_s}, "start": start,
-            "reduced": {"modes": model.n_modes, "dt_s": 1e-3, "wall_s": t_red,
+            "reduced": {"modes": model.n_modes, "dt_s": DEFAULT_DT, "integrator": DEFAULT_INTEGRATOR, "wall_s": t_red,
                         "exact_head": model.options.exact_head},
             "speed_ratio": ref_swing.wall_s / t_red, "tracks": tracks, "impact_time_s": {"reduced": red["time_s"],
                                                                                          "reference": ref["time_s"]}}
