@@ -73,7 +73,7 @@ def main():
         ("  simulate() (motion sampling + RK4)", lambda: simulate(model=model, motion=motion), "ms"),
         ("  find_impact() on its result", lambda: find_impact(result), "ms"),
         (f"grip CSV ({rows} rows) + find_impact()", lambda: find_impact(simulate(model=model, motion=csv_motion)), "ms"),
-        ("ClubPhysics.step, 1 RK4 step + face read", physics_step(1, True), "us"),
+        ("ClubPhysics.step, 1 step + face read", physics_step(1, True), "us"),
         ("ClubPhysics.step, 10 steps + face read", physics_step(10, True), "us"),
         ("  the same from FrameKinematics (packs)", physics_step(10, False), "us"),
     ]
