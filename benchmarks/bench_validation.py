@@ -13,7 +13,7 @@ from golf_env.club.catalog import list_clubs
 from golf_env.dynamics.model import DEFAULT_HEAD, HEAD_MODELS, ClubModel, ModelOptions
 from golf_env.impact import find_impact
 from golf_env.motion import DefaultSwing
-from golf_env.simulate import simulate
+from golf_env.simulate import DEFAULT_DT, DEFAULT_INTEGRATOR, simulate
 from golf_env.validation.compare import reduced_wall, undamped
 from golf_env.validation.reference import simulate_reference
 
@@ -29,7 +29,8 @@ def main():
     args = ap.parse_args()
     swing = DefaultSwing()
     simulate(options=ModelOptions(**HEAD_MODELS[args.inertia]))  # warm-up (numba)
-    print(f"default swing, reference dt = {args.dt:g} s; reduced model 9 modes, 1 ms; differences reduced - reference")
+    print(f"default swing, reference dt = {args.dt:g} s; reduced model 9 modes, "
+          f"{DEFAULT_DT * 1e3:g} ms ({DEFAULT_INTEGRATOR}); differences reduced - reference")
     print(f"{'club':<9} {'elements':>8} " + " ".join(f"{k:>17}" for k in KEYS) + "   ref s  reduced ms   ratio")
     for c in list_clubs():
         club = undamped(c)
