@@ -2,6 +2,7 @@
 how each ended (issue 25, point 4: no "diverged" episode inside the action space).
 
     python benchmarks/fuzz_robot_swing.py [--episodes 10000] [--envs 1024] [--id golf_env/RobotSwing-v3]
+        [--kwargs '{"sim_dt": 1e-3}']
 
 Policies, in turn per batch: uniform random actions each step; a random constant action per episode
 (the corners of the action cube among them); bang-bang (a random corner held 5-50 steps at a time).
@@ -21,12 +22,16 @@ def main():
     ap.add_argument("--envs", type=int, default=1024)
     ap.add_argument("--id", default="golf_env/RobotSwing-v3")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--kwargs", default="{}", help="the environment's keyword arguments, as JSON")
     args = ap.parse_args()
+    import json
+
     import gymnasium as gym
 
     import golf_env  # noqa: F401  (registers the environments)
 
-    env = gym.make_vec(args.id, num_envs=args.envs, autoreset_mode=gym.vector.AutoresetMode.SAME_STEP)
+    env = gym.make_vec(args.id, num_envs=args.envs, autoreset_mode=gym.vector.AutoresetMode.SAME_STEP,
+                       **json.loads(args.kwargs))
     n = args.envs
     rng = np.random.default_rng(args.seed)
     ends = Counter()
@@ -60,7 +65,7 @@ def main():
                 const[i] = rng.choice([-1.0, 1.0], 3) * (1.0 if rng.random() < 0.5 else rng.random(3))
                 hold[i] = rng.integers(5, 50)
     dt = time.perf_counter() - t0
-    print(f"{args.id}: {episodes} episodes ({n} members, {steps} vector steps, {dt:.0f} s)")
+    print(f"{args.id} {args.kwargs}: {episodes} episodes ({n} members, {steps} vector steps, {dt:.0f} s)")
     for k in kinds:
         row = {why: c for (kk, why), c in sorted(ends.items()) if kk == k}
         print(f"  {k:<10} " + ", ".join(f"{why} {c}" for why, c in row.items()))

@@ -456,8 +456,8 @@ def test_versions_keep_their_head_and_integrator_and_name_the_newest_for_the_rem
     assert v0.physics.model.options.exact_head is False and v3.physics.model.options.exact_head is True
     assert gym.make_vec("golf_env/RobotSwing-v0", num_envs=2).metadata["autoreset_mode"] == \
         gym.vector.AutoresetMode.SAME_STEP
-    # v3 steps the club once per control step by exponential RK4; the older versions twice by classic RK4
-    assert (v3.physics.k, v3.physics.club.integrator, v3.physics.club.dt) == (1, "etdrk4", 2e-3)
+    # v3 steps the club twice per control step by exponential RK4; the older versions by classic RK4
+    assert (v3.physics.k, v3.physics.club.integrator, v3.physics.club.dt) == (2, "etdrk4", 1e-3)
     for old in ("golf_env/RobotSwing-v0", "golf_env/RobotSwing-v1", "golf_env/RobotSwing-v2"):
         with pytest.warns(DeprecationWarning, match="out of date"):
             ph = gym.make(old).unwrapped.physics
@@ -563,9 +563,8 @@ def test_acceleration_actions_drive_ideal_servos():
 def test_the_torque_laws_joint_accelerations_replay_its_swing():
     """The profile's torque-law swing (SwingTuning with no correction), its joints' interval-mean
     accelerations fed back as acceleration actions: the same strike (the rates agree at every
-    control instant, the angles to O(h^2) within each interval). Measured: 0.068 deg of dynamic loft
-    and 0.035 m/s apart at v3's 2 ms club step (0.034 deg, 0.016 m/s at 1 ms); the torque-law swing
-    itself is within 0.007 deg of its 0.25 ms solution."""
+    control instant, the angles to O(h^2) within each interval). Measured: 0.034 deg of dynamic loft
+    and 0.016 m/s apart at the 1 ms club step (0.068 deg, 0.035 m/s at 2 ms)."""
     from golf_env.envs.robot_swing import ACCELERATION_MAX
 
     law = gym.make("golf_env/SwingTuning-v2", reset_noise_scale=0.0).unwrapped
@@ -589,7 +588,7 @@ def test_the_torque_laws_joint_accelerations_replay_its_swing():
     a, b = info["impact"], info2["impact"]
     assert b["club_speed_mps"] == pytest.approx(a["club_speed_mps"], rel=1e-3)
     for k in ("face_angle_deg", "club_path_deg", "attack_angle_deg", "dynamic_loft_deg"):
-        assert b[k] == pytest.approx(a[k], abs=0.1), k
+        assert b[k] == pytest.approx(a[k], abs=0.05), k
 
 
 def test_each_observation_entry_is_its_quantity_over_its_scale():

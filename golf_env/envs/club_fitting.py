@@ -73,7 +73,7 @@ class ClubFittingEnv(OneSwingEnv, EzPickle):
     | `humidity_pct`, `wind_mps`, `wind_from_deg` | float | `0, 0, 0` | humidity (%), wind at 10 m and where it blows from (0 = head wind, 90 = from the right) |
     | `render_mode` | str | `None` | `"rgb_array"` or `"human"`: the last swing's club at the strike |
     | `width`, `height`, `camera` | int, int, str | `480, 360, "face-on"` | `rgb_array` frames |
-    | `sim_dt`, `integrator` | float, str | `2e-3, "etdrk4"` | the club's step (s) and integrator (as `RobotSwing-v3`) |
+    | `sim_dt`, `integrator` | float, str | `2e-3, "etdrk4"` | the club's step (s) and integrator (`golf_env.dynamics.ClubPhysics`) |
 
     ## Version History
     * v2: the club integrated by exponential RK4 at 2 ms (`integrator`, `sim_dt`; v1: classic RK4 at 1 ms).

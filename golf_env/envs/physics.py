@@ -25,7 +25,7 @@ from golf_env.constants import BALL_RADIUS
 from golf_env.dynamics import ClubPhysics
 from golf_env.dynamics.drive import FRAME
 from golf_env.dynamics.integrator import DI_CROSS, integrate_serial
-from golf_env.dynamics.physics import (DEFAULT_DT, DEFAULT_INTEGRATOR, DIVERGED, STEPPER_DONE, STEPPER_FACE, STOPPED,
+from golf_env.dynamics.physics import (DEFAULT_INTEGRATOR, DIVERGED, STEPPER_DONE, STEPPER_FACE, STOPPED,
                                       thread_pool)
 from golf_env.impact import HEAD_STATE, METRICS, polish_strikes
 from golf_env.motion.robot import PendulumJoints, pendulum_advance, rig_joint_frames
@@ -34,6 +34,11 @@ from golf_env.robots.calibration import model_for
 
 #: what an action sets: the joints' torques and the roll rate, or the three joints' accelerations
 ACTION_MODES = ("torque", "acceleration")
+#: the club's step in the robot environments (s): exponential RK4 at 1 ms, two steps per 2 ms control step.
+#: At 2 ms, 8 of 10,004 fuzzed episodes (bang-bang corners of the action space) diverged with the tip bent
+#: 28-40 deg (the exact head's coupling, integrated explicitly, stiffens there); at 1 ms none did
+#: (``benchmarks/fuzz_robot_swing.py``)
+ENV_SIM_DT = 1e-3
 #: intervals of joint samples kept for the strike's exact grip motion
 _KEEP = 3
 #: face-centre nodes kept for the strike's bracket
@@ -73,7 +78,7 @@ class SwingRobotPhysics:
     #: the same numbers, tests/test_envs.py)
     compiled_step = True
 
-    def __init__(self, club, robot, n: int = 1, sim_dt: float = DEFAULT_DT, ctrl_dt: float = 2e-3,
+    def __init__(self, club, robot, n: int = 1, sim_dt: float = ENV_SIM_DT, ctrl_dt: float = 2e-3,
                  action_mode: str = "torque", options=None, integrator: str = DEFAULT_INTEGRATOR):
         k = ctrl_dt / sim_dt
         if not (k >= 1 and abs(k - round(k)) < 1e-9):
@@ -87,7 +92,7 @@ class SwingRobotPhysics:
         self.rig = robot.rig
         drive = robot.drive
         self.model = model_for(club, options)  # (options: the club model's ModelOptions, default its own)
-        # the joints' RK4 at the club's half step (the stage spacing): 1 ms at the default 2 ms
+        # the joints' RK4 at the club's half step (the stage spacing): 0.5 ms
         self.joints = PendulumJoints(club, self.rig.plane, self.rig.arm_length, arm_mass=drive.arm_mass,
                                      arm_inertia=drive.arm_inertia, n=self.n, substep=0.5 * self.sim_dt)
         self.top = np.array([drive.arm_top, drive.arm_top + drive.beta0, 0.0, 0.0])

@@ -37,11 +37,12 @@ VERSIONS = {
                     "(impact metrics nested, NEXT_STEP autoreset by default)",
     ROBOT_SWING_V2: "the shaft breaks: a bending strain past BREAK_STRAIN (0.8 %) ends the episode as a failure, "
                     "'overload', with the whole miss penalty (v1 went on until the model diverged)",
-    ROBOT_SWING: "the club integrated by exponential RK4 at 2 ms (integrator='etdrk4', sim_dt=2e-3: one club step "
-                 "per control step; v2 and older: classic RK4 at 1 ms), and the robot calibrated with it",
+    ROBOT_SWING: "the club integrated by exponential RK4 (integrator='etdrk4') at 1 ms, two steps per control step "
+                 "as before (v2 and older: classic RK4), and the robot calibrated with it",
     SWING_TUNING_V1: "the exact head; v0 (the first-order head) is gone: Gymnasium names v1 when v0 is asked for",
     CLUB_FITTING_V1: "the exact head, terminated without a TimeLimit truncation on its one step; v0 is gone",
-    SWING_TUNING: "the club integrated by exponential RK4 at 2 ms (v1: classic RK4 at 1 ms)",
+    SWING_TUNING: "the club integrated by exponential RK4, at 1 ms on a robot profile (as RobotSwing-v3), at 2 ms on "
+                  "a recorded base (v1: classic RK4 at 1 ms)",
     CLUB_FITTING: "the club integrated by exponential RK4 at 2 ms (v1: classic RK4 at 1 ms)",
 }
 

@@ -21,10 +21,10 @@ from golf_env.club.catalog import load_club
 from golf_env.club.shaft import BREAK_STRAIN
 from golf_env.constants import MPH
 from golf_env.dynamics.model import DEFAULT_HEAD, HEAD_MODELS, MAX_TIP_SLOPE_DEG, ModelOptions, shaft_loads_kernel
-from golf_env.dynamics.physics import DEFAULT_DT, DEFAULT_INTEGRATOR, DIVERGED
+from golf_env.dynamics.physics import DEFAULT_INTEGRATOR, DIVERGED
 from golf_env.envs.checks import check_integrator, check_options, check_running, checked_action
-from golf_env.envs.physics import (ACTION_MODES, INTERVAL_COUNT, INTERVAL_LIVE, INTERVAL_TAU, INTERVAL_W1,
-                                   SwingRobotPhysics, robot_interval)
+from golf_env.envs.physics import (ACTION_MODES, ENV_SIM_DT, INTERVAL_COUNT, INTERVAL_LIVE, INTERVAL_TAU,
+                                   INTERVAL_W1, SwingRobotPhysics, robot_interval)
 from golf_env.envs.rendering import RENDER_MODES, EnvRenderer
 from golf_env.impact import MAX_SPEED, METRICS
 from golf_env.robots import load_profile
@@ -459,7 +459,7 @@ _DOC_ARGS = """
     |---|---|---|---|
     | `club` | str | `"driver-S"` | catalogue name or club YAML |
     | `profile` | str | `"iron-byron"` | passive-wrist robot profile: its rig, pendulum and calibrated placement |
-    | `sim_dt` | float | `2e-3` | the club's integrator step (s) |
+    | `sim_dt` | float | `1e-3` | the club's integrator step (s; `ENV_SIM_DT`: at 2 ms a few extreme episodes diverge) |
     | `ctrl_dt` | float | `2e-3` | the control interval (s), a multiple of `sim_dt` (250-1000 Hz) |
     | `integrator` | str | `"etdrk4"` | the club's integrator (`golf_env.dynamics.integrator`): `"etdrk4"` (exponential RK4, each mode's oscillator exact), or `"rk4"` (classic RK4 at 1 ms, as v2 and older) |
     | `target_speed_mph` | float | the profile's | club speed the reward is relative to |
@@ -475,7 +475,7 @@ _DOC_ARGS = """
     | `action_mode` | str | `"torque"` | `"torque"` (hub and wrist torques, roll rate) or `"acceleration"` (the arm's, wrist's and roll's angular accelerations: ideal servos) |
     | `acceleration_max` | tuple | `(400, 1500, 1000)` | rad/s^2 (arm, wrist, roll) at action +-1 in `"acceleration"` mode |
     | `break_strain` | float | `0.008` | the shaft's break strain (`None`: unchecked, as v1): the episode ends as `"overload"` beyond it or with the tip past 40 deg |
-    | `head_model` | str | `"exact"` | the club model's head (`golf-env simulate --inertia`): `"exact"`, or `"first-order"` (linear in the deflections: 1.0-1.1x the steps/s of one env, 1.5-2.5x vectorised, 1.3x PPO's, `benchmarks/bench_env.py`; face angle up to ~1 deg off on soft shafts) |
+    | `head_model` | str | `"exact"` | the club model's head (`golf-env simulate --inertia`): `"exact"`, or `"first-order"` (linear in the deflections: 1.4-1.7x the steps/s of one env, 1.4-2.5x vectorised, 1.0-1.3x PPO's, `benchmarks/bench_env.py`; face angle up to ~1 deg off on soft shafts) |
     | `render_mode` | str | `None` | `"rgb_array"` (headless frames, VTK) or `"human"` (live meshcat on 127.0.0.1) |
     | `width`, `height`, `camera` | int, int, str | `480, 360, "down-the-line"` | `rgb_array` frames; camera `"down-the-line"` or `"face-on"` |
     | `render_exaggerate` | float | `1.0` | magnify the club's deformation in the drawing |
@@ -541,9 +541,9 @@ class RobotSwingEnv(gym.Env, EzPickle):
     ## Arguments
     """ + _DOC_ARGS + """
     ## Version History
-    * v3: the club integrated by exponential RK4 (`integrator="etdrk4"`) at `sim_dt` 2 ms, one club step per
-      control step (v2 and older: classic RK4 at 1 ms, two steps); the robot is calibrated with the
-      club's own step and integrator. Impact metrics move by < 0.004 deg against v2 (v2's own step error).
+    * v3: the club integrated by exponential RK4 (`integrator="etdrk4"`) at `sim_dt` 1 ms, two steps per
+      control step as before (v2 and older: classic RK4); the robot is calibrated with the club's own
+      step and integrator. Impact metrics move by < 0.004 deg against v2 (v2's own step error).
     * v2: the shaft breaks: a bending strain past `break_strain` (`BREAK_STRAIN`, 0.8 %, graphite's) or
       the tip bent past `MAX_TIP_SLOPE_DEG` (40 deg, the model's valid range) ends the episode as a
       failure, `info["failure"] == "overload"`, with the whole miss penalty; v1 went on until the
@@ -557,7 +557,7 @@ class RobotSwingEnv(gym.Env, EzPickle):
 
     metadata = {"render_modes": RENDER_MODES, "render_fps": 50}
 
-    def __init__(self, club: str = "driver-S", profile: str = "iron-byron", sim_dt: float = DEFAULT_DT,
+    def __init__(self, club: str = "driver-S", profile: str = "iron-byron", sim_dt: float = ENV_SIM_DT,
                  ctrl_dt: float = 2e-3,
                  target_speed_mph: float | None = None, target_face_deg: float = 0.0, target_path_deg: float = 0.0,
                  speed_weight: float = 1.0, face_weight: float = 0.03, path_weight: float = 0.03,

@@ -67,7 +67,7 @@ class SwingTuningEnv(RobotSwingEnv):
     | other keywords | | | as `RobotSwing-v3` |
 
     ## Version History
-    * v2: the club integrated by exponential RK4 at 2 ms (`integrator`, `sim_dt`; v1: classic RK4 at 1 ms).
+    * v2: the club integrated by exponential RK4 at 1 ms, as `RobotSwing-v3` (v1: classic RK4 at 1 ms).
     * v1: the exact head (the club model's default).
     * v0: initial version (the first-order head; grip-CSV and recorded bases: `MotionTuningEnv`, with
       `base=`); gone: `gym.make` names v1.
@@ -152,7 +152,7 @@ class MotionTuningEnv(OneSwingEnv, EzPickle):
     | `speed_weight`, `face_weight`, `path_weight`, `attack_weight`, `strike_weight` | float | `1, 0.03, 0.03, 0.03, 0.03` | as `RobotSwing-v3` |
     | `miss_penalty` | float | `1.0` | reward of a miss |
     | `render_mode`, `width`, `height`, `camera` | | `None, 480, 360, "face-on"` | the corrected swing's club at the strike |
-    | `sim_dt`, `integrator` | float, str | `2e-3, "etdrk4"` | the club's step (s) and integrator (as `RobotSwing-v3`) |
+    | `sim_dt`, `integrator` | float, str | `2e-3, "etdrk4"` | the club's step (s) and integrator (`golf_env.dynamics.ClubPhysics`) |
 
     ## Version History
     * v2: the club integrated by exponential RK4 at 2 ms (`integrator`, `sim_dt`; v1: classic RK4 at 1 ms).
