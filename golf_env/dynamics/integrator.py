@@ -464,18 +464,19 @@ def _integrate(y, ydd, minv, k0, status, di, df, yprev, Yc,
             else:
                 _stage(b0, L, fr[2 * n - 1], g, Kf, Ff, Gf, damp, dn, Aw, Gw, fw, views, blas, bad)
                 if etd.shape[0] > 0:  # Krogstad's ETDRK4 on the modes' damped oscillators (module docstring)
-                    for i in range(m):  # stage a = E(h/2) y + h/2 phi1(h/2) N(y)
-                        for l in range(L):
+                    for i in range(m):  # a1 becomes N(y) (the node's accelerations are formed anew after the step);
+                        for l in range(L):  # stage a = E(h/2) y + h/2 phi1(h/2) N(y)
                             p = i * L + l
-                            n1 = a1[p] + w2[i] * q[p] + damp[i] * v[p]
-                            qt[p] = etd[i, ETD_EH] * q[p] + etd[i, ETD_EH + 1] * v[p] + hh * etd[i, ETD_P1H] * n1
-                            v2[p] = etd[i, ETD_EH + 2] * q[p] + etd[i, ETD_EH + 3] * v[p] + hh * etd[i, ETD_P1H + 1] * n1
+                            a1[p] = a1[p] + w2[i] * q[p] + damp[i] * v[p]
+                            qt[p] = etd[i, ETD_EH] * q[p] + etd[i, ETD_EH + 1] * v[p] + hh * etd[i, ETD_P1H] * a1[p]
+                            v2[p] = (etd[i, ETD_EH + 2] * q[p] + etd[i, ETD_EH + 3] * v[p]
+                                     + hh * etd[i, ETD_P1H + 1] * a1[p])
                     _rhs(L, qt, v2, w2, Aw, Gw, fw, dn, xv, xs, a2)
                     for i in range(m):  # N(a); stage b = a + h phi2(h/2) (N(a) - N(y))
                         for l in range(L):
                             p = i * L + l
                             a2[p] += w2[i] * qt[p] + damp[i] * v2[p]
-                            dN = a2[p] - (a1[p] + w2[i] * q[p] + damp[i] * v[p])
+                            dN = a2[p] - a1[p]
                             qt[p] += h * etd[i, ETD_P2H] * dN
                             v3[p] = v2[p] + h * etd[i, ETD_P2H + 1] * dN
                     _rhs(L, qt, v3, w2, Aw, Gw, fw, dn, xv, xs, a3)
@@ -484,23 +485,21 @@ def _integrate(y, ydd, minv, k0, status, di, df, yprev, Yc,
                         for l in range(L):
                             p = i * L + l
                             a3[p] += w2[i] * qt[p] + damp[i] * v3[p]
-                            n1 = a1[p] + w2[i] * q[p] + damp[i] * v[p]
-                            dN = 2.0 * (a3[p] - n1)
+                            dN = 2.0 * (a3[p] - a1[p])
                             qt[p] = (etd[i, ETD_E] * q[p] + etd[i, ETD_E + 1] * v[p]
-                                     + h * (etd[i, ETD_P1] * n1 + etd[i, ETD_P2] * dN))
+                                     + h * (etd[i, ETD_P1] * a1[p] + etd[i, ETD_P2] * dN))
                             vt[p] = (etd[i, ETD_E + 2] * q[p] + etd[i, ETD_E + 3] * v[p]
-                                     + h * (etd[i, ETD_P1 + 1] * n1 + etd[i, ETD_P2 + 1] * dN))
+                                     + h * (etd[i, ETD_P1 + 1] * a1[p] + etd[i, ETD_P2 + 1] * dN))
                     _rhs(L, qt, vt, w2, Aw, Gw, fw, dn, xv, xs, a4)
                     for i in range(m):  # y' = E(h) y + h (W1 N(y) + W2 (N(a) + N(b)) + W3 N(c))
                         for l in range(L):
                             p = i * L + l
-                            n1 = a1[p] + w2[i] * q[p] + damp[i] * v[p]
                             n23 = a2[p] + a3[p]
                             n4 = a4[p] + w2[i] * qt[p] + damp[i] * vt[p]
                             qn = etd[i, ETD_E] * q[p] + etd[i, ETD_E + 1] * v[p] + h * (
-                                etd[i, ETD_W1] * n1 + etd[i, ETD_W2] * n23 + etd[i, ETD_W3] * n4)
+                                etd[i, ETD_W1] * a1[p] + etd[i, ETD_W2] * n23 + etd[i, ETD_W3] * n4)
                             v[p] = etd[i, ETD_E + 2] * q[p] + etd[i, ETD_E + 3] * v[p] + h * (
-                                etd[i, ETD_W1 + 1] * n1 + etd[i, ETD_W2 + 1] * n23 + etd[i, ETD_W3 + 1] * n4)
+                                etd[i, ETD_W1 + 1] * a1[p] + etd[i, ETD_W2 + 1] * n23 + etd[i, ETD_W3 + 1] * n4)
                             q[p] = qn
                     _accel(L, q, v, w2, Aw, Gw, fw, a1)
                 else:  # classic RK4

@@ -23,7 +23,8 @@ SWING_TUNING = "golf_env/SwingTuning-v2"
 #: the versions before the exponential integrator, kept as they were (classic RK4 at 1 ms)
 CLUB_FITTING_V1 = "golf_env/ClubFitting-v1"
 SWING_TUNING_V1 = "golf_env/SwingTuning-v1"
-#: the club's integration of every version before v3 (RobotSwing) and v2 (the others)
+#: the club's integration of every version before v3 (RobotSwing) and v2 (the others); a saved policy whose
+#: config did not record these keywords was trained with these values (``rollout.check_policy_env``)
 RK4_1MS = {"sim_dt": 1e-3, "integrator": "rk4"}
 #: the first-order head's RobotSwing, kept as it was for the policies trained on it (the shipped PPO)
 ROBOT_SWING_V0 = "golf_env/RobotSwing-v0"

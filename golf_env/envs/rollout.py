@@ -20,6 +20,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
+from golf_env.envs.registration import RK4_1MS
 from golf_env.errors import ConfigError
 from golf_env.files import read_json
 from golf_env.impact import METRICS, ImpactReport, ImpactTable
@@ -60,11 +61,6 @@ _POLICY_SETTINGS = ("use_sde",)
 #: keywords a saved policy's environment may differ in: the club it swings (the robot test's point) and
 #: how frames are drawn
 _FREE_KEYWORDS = ("club", "render_mode", "width", "height", "camera", "render_exaggerate")
-
-
-#: keywords added after policies were first saved, with the value every environment had before them: a
-#: policy that did not record one was trained with that value
-_BEFORE_RECORDED = {"sim_dt": 1e-3, "integrator": "rk4"}
 
 
 def env_settings(env_id: str, env_kwargs: dict | None = None) -> dict:
@@ -116,7 +112,7 @@ def check_policy_env(path, env_id: str, env_kwargs: dict | None = None) -> None:
                 raise ConfigError(f"the policy was trained with {k}={v!r}; {env_id} here has {k}={now[k]!r}",
                                   str(cfg), f"env_settings.kwargs.{k}")
         extra = sorted(k for k in set(now) - set(settings["kwargs"]) - set(_FREE_KEYWORDS)
-                       if not (k in _BEFORE_RECORDED and now[k] == _BEFORE_RECORDED[k]))
+                       if not (k in RK4_1MS and now[k] == RK4_1MS[k]))
         if extra:
             raise ConfigError(f"{env_id} has keywords the policy's environment did not record ({', '.join(extra)}): "
                               "it was trained on an older version", str(cfg), "env_settings.kwargs")

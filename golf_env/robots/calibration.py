@@ -223,10 +223,11 @@ def speed_sensitivities(profile, club, cal: Calibration, base, perturbed, option
         model = model_for(club, opt)
         v0 = cal.club_speed_mps
         faster = RobotBatch(base, None, [1.01], [0.0], [[0.0, 0.0, 0.0]], [0.0]).member(0)
-        e = np.log(find_impact(simulate(model=model, motion=faster, dt=dt, integrator=integrator))["club_speed_mps"] / v0) / np.log(1.01)
+        run = dict(model=model, dt=dt, integrator=integrator)
+        e = np.log(find_impact(simulate(motion=faster, **run))["club_speed_mps"] / v0) / np.log(1.01)
         dv = 0.0
         if perturbed is not None:
-            dv = (find_impact(simulate(model=model, motion=perturbed, dt=dt, integrator=integrator))["club_speed_mps"] - v0) / TIMING_STEP / v0
+            dv = (find_impact(simulate(motion=perturbed, **run))["club_speed_mps"] - v0) / TIMING_STEP / v0
         found = SENSITIVITIES.put(key, (float(e), float(dv)))
     e, dv = found
     return e, (dv if perturbed is not None else 0.0)
