@@ -22,6 +22,19 @@ def test_simulate_writes_the_report_and_time_series(tmp_path):
     assert (tmp_path / "o" / "swing.npz").stat().st_size > 1000
 
 
+def test_simulate_with_classic_rk4_takes_its_own_step_and_agrees(tmp_path):
+    """--integrator rk4 without --dt runs at classic RK4's 1 ms (the default 2 ms is beyond its stability
+    bound); the two integrators' impacts agree within the old step's own error (measured 1e-6 m/s,
+    4e-6 deg on the default swing; the validation goals are 0.1)."""
+    out = golf_env("simulate", "--integrator", "rk4", "--out", str(tmp_path / "rk4"))
+    assert "dt = 1 ms (rk4)" in out
+    golf_env("simulate", "--out", str(tmp_path / "etd"))
+    a, b = (json.loads((tmp_path / d / "impact.json").read_text()) for d in ("rk4", "etd"))
+    assert abs(a["club_speed_mps"] - b["club_speed_mps"]) < 1e-3
+    for k in ("face_angle_deg", "dynamic_loft_deg", "club_path_deg", "droop_deg"):
+        assert abs(a[k] - b[k]) < 1e-3, k
+
+
 def test_simulate_with_a_robot_profile_hits_its_target_speed(tmp_path):
     golf_env("simulate", "--club", "driver-R", "--motion", "iron-byron", "--out", str(tmp_path / "ib"))
     rep = json.loads((tmp_path / "ib" / "impact.json").read_text())

@@ -220,6 +220,9 @@ def test_head_model_selects_the_club_models_head():
     assert gym.make(ID).unwrapped.physics.model.options.exact_head is True
     with pytest.raises(gym.error.Error, match="head_model.*'second-order'"):
         gym.make(ID, head_model="second-order")
+    for env_id in (ID, "golf_env/ClubFitting-v2"):  # the club's integrator, named in the refusal
+        with pytest.raises(gym.error.Error, match="integrator must be one of .*'etdrk4'.*got 'euler'"):
+            gym.make(env_id, integrator="euler")
 
 
 def test_same_seed_gives_identical_trajectories():

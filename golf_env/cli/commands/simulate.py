@@ -8,8 +8,7 @@ from golf_env.files import ResultFolder
 
 def add_parser(sub) -> None:
     """Add the command's parser to the subparsers ``sub``."""
-    from golf_env.dynamics.integrator import SCHEMES
-    from golf_env.simulate import DEFAULT_DT
+    from golf_env.dynamics.integrator import DEFAULT_STEP, SCHEMES
 
     s = sub.add_parser("simulate", help="simulate one swing and report impact",
                        description="Simulate one swing of a club on a grip motion; write impact.json, swing.npz "
@@ -19,8 +18,10 @@ def add_parser(sub) -> None:
                    help="'default' (pendulum downswing), 'default-full' (with address and backswing), a robot "
                         "profile name or YAML (calibrated for the club), or a grip CSV")
     output_options(s, "out/simulate")
-    s.add_argument("--dt", type=number(0.0, 3e-3, "s", lo_open=True), default=DEFAULT_DT,
-                   help=f"integrator step in s, at most 3e-3 (default {DEFAULT_DT:g}; classic RK4 needs <= ~1.5e-3)")
+    steps = ", ".join(f"{DEFAULT_STEP[k]:g} for {k}" for k in SCHEMES)
+    s.add_argument("--dt", type=number(0.0, 3e-3, "s", lo_open=True), default=None,
+                   help=f"integrator step in s, at most 3e-3 (default the integrator's: {steps}; classic RK4 is "
+                        "unstable beyond ~1.5e-3)")
     s.add_argument("--integrator", choices=SCHEMES, default=SCHEMES[0],
                    help="exponential RK4, each mode's oscillator exact (etdrk4, default), or classic RK4 (rk4)")
     s.add_argument("--modes", type=number(1, 40, "modes", integer=True), default=9,
@@ -31,6 +32,7 @@ def add_parser(sub) -> None:
 
 def run(args) -> int:
     from golf_env.club.catalog import load_club
+    from golf_env.dynamics.integrator import DEFAULT_STEP
     from golf_env.dynamics.model import HEAD_MODELS, ModelOptions
     from golf_env.impact import find_impact
     from golf_env.robots import get_motion
@@ -44,11 +46,13 @@ def run(args) -> int:
             club = club.for_hand(hand)
             print(f"note: the {hand}-handed robot swings the mirror-image club {club.name}")
         opts = ModelOptions(n_modes=args.modes, **HEAD_MODELS[args.inertia])
-        result = simulate(club, motion, dt=args.dt, options=opts, full_history=True, integrator=args.integrator)
+        dt = DEFAULT_STEP[args.integrator] if args.dt is None else args.dt
+        result = simulate(club, motion, dt=dt, options=opts, full_history=True, integrator=args.integrator)
         report = find_impact(result).check_physical(f"club {args.club}, motion {args.motion}")
         report.to_json(out / "impact.json")
         result.save(out)
-    print(f"club: {club.name}   motion: {motion.name}   dt = {args.dt * 1e3:g} ms ({args.integrator})   modes = {result.model.n_modes}")
+    print(f"club: {club.name}   motion: {motion.name}   dt = {dt * 1e3:g} ms ({args.integrator})   "
+          f"modes = {result.model.n_modes}")
     print(report.table())
     wrote(args.out, "impact.json", "swing.npz", "swing.csv", "club.yaml")
     return 0
