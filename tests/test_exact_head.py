@@ -12,8 +12,10 @@ from golf_env.club.catalog import get_club
 from golf_env.club.head import address_rotation
 from golf_env.dynamics.basis import ShapeBasis
 from golf_env.dynamics.drive import drive_coefficients
-from golf_env.dynamics.exact_head import accelerations, exact_pack
+from golf_env.dynamics.exact_head import (HB, HEAD_LANES, accelerations, exact_head_accel, exact_pack, scratch,
+                                          unpack_exact)
 from golf_env.dynamics.model import ClubModel, ModelOptions, assemble_raw
+from golf_env.motion import DefaultSwing
 from golf_env.motion.base import HeldGripMotion
 from golf_env.simulate import simulate
 
@@ -157,12 +159,60 @@ def test_batch_members_equal_single_swings():
     from golf_env.simulate import simulate_batch
 
     model = ClubModel.build(get_club("driver-L"), EXACT)
-    mb = MotionBatch(DefaultSwing(model.club), speed_scale=[0.97, 1.0, 1.03] * 4, time_shift=[0.0, 0.001, -0.002] * 4)
-    reps = find_impacts(simulate_batch(model=model, motions=mb, parallel=False))  # 12 lanes: BLAS assembly
+    n = 2 * HEAD_LANES  # lanes abreast in the head (and BLAS assembly)
+    mb = MotionBatch(DefaultSwing(model.club), speed_scale=([0.97, 1.0, 1.03] * n)[:n],
+                     time_shift=([0.0, 0.001, -0.002] * n)[:n])
+    reps = find_impacts(simulate_batch(model=model, motions=mb, parallel=False))
     for b in range(3):
         one = find_impact(simulate(model=model, motion=mb.member(b)))
         for key in ("club_speed_mps", "face_angle_deg", "lead_deflection_m"):
             assert reps[b][key] == pytest.approx(one[key], rel=1e-10, abs=1e-12)
+
+
+@pytest.mark.parametrize("L", [HEAD_LANES, HB, HB + 7])
+def test_lanes_abreast_are_the_lanes_one_at_a_time(L):
+    """The head's kernel with the lanes abreast (SIMD blocks of HB, the last one partly used) against the
+    same lanes one at a time, on states of a real swing (bent, twisting, at speed) with their drive: the
+    fresh solve (mass formed and inverted) and the kept-inverse solve with its refinement, to 1e-12 of
+    the accelerations; a lane past 90 deg of slope gets NaN and leaves its neighbours' bits untouched."""
+    model = ClubModel.build(get_club("driver-S"), EXACT)
+    r = simulate(model=model, motion=DefaultSwing(model.club), full_history=True)
+    m = model.n_modes
+    rng = np.random.default_rng(L)
+    idx = rng.integers(0, r.q.shape[0], L)
+    xv = unpack_exact(exact_pack(model), m)
+
+    def lanes(a):  # (L, k) -> flat lane blocks (entry i of lane l at i L + l)
+        return np.array(np.asarray(a).T).ravel()  # (a copy: the kernel writes its accelerations in place)
+
+    q0, u0, d0 = r.q[idx], r.qd[idx], r.drive[idx]
+    q1, u1 = q0 * (1 + 1e-3 * rng.standard_normal(q0.shape)), u0 * (1 + 1e-3 * rng.standard_normal(u0.shape))
+    f0, f1 = rng.standard_normal((L, m)), rng.standard_normal((L, m))
+    bad = L // 2
+    q1[bad] *= 40.0  # far past the head model's range
+
+    def run(n, lo):  # lanes lo .. lo + n together: fresh at state 0, then kept at state 1
+        sl = slice(lo, lo + n)
+        xs = scratch(xv, m, np.zeros((n, m, m)))
+        a0 = lanes(f0[sl])
+        exact_head_accel(n, lanes(q0[sl]), lanes(u0[sl]), lanes(d0[sl]), xv, a0, xs, True)
+        a1 = lanes(f1[sl])
+        exact_head_accel(n, lanes(q1[sl]), lanes(u1[sl]), lanes(d0[sl]), xv, a1, xs, False)
+        return a0.reshape(m, n).T, a1.reshape(m, n).T, xs[4].copy()
+
+    A0, A1, Minv = run(L, 0)
+    for lo in range(L):
+        b0, b1, mi = run(1, lo)
+        assert np.allclose(A0[lo], b0[0], rtol=1e-12, atol=1e-12 * np.abs(b0).max()), lo
+        assert np.allclose(Minv[lo], mi[0], rtol=1e-12, atol=1e-12 * np.abs(mi).max()), lo
+        if lo == bad:
+            assert np.all(np.isnan(A1[lo])) and np.all(np.isnan(b1[0]))
+        else:
+            assert np.allclose(A1[lo], b1[0], rtol=1e-12, atol=1e-12 * np.abs(b1).max()), lo
+    q1[bad] = q0[bad]  # the neighbours without the bad lane: bit for bit
+    _, A1_calm, _ = run(L, 0)
+    others = np.arange(L) != bad
+    assert np.array_equal(A1[others], A1_calm[others]) and np.all(np.isfinite(A1_calm))
 
 
 def test_pack_is_none_when_off():
