@@ -395,7 +395,7 @@ def _metrics_py(t, fc, fv, cv, n, tangent, phi, tip, grip_v, grip_w, hand_v, bal
 
 
 try:
-    import numba as _nb
+    from golf_env.jit import numba as _nb
 
     detect = _nb.njit(cache=True)(_detect_py)
     _frame_at = _nb.njit(cache=True)(_frame_at)

@@ -14,7 +14,7 @@ ROOT = Path(__file__).resolve().parents[1]
 #: layers from the bottom; a module may import its own group or any group of a lower layer (the
 #: ground, layer 0, may also import within itself); groups of one layer do not import each other
 LAYERS = [
-    ["golf_env", "golf_env.errors", "golf_env.constants", "golf_env.geometry", "golf_env.files"],
+    ["golf_env", "golf_env.errors", "golf_env.constants", "golf_env.geometry", "golf_env.files", "golf_env.jit"],
     ["golf_env.club"],
     ["golf_env.dynamics"],
     ["golf_env.motion"],

@@ -342,7 +342,7 @@ def _fly(y0, axes, p, tabs, ground, dt, t_max, out, track, n_track):
 
 
 try:
-    import numba as _nb
+    from golf_env.jit import numba as _nb
 
     _inline = _nb.njit(cache=True, inline="always")
     _table = _inline(_table)

@@ -201,7 +201,7 @@ def _drives_of_frames_py(kf, g):
 
 
 try:
-    import numba as _nb
+    from golf_env.jit import numba as _nb
 
     _pack_frames = _nb.njit(cache=True, nogil=True)(_pack_frames_py)
     drive_of_frame = _nb.njit(cache=True, inline="always")(_drive_of_frame)

@@ -43,7 +43,7 @@ from golf_env.dynamics.linalg import invert_spd
 from golf_env.dynamics.model import assemble_raw
 
 try:
-    import numba
+    from golf_env.jit import numba
 
     _HAVE_NUMBA = True
 except ImportError:  # pragma: no cover
@@ -560,9 +560,10 @@ def _head_lanes(L, q, v, dn, xv, acc, Minv, W, fresh):
         _head_block(L, l0, min(HB, L - l0), m, q, v, dn, xv, acc, Minv, W[w0:w0 + size], fresh)
 
 
-def _rows(B, r, n):
-    """Rows r .. r + n of a lane block (flat): indexed ``[k HB + l]`` for row r + k, lane l."""
-    return B[r * HB:(r + n) * HB]
+def _sl(r, n):
+    """The rows r .. r + n of a lane block (flat, ``HB`` per row) as a slice: viewed, it is indexed
+    ``[k HB + l]`` for row r + k, lane l."""
+    return slice(r * HB, (r + n) * HB)
 
 
 def _head_block(L, l0, nb, m, q, v, dn, xv, acc, Minv, B, fresh):
@@ -570,7 +571,7 @@ def _head_block(L, l0, nb, m, q, v, dn, xv, acc, Minv, B, fresh):
 
     Every loop over the lanes runs over nv of them (nb rounded up to whole unrolled vectors; the lanes
     beyond nb compute on zeros and are never read) and addresses the block's fixed rows at constant
-    offsets from B, its per-mode rows through views made outside the loop (``_rows``), with indices that
+    offsets from B, its per-mode rows through views (slices) made outside the loop, with indices that
     cannot be negative (so numba adds no wraparound): the compiler sees every access as affine and its
     distance to the others as constant or checkable at run time, and vectorises every loop (the rates
     in ``benchmarks/bench_batch.py``)."""
@@ -582,14 +583,14 @@ def _head_block(L, l0, nb, m, q, v, dn, xv, acc, Minv, B, fresh):
     # the lanes' state, drive and right-hand side into the block
     for j in range(m):
         qs, vs, fs = q[j * L + l0:j * L + l0 + nb], v[j * L + l0:j * L + l0 + nb], acc[j * L + l0:j * L + l0 + nb]
-        Q, U, Fr = _rows(B, rq + j, 1), _rows(B, ru + j, 1), _rows(B, rf + j, 1)
+        Q, U, Fr = B[_sl(rq + j, 1)], B[_sl(ru + j, 1)], B[_sl(rf + j, 1)]
         for l in range(nb):
             Q[l] = qs[l]
             U[l] = vs[l]
             Fr[l] = fs[l]
     for k in range(N_DRIVE_ROWS):
         ds = dn[k * L + l0:k * L + l0 + nb]
-        Dk = _rows(B, R_DN + k, 1)
+        Dk = B[_sl(R_DN + k, 1)]
         for l in range(nb):
             Dk[l] = ds[l]
     for l in range(nv):
@@ -598,7 +599,7 @@ def _head_block(L, l0, nb, m, q, v, dn, xv, acc, Minv, B, fresh):
         for l in range(nv):
             B[O_S + r_ * HB + l] = 0.0
     for j in range(m):
-        V = _rows(B, rv + 7 * j, 7)
+        V = B[_sl(rv + 7 * j, 7)]
         for l in range(nv):
             V[l] = 0.0
             V[5 * HB + l] = 0.0
@@ -610,7 +611,7 @@ def _head_block(L, l0, nb, m, q, v, dn, xv, acc, Minv, B, fresh):
                 B[O_FQ + k * HB + l] = 0.0
         for j in range(m):
             d0, d1, d2, d3 = D[j, p], D[j, ng + p], D[j, 2 * ng + p], D[j, 3 * ng + p]
-            Q, U = _rows(B, rq + j, 1), _rows(B, ru + j, 1)
+            Q, U = B[_sl(rq + j, 1)], B[_sl(ru + j, 1)]
             for l in range(nv):
                 qj, uj = Q[l], U[l]
                 B[O_FQ + l] += d0 * qj
@@ -649,7 +650,7 @@ def _head_block(L, l0, nb, m, q, v, dn, xv, acc, Minv, B, fresh):
         # the point's part of Z's x row (V[j, 0]) and psi row (V[j, 5]), and of the exact force (V[j, 6])
         for j in range(m):
             d0, d1, d2, d3 = D[j, p], D[j, ng + p], D[j, 2 * ng + p], D[j, 3 * ng + p]
-            V = _rows(B, rv + 7 * j, 7)
+            V = B[_sl(rv + 7 * j, 7)]
             for l in range(nv):
                 V[l] += d0 * B[O_CO + l] + d2 * B[O_CO + HB + l]
                 V[5 * HB + l] += d0 * B[O_CO + 2 * HB + l] + d1 * B[O_CO + 3 * HB + l] + d2 * B[O_CO + 4 * HB + l] + d3 * B[O_CO + 5 * HB + l]
@@ -657,7 +658,7 @@ def _head_block(L, l0, nb, m, q, v, dn, xv, acc, Minv, B, fresh):
     # the tip's v, w, y, z, theta and the rates z' = Z u
     for j in range(m):
         r0, r1, r2, r3, r4 = rows[0, j], rows[1, j], rows[2, j], rows[3, j], rows[4, j]
-        V, Q, U = _rows(B, rv + 7 * j, 7), _rows(B, rq + j, 1), _rows(B, ru + j, 1)
+        V, Q, U = B[_sl(rv + 7 * j, 7)], B[_sl(rq + j, 1)], B[_sl(ru + j, 1)]
         for l in range(nv):
             V[5 * HB + l] += r4
         for l in range(nv):
@@ -686,14 +687,14 @@ def _head_block(L, l0, nb, m, q, v, dn, xv, acc, Minv, B, fresh):
                        B[O_DN + 14 * HB + l], body, B, O_HD + l, HB)
     # the right-hand side f + dU + Z^T Q_z (R[j, 0])
     for j in range(m):
-        V, Fr, R = _rows(B, rv + 7 * j, 7), _rows(B, rf + j, 1), _rows(B, rr + 4 * j, 4)
+        V, Fr, R = B[_sl(rv + 7 * j, 7)], B[_sl(rf + j, 1)], B[_sl(rr + 4 * j, 4)]
         for l in range(nv):
             R[l] = (Fr[l] + V[6 * HB + l] + V[l] * B[O_HD + HB + l] + V[HB + l] * B[O_HD + 2 * HB + l]
                     + V[2 * HB + l] * B[O_HD + 3 * HB + l] + V[3 * HB + l] * B[O_HD + 4 * HB + l] + V[4 * HB + l] * B[O_HD + 5 * HB + l]
                     + V[5 * HB + l] * B[O_HD + 6 * HB + l])
     if fresh:  # M = M_s + Z^T (M_z Z), inverted lanes abreast (Gauss-Jordan in ``invert_spd``'s order)
         for j in range(m):
-            V, Z = _rows(B, rv + 7 * j, 7), _rows(B, rz + 6 * j, 6)
+            V, Z = B[_sl(rv + 7 * j, 7)], B[_sl(rz + 6 * j, 6)]
             for l in range(nv):
                 for a in range(6):
                     x = 0.0
@@ -701,14 +702,14 @@ def _head_block(L, l0, nb, m, q, v, dn, xv, acc, Minv, B, fresh):
                         x += B[O_HD + (7 + _TRI[a, b]) * HB + l] * V[b * HB + l]
                     Z[a * HB + l] = x
         for i in range(m):
-            V = _rows(B, rv + 7 * i, 7)
+            V = B[_sl(rv + 7 * i, 7)]
             for j in range(m):
-                ms, Z, M = Ms[i, j], _rows(B, rz + 6 * j, 6), _rows(B, rmi + i * m + j, 1)
+                ms, Z, M = Ms[i, j], B[_sl(rz + 6 * j, 6)], B[_sl(rmi + i * m + j, 1)]
                 for l in range(nv):
                     M[l] = (ms + V[l] * Z[l] + V[HB + l] * Z[HB + l] + V[2 * HB + l] * Z[2 * HB + l]
                             + V[3 * HB + l] * Z[3 * HB + l] + V[4 * HB + l] * Z[4 * HB + l] + V[5 * HB + l] * Z[5 * HB + l])
         for k in range(m):
-            Mk = _rows(B, rmi + k * m, m)
+            Mk = B[_sl(rmi + k * m, m)]
             for l in range(nv):
                 p_ = Mk[k * HB + l]
                 B[O_S + LS_BAD * HB + l] += 0.0 if p_ > 0.0 else 1.0
@@ -720,12 +721,12 @@ def _head_block(L, l0, nb, m, q, v, dn, xv, acc, Minv, B, fresh):
             for i in range(m):
                 if i == k:
                     continue
-                Mi = _rows(B, rmi + i * m, m)
+                Mi = B[_sl(rmi + i * m, m)]
                 for l in range(nv):
                     B[O_T + HB + l] = Mi[k * HB + l]
                     Mi[k * HB + l] = 0.0
                 for j in range(m):
-                    Mij, Mkj = _rows(Mi, j, 1), _rows(Mk, j, 1)
+                    Mij, Mkj = Mi[_sl(j, 1)], Mk[_sl(j, 1)]
                     for l in range(nv):
                         Mij[l] -= B[O_T + HB + l] * Mkj[l]
         _block_matvec(B, rmi, rr, rr + 1, m, nv)
@@ -734,7 +735,7 @@ def _head_block(L, l0, nb, m, q, v, dn, xv, acc, Minv, B, fresh):
                 for j in range(m):
                     Minv[l0 + l, i, j] = B[(rmi + i * m + j) * HB + l]
         for i in range(m):
-            X, out = _rows(B, rr + 4 * i + 1, 1), acc[i * L + l0:i * L + l0 + nb]
+            X, out = B[_sl(rr + 4 * i + 1, 1)], acc[i * L + l0:i * L + l0 + nb]
             for l in range(nb):
                 out[l] = X[l]
     else:  # x0 = M_kept^-1 r, then x0 + M_kept^-1 (r - M x0) with M x0 = M_s x0 + Z^T (M_z (Z x0))
@@ -743,7 +744,7 @@ def _head_block(L, l0, nb, m, q, v, dn, xv, acc, Minv, B, fresh):
             for l in range(nv):
                 B[O_S + (LS_ZX + a) * HB + l] = 0.0
         for j in range(m):
-            V, X = _rows(B, rv + 7 * j, 7), _rows(B, rr + 4 * j + 1, 1)
+            V, X = B[_sl(rv + 7 * j, 7)], B[_sl(rr + 4 * j + 1, 1)]
             for l in range(nv):
                 x = X[l]
                 for a in range(6):
@@ -755,19 +756,19 @@ def _head_block(L, l0, nb, m, q, v, dn, xv, acc, Minv, B, fresh):
                     x += B[O_HD + (7 + _TRI[a, b]) * HB + l] * B[O_S + (LS_ZX + b) * HB + l]
                 B[O_S + (LS_MX + a) * HB + l] = x
         for i in range(m):
-            V, R = _rows(B, rv + 7 * i, 7), _rows(B, rr + 4 * i, 4)
+            V, R = B[_sl(rv + 7 * i, 7)], B[_sl(rr + 4 * i, 4)]
             for l in range(nv):
                 x = 0.0
                 for a in range(6):
                     x += V[a * HB + l] * B[O_S + (LS_MX + a) * HB + l]
                 R[2 * HB + l] = R[l] - x
             for j in range(m):
-                ms, X = Ms[j, i], _rows(B, rr + 4 * j + 1, 1)
+                ms, X = Ms[j, i], B[_sl(rr + 4 * j + 1, 1)]
                 for l in range(nv):
                     R[2 * HB + l] -= ms * X[l]
         _block_matvec(B, rmi, rr + 2, rr + 3, m, nv)
         for i in range(m):
-            R, out = _rows(B, rr + 4 * i, 4), acc[i * L + l0:i * L + l0 + nb]
+            R, out = B[_sl(rr + 4 * i, 4)], acc[i * L + l0:i * L + l0 + nb]
             for l in range(nb):
                 out[l] = R[HB + l] + R[3 * HB + l]
     for l in range(nb):  # a lane past the head model's range (slope, tangent, mass matrix) diverges
@@ -783,13 +784,13 @@ def _block_matvec(B, ra, rx, ry, m, nv):
     """y = A x for every lane of a block: A symmetric (m, m) from row ra (entry (i, j) at row ra + i m + j),
     x and y vectors in R's layout (entry j at row 4 j from rx, ry); lanes 0 .. nv."""
     for i in range(m):
-        Y = _rows(B, ry + 4 * i, 1)
+        Y = B[_sl(ry + 4 * i, 1)]
         for l in range(nv):
             Y[l] = 0.0
     for j in range(m):
-        X = _rows(B, rx + 4 * j, 1)
+        X = B[_sl(rx + 4 * j, 1)]
         for i in range(m):
-            A, Y = _rows(B, ra + j * m + i, 1), _rows(B, ry + 4 * i, 1)
+            A, Y = B[_sl(ra + j * m + i, 1)], B[_sl(ry + 4 * i, 1)]
             for l in range(nv):
                 Y[l] += A[l] * X[l]
 
@@ -813,14 +814,17 @@ if _HAVE_NUMBA:
     _kernel = numba.njit(cache=True, fastmath={"reassoc", "contract"}, _nrt=False, error_model="numpy")
     _inline_kernel = numba.njit(cache=True, fastmath={"reassoc", "contract"}, _nrt=False, error_model="numpy",
                                 inline="always")
+    # inlined in numba's IR: the per-lane bodies the lane loops vectorise (a call would stop that); the rest
+    # are plain calls (numba's IR inlining of the block and of ~30 row views took 8-14 s more to compile
+    # the head, for no measured gain: 1,573-1,919 against 1,831-1,993 swings/s in one A/B)
     _point_terms = _inline_kernel(_point_terms)
     _tip_head = _inline_kernel(_tip_head)
     _sym_matvec = _inline_kernel(_sym_matvec)
-    _block_matvec = _inline_kernel(_block_matvec)
-    _block_rows = _inline_kernel(_block_rows)
-    _rows = _inline_kernel(_rows)
-    _body = _inline_kernel(_body)
-    _head_block = _inline_kernel(_head_block)
+    _block_matvec = _kernel(_block_matvec)
+    _block_rows = _kernel(_block_rows)
+    _sl = _kernel(_sl)
+    _body = _kernel(_body)
+    _head_block = _kernel(_head_block)
     _head_each = _kernel(_head_each)
     _head_lanes = _kernel(_head_lanes)
     exact_head_accel = _kernel(exact_head_accel)

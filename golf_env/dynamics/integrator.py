@@ -62,7 +62,7 @@ from golf_env.dynamics.drive import FRAME, N_COEFF, N_DRIVE, drive_of_frame
 from golf_env.dynamics.exact_head import exact_head_accel, scratch, shaft_system, unpack_exact
 
 try:  # numba is a core dependency; the fallback keeps the package importable without it
-    import numba
+    from golf_env.jit import numba
 
     _HAVE_NUMBA = True
 except ImportError:  # pragma: no cover
@@ -180,7 +180,7 @@ def _rhs(L, q, v, w2, Aw, Gw, fw, dn, xv, xs, out):
     from them, solved with the node's kept inverse mass."""
     _accel(L, q, v, w2, Aw, Gw, fw, out)
     if xv is not None:
-        exact_head_accel(L, q, v, dn, xv, out, xs, False)
+        exact_head_accel(L, q, v, dn, xv, out, xs, L < 0)  # (False at run time: FRESH)
 
 
 def point_W(q, v, o, st, dn, kf, kb, pm_c, pm_P, pm_J, pm_H, pm_U, pm_V, pm_L, out):
@@ -521,7 +521,7 @@ def _integrate(y, ydd, minv, k0, status, di, df, yprev, Yc,
                         v[p] += h / 6.0 * (a1[p] + 2.0 * a2[p] + 2.0 * a3[p] + a4[p])
                     _accel(L, q, v, w2, Aw, Gw, fw, a1)
             if xv is not None:  # (both branches) the node's exact-head accelerations, its mass factored anew
-                exact_head_accel(L, q, v, dn, xv, a1, xs, True)
+                exact_head_accel(L, q, v, dn, xv, a1, xs, L > 0)  # (True at run time: FRESH)
             # per-member bookkeeping at node n of the interval (global node k0 + n)
             kn = fr[2 * n]
             for l in range(L):
@@ -591,6 +591,10 @@ def _integrate(y, ydd, minv, k0, status, di, df, yprev, Yc,
                 ydd[b, i] = a1[i * L + l]
             k0[b] += n_done[b] - 1
 
+
+# FRESH: the exact head's ``fresh`` flag is passed as a run-time boolean (``L > 0``, ``L < 0``), not the
+# literal True / False: numba compiles a call with a literal argument as its own specialisation, and the
+# head's two copies doubled its compile time (the lanes-abreast head is the kernel's largest part)
 
 if _HAVE_NUMBA:
     # the kernel's helpers are inlined (numba IR): a call with array arguments costs reference counting

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 try:
-    import numba
+    from golf_env.jit import numba
 
     _HAVE_NUMBA = True
 except ImportError:  # pragma: no cover

@@ -351,7 +351,7 @@ def _shaft_loads(q, S, r, out):
 
 
 try:  # numba is a core dependency; the fallback keeps the package importable without it
-    import numba as _nb
+    from golf_env.jit import numba as _nb
 
     _shaft_loads = _nb.njit(cache=True)(_shaft_loads)
 except ImportError:  # pragma: no cover

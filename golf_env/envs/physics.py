@@ -360,7 +360,7 @@ def robot_interval_py(jp, jstate, tau, hs, nsub, per, ys, jacc, roll, roll_rate,
 
 
 try:
-    import numba as _nb
+    from golf_env.jit import numba as _nb
 
     _roll_ramp = _nb.njit(cache=True)(_roll_ramp_py)
     _keep_interval = _nb.njit(cache=True)(_keep_interval_py)

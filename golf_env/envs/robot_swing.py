@@ -294,7 +294,7 @@ def _commands_py(a, scales, acceleration, out):
 
 
 try:
-    import numba as _nb
+    from golf_env.jit import numba as _nb
 
     _nz = _nb.njit(cache=True, inline="always")(_nz)
     _strike_terms = _nb.njit(cache=True)(_strike_terms_py)

@@ -731,7 +731,7 @@ class RobotBatch(BatchMotion):
 
 
 try:
-    import numba as _nb
+    from golf_env.jit import numba as _nb
 
     _inline = _nb.njit(cache=True, inline="always")  # helpers inlined: no per-call array reference counting
     _law_time = _inline(_law_time)

@@ -230,7 +230,7 @@ def _quaternion_rates_py(P, R, om, al, rates):
 
 
 try:
-    import numba as _nb
+    from golf_env.jit import numba as _nb
 
     _pp_eval = _nb.njit(cache=True, nogil=True)(_pp_eval_py)
     _quaternion_rates = _nb.njit(cache=True, nogil=True)(_quaternion_rates_py)

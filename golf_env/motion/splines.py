@@ -50,7 +50,7 @@ def _cubic_hermite_root(y0, d0, y1, d1, iterations=60):
 
 
 try:  # compiled, and callable from Python: the one Hermite basis, state and root of the package
-    import numba as _nb
+    from golf_env.jit import numba as _nb
 
     cubic_hermite_basis = _nb.njit(cache=True)(_cubic_hermite_basis)
     hermite_state = _nb.njit(cache=True)(_hermite_state)
@@ -120,7 +120,7 @@ def _eval3_py(knots, h, c, uniform, t):
 
 
 try:
-    import numba
+    from golf_env.jit import numba
 
     _eval3 = numba.njit(cache=True, nogil=True)(_eval3_py)
 except ImportError:  # pragma: no cover
