@@ -39,6 +39,7 @@ import dataclasses
 import numpy as np
 
 from golf_env.dynamics.basis import ShapeBasis
+from golf_env.dynamics.drive import N_COEFF
 from golf_env.dynamics.linalg import invert_spd
 from golf_env.dynamics.model import assemble_raw
 
@@ -134,7 +135,8 @@ HEAD_LANES = 16
 HB = 64
 # rows of a lane block's scratch (``_head_lanes``), each HB long; first those of fixed count (constant
 # offsets): the drive (15), a point's fields Fq (8: v', v'', w', w'' of q, then of u), its coefficients
-# Co (10), the lanes' scalars (N_LS, LS_*), the head's terms (N_HEAD), two spare rows; then per mode
+# Co (10), the lanes' scalars (N_LS, LS_*), the head's terms (N_HEAD), two work rows T (cos and sin psi,
+# then the inversion's pivot and row factor); then per mode
 # (``_block_rows``): q, u, f (m each), Z's rows and the exact force (7 per mode: V[j, a] at 7 j + a), the
 # right-hand side, solution, residual and its correction (4 per mode), M_z Z (6 per mode), the inverse
 # mass matrix (m m, lane innermost: the lanes' kept inverses)
@@ -144,8 +146,10 @@ N_LS = 29  # the Gauss sums x, x'', Omega, Omega'', failures, the tension, v, w,
 # rows of the head's terms (``_tip_head``): 1 when the tip slope is below 90 deg, the generalized forces
 # Q_z (6), M_z's lower triangle (21, entry (a, b) at 7 + _TRI[a, b])
 N_HEAD = 28
-N_DRIVE_ROWS = 15
-R_DN, R_FQ, R_CO, R_S = 0, 15, 23, 33
+R_DN = 0
+R_FQ = R_DN + N_COEFF
+R_CO = R_FQ + 8
+R_S = R_CO + 10
 R_HD = R_S + N_LS
 R_T = R_HD + N_HEAD
 N_FIXED = R_T + 2
@@ -277,8 +281,9 @@ def _tip_head(y, z, cp, sp, yd, zdz, psid, xd, vd, wd, xt, vL, wL, xdd, Omdd, A0
     """The head on the tip pose z = (x, v, w, y, z, psi) (cp, sp: cos and sin psi) with its rates and
     the u-quadratic x'' and Omega'' (Gauss sums), in the club frame moving with the drive's linear and
     angular acceleration A, alpha and angular velocity omega, of the head ``body`` = (m, c (3), I0 (9,
-    row-major)) (``_body``): out[oo + k so] for the rows k (N_HEAD) (1 if the tangent is below 90 deg else 0, Q_z (6) (d'Alembert's force on z), M_z's
-    lower triangle (21, ``_TRI``)): ``M_z = m Jp^T Jp + Jw^T IC Jw``, ``Q_z = -(Jp^T m a + Jw^T N)``."""
+    row-major)) (``_body``), into out[oo + k so] for the N_HEAD rows k: 1 if the tangent is below 90 deg
+    else 0, Q_z (6) (d'Alembert's force on z), M_z's lower triangle (21, ``_TRI``), with
+    ``M_z = m Jp^T Jp + Jw^T IC Jw`` and ``Q_z = -(Jp^T m a + Jw^T N)``."""
     mh, c0, c1, c2, i00, i01, i02, i10, i11, i12, i20, i21, i22 = body
     cc2 = 1.0 - y * y - z * z
     ok = cc2 > 0.0
@@ -491,8 +496,8 @@ def _head_each(L, q, v, dn, xv, acc, vec, Mz, G, H1, Minv, fresh):
             zd5 += zo * uj
         psi = th + Om
         _tip_head(yv, zw, np.cos(psi), np.sin(psi), zd3, zd4, zd5, zd0, zd1, zd2, xt, vL, wL, xdd, Omdd,
-                       dn[l], dn[L + l], dn[2 * L + l], dn[3 * L + l], dn[4 * L + l], dn[5 * L + l], dn[12 * L + l],
-                       dn[13 * L + l], dn[14 * L + l], body, H1, 0, 1)
+                  dn[l], dn[L + l], dn[2 * L + l], dn[3 * L + l], dn[4 * L + l], dn[5 * L + l], dn[12 * L + l],
+                  dn[13 * L + l], dn[14 * L + l], body, H1, 0, 1)
         if H1[0] == 0.0:
             for j in range(m):
                 acc[j * L + l] = np.nan
@@ -588,7 +593,7 @@ def _head_block(L, l0, nb, m, q, v, dn, xv, acc, Minv, B, fresh):
             Q[l] = qs[l]
             U[l] = vs[l]
             Fr[l] = fs[l]
-    for k in range(N_DRIVE_ROWS):
+    for k in range(N_COEFF):
         ds = dn[k * L + l0:k * L + l0 + nb]
         Dk = B[_sl(R_DN + k, 1)]
         for l in range(nb):
@@ -630,8 +635,8 @@ def _head_block(L, l0, nb, m, q, v, dn, xv, acc, Minv, B, fresh):
         w, e = wg[p], EI[p]
         for l in range(nv):
             (ok, dx, dxdd, dOm, dOmdd, c0, c1, c2, c3, c4, c5, c6, c7, c8, c9) = _point_terms(
-                B[O_FQ + l], B[O_FQ + HB + l], B[O_FQ + 2 * HB + l], B[O_FQ + 3 * HB + l], B[O_FQ + 4 * HB + l], B[O_FQ + 5 * HB + l], B[O_FQ + 6 * HB + l],
-                B[O_FQ + 7 * HB + l], w, e, B[O_S + LS_TEN * HB + l])
+                B[O_FQ + l], B[O_FQ + HB + l], B[O_FQ + 2 * HB + l], B[O_FQ + 3 * HB + l], B[O_FQ + 4 * HB + l],
+                B[O_FQ + 5 * HB + l], B[O_FQ + 6 * HB + l], B[O_FQ + 7 * HB + l], w, e, B[O_S + LS_TEN * HB + l])
             B[O_S + LS_BAD * HB + l] += 0.0 if ok else 1.0
             B[O_S + LS_XT * HB + l] += dx
             B[O_S + LS_XDD * HB + l] += dxdd
@@ -653,8 +658,10 @@ def _head_block(L, l0, nb, m, q, v, dn, xv, acc, Minv, B, fresh):
             V = B[_sl(rv + 7 * j, 7)]
             for l in range(nv):
                 V[l] += d0 * B[O_CO + l] + d2 * B[O_CO + HB + l]
-                V[5 * HB + l] += d0 * B[O_CO + 2 * HB + l] + d1 * B[O_CO + 3 * HB + l] + d2 * B[O_CO + 4 * HB + l] + d3 * B[O_CO + 5 * HB + l]
-                V[6 * HB + l] += d0 * B[O_CO + 6 * HB + l] + d1 * B[O_CO + 7 * HB + l] + d2 * B[O_CO + 8 * HB + l] + d3 * B[O_CO + 9 * HB + l]
+                V[5 * HB + l] += (d0 * B[O_CO + 2 * HB + l] + d1 * B[O_CO + 3 * HB + l] + d2 * B[O_CO + 4 * HB + l]
+                                  + d3 * B[O_CO + 5 * HB + l])
+                V[6 * HB + l] += (d0 * B[O_CO + 6 * HB + l] + d1 * B[O_CO + 7 * HB + l] + d2 * B[O_CO + 8 * HB + l]
+                                  + d3 * B[O_CO + 9 * HB + l])
     # the tip's v, w, y, z, theta and the rates z' = Z u
     for j in range(m):
         r0, r1, r2, r3, r4 = rows[0, j], rows[1, j], rows[2, j], rows[3, j], rows[4, j]
@@ -679,19 +686,20 @@ def _head_block(L, l0, nb, m, q, v, dn, xv, acc, Minv, B, fresh):
         B[O_T + l] = np.cos(psi)
         B[O_T + HB + l] = np.sin(psi)
     for l in range(nv):
-        _tip_head(B[O_S + LS_Y * HB + l], B[O_S + LS_Z * HB + l], B[O_T + l], B[O_T + HB + l], B[O_S + (LS_ZD + 3) * HB + l],
-                       B[O_S + (LS_ZD + 4) * HB + l], B[O_S + (LS_ZD + 5) * HB + l], B[O_S + LS_ZD * HB + l], B[O_S + (LS_ZD + 1) * HB + l],
-                       B[O_S + (LS_ZD + 2) * HB + l], B[O_S + LS_XT * HB + l], B[O_S + LS_VL * HB + l], B[O_S + LS_WL * HB + l],
-                       B[O_S + LS_XDD * HB + l], B[O_S + LS_OMDD * HB + l], B[O_DN + l], B[O_DN + HB + l], B[O_DN + 2 * HB + l], B[O_DN + 3 * HB + l],
-                       B[O_DN + 4 * HB + l], B[O_DN + 5 * HB + l], B[O_DN + 12 * HB + l], B[O_DN + 13 * HB + l],
-                       B[O_DN + 14 * HB + l], body, B, O_HD + l, HB)
+        _tip_head(B[O_S + LS_Y * HB + l], B[O_S + LS_Z * HB + l], B[O_T + l], B[O_T + HB + l],
+                  B[O_S + (LS_ZD + 3) * HB + l], B[O_S + (LS_ZD + 4) * HB + l], B[O_S + (LS_ZD + 5) * HB + l],
+                  B[O_S + LS_ZD * HB + l], B[O_S + (LS_ZD + 1) * HB + l], B[O_S + (LS_ZD + 2) * HB + l],
+                  B[O_S + LS_XT * HB + l], B[O_S + LS_VL * HB + l], B[O_S + LS_WL * HB + l], B[O_S + LS_XDD * HB + l],
+                  B[O_S + LS_OMDD * HB + l], B[O_DN + l], B[O_DN + HB + l], B[O_DN + 2 * HB + l], B[O_DN + 3 * HB + l],
+                  B[O_DN + 4 * HB + l], B[O_DN + 5 * HB + l], B[O_DN + 12 * HB + l], B[O_DN + 13 * HB + l],
+                  B[O_DN + 14 * HB + l], body, B, O_HD + l, HB)
     # the right-hand side f + dU + Z^T Q_z (R[j, 0])
     for j in range(m):
         V, Fr, R = B[_sl(rv + 7 * j, 7)], B[_sl(rf + j, 1)], B[_sl(rr + 4 * j, 4)]
         for l in range(nv):
             R[l] = (Fr[l] + V[6 * HB + l] + V[l] * B[O_HD + HB + l] + V[HB + l] * B[O_HD + 2 * HB + l]
-                    + V[2 * HB + l] * B[O_HD + 3 * HB + l] + V[3 * HB + l] * B[O_HD + 4 * HB + l] + V[4 * HB + l] * B[O_HD + 5 * HB + l]
-                    + V[5 * HB + l] * B[O_HD + 6 * HB + l])
+                    + V[2 * HB + l] * B[O_HD + 3 * HB + l] + V[3 * HB + l] * B[O_HD + 4 * HB + l]
+                    + V[4 * HB + l] * B[O_HD + 5 * HB + l] + V[5 * HB + l] * B[O_HD + 6 * HB + l])
     if fresh:  # M = M_s + Z^T (M_z Z), inverted lanes abreast (Gauss-Jordan in ``invert_spd``'s order)
         for j in range(m):
             V, Z = B[_sl(rv + 7 * j, 7)], B[_sl(rz + 6 * j, 6)]
@@ -707,7 +715,8 @@ def _head_block(L, l0, nb, m, q, v, dn, xv, acc, Minv, B, fresh):
                 ms, Z, M = Ms[i, j], B[_sl(rz + 6 * j, 6)], B[_sl(rmi + i * m + j, 1)]
                 for l in range(nv):
                     M[l] = (ms + V[l] * Z[l] + V[HB + l] * Z[HB + l] + V[2 * HB + l] * Z[2 * HB + l]
-                            + V[3 * HB + l] * Z[3 * HB + l] + V[4 * HB + l] * Z[4 * HB + l] + V[5 * HB + l] * Z[5 * HB + l])
+                            + V[3 * HB + l] * Z[3 * HB + l] + V[4 * HB + l] * Z[4 * HB + l]
+                            + V[5 * HB + l] * Z[5 * HB + l])
         for k in range(m):
             Mk = B[_sl(rmi + k * m, m)]
             for l in range(nv):
