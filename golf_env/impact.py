@@ -44,7 +44,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from golf_env.constants import BALL_RADIUS, IMPACT_WINDOW, MPH
-from golf_env.dynamics.drive import drive_of_frame, pack_frames
+from golf_env.dynamics.drive import drive_of_frame
 from golf_env.dynamics.integrator import SLOW_FRACTION, point_W
 from golf_env.dynamics.model import ClubModel
 from golf_env.errors import ConfigError, SimulationError
@@ -498,7 +498,7 @@ def _exact_frames(res, t_star, live, t_nodes):
     """The exact club frame (B, 24) packed (``drive.FRAME``) at t_star (live members)."""
     tt = np.where(live, t_star, t_nodes[:, 0])
     if isinstance(res, SwingResult):
-        frames = pack_frames(res.motion.kinematics(tt).map(lambda a: a[None]))[:, 0]
+        frames = res.motion.packed(tt)
     else:
         frames = res.motions.frames(tt[:, None])[0]
     return np.ascontiguousarray(frames)

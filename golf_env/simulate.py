@@ -22,7 +22,7 @@ import numpy as np
 
 from golf_env.club.catalog import load_club
 from golf_env.club.spec import ClubSpec
-from golf_env.dynamics.drive import N_DRIVE, FrameKinematics, n_steps, pack_frames, stage_times
+from golf_env.dynamics.drive import N_DRIVE, FrameKinematics, n_steps, stage_times, unpack_frames
 from golf_env.dynamics.model import ClubModel, ModelOptions
 from golf_env.dynamics.outputs import club_energies, grip_wrench, head_point, head_rotation, head_state
 from golf_env.dynamics.physics import DEFAULT_DT, DEFAULT_INTEGRATOR, DIVERGED, STOPPED, ClubPhysics
@@ -295,7 +295,7 @@ def simulate(club="driver-S", motion="default", *, dt: float = DEFAULT_DT, optio
     motion : GripMotion or str
         A motion, or a name understood by ``golf_env.motion.get_motion`` ("default", a CSV path).
     dt : float
-        Integrator step (s; default 2 ms).
+        Integrator step (s; default 3 ms, ``DEFAULT_DT``).
     options : ModelOptions, optional
         Discretisation and physics switches.
     model : ClubModel, optional
@@ -312,14 +312,14 @@ def simulate(club="driver-S", motion="default", *, dt: float = DEFAULT_DT, optio
     mdl = _as_model(club, options, model)
     mot = _as_motion(motion, mdl.club)
     N = n_steps(mot.duration, dt, mot.name)
-    kin = mot.kinematics(stage_times(mot.t_start, N, dt)).map(lambda a: a[None])
-    frames = pack_frames(kin)
+    ts = stage_times(mot.t_start, N, dt)
+    frames = mot.packed(ts)[:, None]  # (2N + 1, 1, 24): the kernel's packed club frames
     phys = _physics(mdl, 1, dt, full_history, False, integrator)
     phys.reset(frames, state=initial_state, t0=mot.t_start)
     hist = phys.step(frames, history=True)
     phys.raise_if_diverged(f"club {mdl.club.name} on motion {mot.name}")
     n = int(hist.n_done[0])
-    nodes = kin.select((0, slice(0, 2 * n - 1, 2)))
+    nodes = unpack_frames(frames[0:2 * n - 1:2], ts[None, 0:2 * n - 1:2]).select(0)
     m = mdl.n_modes
     return SwingResult(t=nodes.t, q=hist.Y[0, :n, :m], qd=hist.Y[0, :n, m:], qdd=hist.Ydd[0, :n], kin=nodes,
                        drive=hist.drive[0, :n], model=mdl, motion=mot, dt=dt, face=hist.face[0, :n],

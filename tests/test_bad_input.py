@@ -185,8 +185,9 @@ def test_more_modes_than_the_model_has_is_refused_not_clipped():
 
 def test_a_diverging_swing_names_the_club_and_the_motion():
     from golf_env.dynamics.model import ModelOptions
+    from golf_env.simulate import DEFAULT_DT
 
-    with pytest.raises(SimulationError, match=r"club driver-S on motion default-swing x1\[0\]; step 0.002 s"):
+    with pytest.raises(SimulationError, match=rf"club driver-S on motion default-swing x1\[0\]; step {DEFAULT_DT:g} s"):
         simulate("driver-S", violent_swing(), options=ModelOptions(n_modes=12))
 
 

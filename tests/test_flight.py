@@ -44,6 +44,26 @@ def test_carry_is_converged_in_the_step():
         assert np.abs(a[k] - b[k]).max() < 0.01
 
 
+def test_balls_flown_together_are_each_flown_alone():
+    """The kernel flies blocks of 64 balls abreast (SIMD lanes; a ball that has landed rides along until its
+    block's last lands): every ball of a mixed batch (150: two full blocks and a partial one; drives to
+    wedges, a 12 m/s chip whose Reynolds number leaves the drag table, a knuckleball without spin, in a
+    cross wind) gets bit for bit the flight it gets alone."""
+    rng = np.random.default_rng(7)
+    n = 150
+    v, la = rng.uniform(12, 80, n), np.radians(rng.uniform(3, 45, n))
+    vel = np.stack([v * np.cos(la), rng.uniform(-3, 3, n), v * np.sin(la)], 1)
+    spin = np.stack([np.zeros(n), -rng.uniform(1500, 10000, n) * RPM, rng.uniform(-1500, 1500, n) * RPM], 1)
+    spin[5] = 0.0
+    air = Air(wind_mps=5.0, wind_from_deg=70.0)
+    together = fly(vel, spin, air=air).values
+    assert np.all(np.isfinite(together["carry_m"])) and together["carry_m"].min() < 15.0
+    for b in range(n):
+        alone = fly(vel[b:b + 1], spin[b:b + 1], air=air).values
+        for k, val in alone.items():
+            assert together[k][b] == val[0] or (np.isnan(val[0]) and np.isnan(together[k][b])), (b, k)
+
+
 def test_vacuum_flight_is_the_parabola():
     v, la, h = 60.0, np.radians(25.0), 0.04
     vel = np.array([[v * np.cos(la), 0.0, v * np.sin(la)]])

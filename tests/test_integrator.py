@@ -61,9 +61,10 @@ def test_etd_coefficients_reduce_to_rk4_weights_for_a_slow_mode():
 
 
 def test_swing_converges_at_fourth_order_and_matches_fine_rk4(default_model):
-    """The default swing (exact head, quasi-static start): at the default 2 ms the impact metrics agree
-    with classic RK4 at 0.125 ms within 5e-4 deg and 5e-5 m/s (the validation goals are 0.1), and the
-    modal state's error falls by at least 12x from 2 ms to 1 ms (fourth order: 16x)."""
+    """The default swing (exact head, quasi-static start): at the default step (3 ms; 2.7e-4 deg and
+    3.6e-5 m/s measured, 8.8e-5 and 5.5e-6 at 2 ms) the impact metrics agree with classic RK4 at 0.125 ms
+    within 5e-4 deg and 5e-5 m/s (the validation goals are 0.1), and the modal state's error falls by at
+    least 12x from 2 ms to 1 ms (fourth order: 16x)."""
     ref = simulate(model=default_model, dt=1.25e-4, integrator="rk4", full_history=True)
     r_ref = find_impact(ref)
     r = find_impact(simulate(model=default_model))

@@ -85,3 +85,31 @@ def test_pose_only_csv_at_500_hz_gives_the_same_impact(tmp_path):
     assert b["club_speed_mps"] == pytest.approx(a["club_speed_mps"], abs=0.01)
     for k in ("dynamic_loft_deg", "face_angle_deg", "loft_change_deg", "droop_deg", "attack_angle_deg"):
         assert b[k] == pytest.approx(a[k], abs=0.01), k
+
+
+@pytest.mark.parametrize("hand", ["right", "left"])
+def test_a_batch_of_a_motion_is_the_motion_run_faster_later_and_moved(hand):
+    """MotionBatch's packed frames (the compiled path from the base's packed frames, a robot's straight from
+    its rig) against the definition written out from the base's FrameKinematics: member b at time t is
+    the base at s_b (t - tau_b), moved by o_b, its rates times s_b and its accelerations times s_b^2 (the
+    same path run s_b times faster); the rotation is unchanged. Also for a sampled (non-robot) base."""
+    from golf_env.club.catalog import get_club
+    from golf_env.dynamics.drive import pack_frames
+    from golf_env.motion import MotionBatch
+    from golf_env.motion.robot import PendulumDrive, SwingRobot
+
+    robot = SwingRobot(get_club().for_hand(hand), PendulumDrive(), handedness=hand)
+    sampled = SampledGripMotion.from_motion(robot, dt=0.002)
+    s, tau = np.array([0.97, 1.0, 1.04]), np.array([0.0, 0.003, -0.002])
+    off = np.array([[0.0, 0.0, 0.0], [0.01, -0.02, 0.005], [-0.003, 0.0, 0.02]])
+    t = np.linspace(0.01, 0.27, 41)[None] * np.ones((3, 1))
+    for base in (robot, sampled):
+        tb = t[0]
+        assert np.allclose(base.packed(tb), pack_frames(base.kinematics(tb).map(lambda a: a[None]))[:, 0],
+                           rtol=0, atol=1e-13)
+        got = MotionBatch(base, speed_scale=s, time_shift=tau, offset=off).frames(t)  # (S, B, 24)
+        for b in range(3):
+            k = base.kinematics(s[b] * (t[b] - tau[b]))
+            want = np.concatenate([k.position + off[b], k.R.reshape(-1, 9), s[b] * k.velocity,
+                                   s[b] ** 2 * k.acceleration, s[b] * k.omega, s[b] ** 2 * k.alpha], axis=1)
+            assert np.allclose(got[:, b], want, rtol=1e-14, atol=1e-12), (base.name, b)

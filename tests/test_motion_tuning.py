@@ -10,6 +10,7 @@ import pytest
 
 import golf_env  # noqa: F401
 from golf_env.club.catalog import get_club
+from golf_env.envs.physics import STRIKE_SIM_DT
 from golf_env.impact import find_impact
 from golf_env.motion import get_motion
 from golf_env.motion.corrections import CorrectedMotion
@@ -59,7 +60,7 @@ def recorded(tmp_path_factory):
 def test_zero_correction_is_the_recorded_swing_and_the_knobs_move_it_the_right_way(recorded):
     env = gym.make("golf_env/SwingTuning-v2", base=str(recorded)).unwrapped
     obs, _ = env.reset(seed=0)
-    ref = find_impact(simulate(env.club, env.motion))
+    ref = find_impact(simulate(env.club, env.motion, dt=STRIKE_SIM_DT))  # the env's club step (2 ms)
     _, r0, term, trunc, info = env.step(np.zeros(4, dtype=np.float32))
     assert term and not trunc and "impact" in info
     for k in ("club_speed_mps", "face_angle_deg", "club_path_deg", "dynamic_loft_deg"):

@@ -35,8 +35,9 @@ range (a drive stays inside them but for the last metres of the descent at Re < 
 pressure) and the humidity; a steady wind with the log profile of the surface layer above the ground.
 
 The equations are integrated with classical RK4 at a fixed step (``dt``, default 0.1 s: over 2,000
-random drives the carry, offline and apex are within 5 mm of a 2 ms solution, see the tests), in compiled code over a batch of balls; the landing and the apex
-are found on the cubic Hermite interpolant of the last step. The ball starts at the tee (its centre
+random drives the carry, offline and apex are within 5 mm of a 2 ms solution, see the tests), in compiled
+code over a batch of balls, 64 abreast (``_fly``: SIMD over the balls, 7 us a drive against 33 us one ball
+at a time); the landing and the apex are found on the cubic Hermite interpolant of the last step. The ball starts at the tee (its centre
 ``ball_height`` above the ground plane z = -ball_height) and lands when it touches the ground (its
 centre one radius above it).
 
@@ -213,51 +214,96 @@ class Flight:
         return {k: float(v[i]) for k, v in self.values.items()}
 
 
-def _table(x, xs, ys):
-    """Piecewise-linear interpolation through (xs, ys), held at the end values beyond them."""
+#: balls per block of the flight kernel (``_fly``): every per-ball quantity is a row of this many lanes in
+#: one flat buffer, at offsets that are compile-time constants, so the compiler vectorises the rate loops
+#: over the balls (SIMD) without run-time alias checks (as the club's lanes head, ``exact_head.HB``)
+FL = 64
+# rows of a block (each FL long): the state y (7) and the RK4 rates k1..k4 (7 each), the stage state, the
+# previous step's state and rates (7 each), the spin axis (3), the wind's profile factor, the air-relative
+# speed, the spin ratio, the Reynolds number, C_D, C_L, the spin across the air velocity (3), that velocity (3)
+R_Y, R_K1, R_K2, R_K3, R_K4, R_T, R_P, R_D = 0, 7, 14, 21, 28, 35, 42, 49
+R_AX, R_FW, R_V, R_S, R_RE, R_CD, R_CL, R_W, R_U = 56, 59, 60, 61, 62, 63, 64, 65, 68
+N_ROWS = 71
+
+
+def _segments(xs, ys):
+    """A piecewise-linear table through (xs, ys), held at its end values, as (knots, widths, slopes) of its
+    segments: value(x) = ys[0] + sum_j slopes[j] clip(x - knots[j], 0, widths[j]) (branch-free, so that it
+    vectorises over the lanes; exact in exact arithmetic)."""
     k = xs.size - 1
-    if x <= xs[0]:
-        return ys[0]
-    if x >= xs[k]:
-        return ys[k]
-    j = 0
-    while x > xs[j + 1]:
-        j += 1
-    return ys[j] + (ys[j + 1] - ys[j]) * (x - xs[j]) / (xs[j + 1] - xs[j])
+    knots, widths, slopes = np.empty(k), np.empty(k), np.empty(k)
+    for j in range(k):
+        knots[j] = xs[j]
+        widths[j] = xs[j + 1] - xs[j]
+        slopes[j] = (ys[j + 1] - ys[j]) / widths[j]
+    return knots, widths, slopes
 
 
-def _rates(y, axis, p, tabs, out):
-    """d/dt of y = (x, y, z, vx, vy, vz, w) into out; axis the unit spin axis; p = (q = rho A / 2m, g,
-    radius, Re per m/s, cd_spin, decay, wind x, wind y at the reference height, z0, 1 / ln(z_ref / z0),
-    the tee height); tabs the AeroModel's tables (cd_re, cd0, cl_spin, cl). The air force acts on the
+def _add_table(Wb, src, dst, nl, knots, widths, slopes):
+    """Wb[dst + l] += the table's segments at x = Wb[src + l] for the nl lanes (``_segments``)."""
+    for j in range(knots.size):
+        x0, w, sl = knots[j], widths[j], slopes[j]
+        for l in range(nl):
+            Wb[dst + l] += sl * min(max(Wb[src + l] - x0, 0.0), w)
+
+
+def _rates(Wb, src, dst, nl, p, cd, cl, cd_first, cl_first):
+    """d/dt of the lanes' states y = (x, y, z, vx, vy, vz, w) in rows src.. into rows dst.. of the block
+    Wb (offsets in floats; the spin axes in rows R_AX..); p = (q = rho A / 2m, g, radius, Re per m/s,
+    cd_spin, decay, wind x, wind y at the reference height, z0, 1 / ln(z_ref / z0), the tee height); cd,
+    cl the AeroModel's tables as ``_segments`` with their first values. The air force acts on the
     velocity relative to the wind at the ball's height."""
     q, g, R, re_v, cd_spin, decay = p[0], p[1], p[2], p[3], p[4], p[5]
-    vx, vy, vz, w = y[3], y[4], y[5], y[6]
-    out[0], out[1], out[2] = vx, vy, vz
-    z = y[2] + p[10]  # the centre's height above the ground
-    if (p[6] != 0.0 or p[7] != 0.0) and z > p[8]:
-        f = np.log(z / p[8]) * p[9]
-        vx -= f * p[6]
-        vy -= f * p[7]
-    v = np.sqrt(vx * vx + vy * vy + vz * vz)
-    # the spin across the velocity and the lift direction w_perp x v
-    wa = w * (axis[0] * vx + axis[1] * vy + axis[2] * vz) / v
-    px, py, pz = w * axis[0] - wa * vx / v, w * axis[1] - wa * vy / v, w * axis[2] - wa * vz / v
-    wp = np.sqrt(px * px + py * py + pz * pz)
-    S = R * wp / v
-    c_d = _table(re_v * v, tabs[0], tabs[1]) + cd_spin * S
-    c_l = _table(S, tabs[2], tabs[3])
-    lx, ly, lz = py * vz - pz * vy, pz * vx - px * vz, px * vy - py * vx
-    ln = np.sqrt(lx * lx + ly * ly + lz * lz)
-    f = q * v * v
-    out[3] = -f * c_d * vx / v
-    out[4] = -f * c_d * vy / v
-    out[5] = -f * c_d * vz / v - g
-    if ln > 0.0:
-        out[3] += f * c_l * lx / ln
-        out[4] += f * c_l * ly / ln
-        out[5] += f * c_l * lz / ln
-    out[6] = -decay * v * w / R
+    F = FL
+    if p[6] != 0.0 or p[7] != 0.0:  # the log profile at each ball's height (log: not vectorised, so only with wind)
+        for l in range(nl):
+            z = Wb[src + 2 * F + l] + p[10]  # the centre's height above the ground
+            Wb[R_FW * F + l] = np.log(z / p[8]) * p[9] if z > p[8] else 0.0
+    else:
+        for l in range(nl):
+            Wb[R_FW * F + l] = 0.0
+    for l in range(nl):
+        vx = Wb[src + 3 * F + l] - Wb[R_FW * F + l] * p[6]
+        vy = Wb[src + 4 * F + l] - Wb[R_FW * F + l] * p[7]
+        vz = Wb[src + 5 * F + l]
+        w = Wb[src + 6 * F + l]
+        a0, a1, a2 = Wb[R_AX * F + l], Wb[(R_AX + 1) * F + l], Wb[(R_AX + 2) * F + l]
+        v = np.sqrt(vx * vx + vy * vy + vz * vz)
+        # the spin across the velocity and the lift direction w_perp x v
+        wa = w * (a0 * vx + a1 * vy + a2 * vz) / v
+        px, py, pz = w * a0 - wa * vx / v, w * a1 - wa * vy / v, w * a2 - wa * vz / v
+        S = R * np.sqrt(px * px + py * py + pz * pz) / v
+        Wb[R_V * F + l] = v
+        Wb[R_S * F + l] = S
+        Wb[R_RE * F + l] = re_v * v
+        Wb[R_CD * F + l] = cd_first + cd_spin * S
+        Wb[R_CL * F + l] = cl_first
+        Wb[R_W * F + l], Wb[(R_W + 1) * F + l], Wb[(R_W + 2) * F + l] = px, py, pz
+        Wb[R_U * F + l], Wb[(R_U + 1) * F + l], Wb[(R_U + 2) * F + l] = vx, vy, vz
+    _add_table(Wb, R_RE * F, R_CD * F, nl, cd[0], cd[1], cd[2])
+    _add_table(Wb, R_S * F, R_CL * F, nl, cl[0], cl[1], cl[2])
+    for l in range(nl):
+        vx, vy, vz = Wb[R_U * F + l], Wb[(R_U + 1) * F + l], Wb[(R_U + 2) * F + l]
+        px, py, pz = Wb[R_W * F + l], Wb[(R_W + 1) * F + l], Wb[(R_W + 2) * F + l]
+        v, c_d, c_l = Wb[R_V * F + l], Wb[R_CD * F + l], Wb[R_CL * F + l]
+        lx, ly, lz = py * vz - pz * vy, pz * vx - px * vz, px * vy - py * vx
+        ln = np.sqrt(lx * lx + ly * ly + lz * lz)
+        f = q * v * v
+        fl = f * c_l / ln if ln > 0.0 else 0.0  # (no lift without spin across the velocity)
+        Wb[dst + l] = Wb[src + 3 * F + l]
+        Wb[dst + F + l] = Wb[src + 4 * F + l]
+        Wb[dst + 2 * F + l] = Wb[src + 5 * F + l]
+        Wb[dst + 3 * F + l] = -f * c_d * vx / v + fl * lx
+        Wb[dst + 4 * F + l] = -f * c_d * vy / v + fl * ly
+        Wb[dst + 5 * F + l] = -f * c_d * vz / v - g + fl * lz
+        Wb[dst + 6 * F + l] = -decay * v * Wb[src + 6 * F + l] / R
+
+
+def _stage(Wb, dst, base, rates, h, nl):
+    """Rows dst.. = rows base.. + h rows rates.. (7 rows, nl lanes)."""
+    for i in range(7):
+        for l in range(nl):
+            Wb[dst + i * FL + l] = Wb[base + i * FL + l] + h * Wb[rates + i * FL + l]
 
 
 def _hermite(a, b, va, vb, h, s):
@@ -268,87 +314,110 @@ def _hermite(a, b, va, vb, h, s):
 
 
 def _fly(y0, axes, p, tabs, ground, dt, t_max, out, track, n_track):
-    """Integrate every ball b of y0 (B, 7) until its centre comes down to z = ``ground``: out (B, 10) = landing x, y, z, time, landing vx, vy, vz, w, apex z, 0 (1 when t_max was
-    reached first); track (T, 7) the first ball's states at the steps (when n_track > 0)."""
+    """Integrate every ball b of y0 (B, 7) (spin axes (B, 3)) until its centre comes down to z = ``ground``:
+    out (B, 10) = landing x, y, z, time, landing vx, vy, vz, w, apex z, 0 (1 when t_max was reached
+    first); track (T, 7) the first ball's states at the steps (when n_track > 0). Blocks of ``FL`` balls
+    step together (rows of lanes, ``_rates``); a ball that has landed rides along until its block's last
+    has (its numbers are no longer read), so every ball's arithmetic is the one-ball run's."""
     B = y0.shape[0]
-    y = np.empty(7)
-    k1, k2, k3, k4 = np.empty(7), np.empty(7), np.empty(7), np.empty(7)
-    tmp = np.empty(7)
-    prev = np.empty(7)
-    dprev = np.empty(7)
-    for b in range(B):
-        for i in range(7):
-            y[i] = y0[b, i]
-        axis = axes[b]
+    F = FL
+    cd, cl = _segments(tabs[0], tabs[1]), _segments(tabs[2], tabs[3])
+    cd_first, cl_first = tabs[1][0], tabs[3][0]
+    Wb = np.zeros(N_ROWS * F)
+    flying = np.zeros(F, dtype=np.bool_)
+    apex = np.zeros(F)
+    for b0 in range(0, B, F):
+        nl = min(F, B - b0)
+        for l in range(nl):
+            for i in range(7):
+                Wb[R_Y * F + i * F + l] = y0[b0 + l, i]
+            for a in range(3):
+                Wb[(R_AX + a) * F + l] = axes[b0 + l, a]
+            flying[l] = True
+            apex[l] = y0[b0 + l, 2]
+        left = nl
         t = 0.0
-        apex = y[2]
-        ok = False
         step = 0
-        if b == 0 and n_track > 0:
+        if b0 == 0 and n_track > 0:
             for i in range(7):
-                track[0, i] = y[i]
-        _rates(y, axis, p, tabs, k1)  # then each step's end rates are the next step's first (k1)
-        while t < t_max:
+                track[0, i] = Wb[R_Y * F + i * F]
+        _rates(Wb, R_Y * F, R_K1 * F, nl, p, cd, cl, cd_first, cl_first)  # then each step's end rates are the next's k1
+        while t < t_max and left > 0:
             for i in range(7):
-                prev[i] = y[i]
+                for l in range(nl):
+                    Wb[R_P * F + i * F + l] = Wb[R_Y * F + i * F + l]
+                    Wb[R_D * F + i * F + l] = Wb[R_K1 * F + i * F + l]
+            _stage(Wb, R_T * F, R_Y * F, R_K1 * F, 0.5 * dt, nl)
+            _rates(Wb, R_T * F, R_K2 * F, nl, p, cd, cl, cd_first, cl_first)
+            _stage(Wb, R_T * F, R_Y * F, R_K2 * F, 0.5 * dt, nl)
+            _rates(Wb, R_T * F, R_K3 * F, nl, p, cd, cl, cd_first, cl_first)
+            _stage(Wb, R_T * F, R_Y * F, R_K3 * F, dt, nl)
+            _rates(Wb, R_T * F, R_K4 * F, nl, p, cd, cl, cd_first, cl_first)
             for i in range(7):
-                dprev[i] = k1[i]
-                tmp[i] = y[i] + 0.5 * dt * k1[i]
-            _rates(tmp, axis, p, tabs, k2)
-            for i in range(7):
-                tmp[i] = y[i] + 0.5 * dt * k2[i]
-            _rates(tmp, axis, p, tabs, k3)
-            for i in range(7):
-                tmp[i] = y[i] + dt * k3[i]
-            _rates(tmp, axis, p, tabs, k4)
-            for i in range(7):
-                y[i] += dt * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]) / 6.0
+                for l in range(nl):
+                    o = i * F + l
+                    Wb[R_Y * F + o] += dt * (Wb[R_K1 * F + o] + 2 * Wb[R_K2 * F + o] + 2 * Wb[R_K3 * F + o]
+                                             + Wb[R_K4 * F + o]) / 6.0
             t += dt
             step += 1
-            if b == 0 and step < n_track:
+            if b0 == 0 and step < n_track:
                 for i in range(7):
-                    track[step, i] = y[i]
-            _rates(y, axis, p, tabs, k1)
-            if prev[5] > 0.0 and k1[2] <= 0.0:  # the apex lies in this step: the Hermite's stationary point
-                za, zb, va, vb = prev[2], y[2], dprev[2], k1[2]
-                lo, hi = 0.0, 1.0
-                for _ in range(50):  # bisection on the interpolant's slope (monotone enough in one step)
+                    track[step, i] = Wb[R_Y * F + i * F]
+            _rates(Wb, R_Y * F, R_K1 * F, nl, p, cd, cl, cd_first, cl_first)
+            for l in range(nl):
+                if not flying[l]:
+                    continue
+                za, zb = Wb[(R_P + 2) * F + l], Wb[(R_Y + 2) * F + l]
+                va, vb = Wb[(R_D + 2) * F + l], Wb[(R_K1 + 2) * F + l]
+                if Wb[(R_P + 5) * F + l] > 0.0 and vb <= 0.0:  # the apex lies in this step: the Hermite's stationary point
+                    lo, hi = 0.0, 1.0
+                    for _ in range(50):  # bisection on the interpolant's slope (monotone enough in one step)
+                        s = 0.5 * (lo + hi)
+                        d = ((6 * s * s - 6 * s) * za + (3 * s * s - 4 * s + 1) * dt * va + (-6 * s * s + 6 * s) * zb
+                             + (3 * s * s - 2 * s) * dt * vb)
+                        if d > 0:
+                            lo = s
+                        else:
+                            hi = s
+                    apex[l] = max(apex[l], _hermite(za, zb, va, vb, dt, 0.5 * (lo + hi)))
+                if zb <= ground and Wb[(R_Y + 5) * F + l] < 0.0:
+                    lo, hi = 0.0, 1.0
+                    for _ in range(60):
+                        s = 0.5 * (lo + hi)
+                        if _hermite(za, zb, va, vb, dt, s) > ground:
+                            lo = s
+                        else:
+                            hi = s
                     s = 0.5 * (lo + hi)
-                    d = ((6 * s * s - 6 * s) * za + (3 * s * s - 4 * s + 1) * dt * va + (-6 * s * s + 6 * s) * zb
-                         + (3 * s * s - 2 * s) * dt * vb)
-                    if d > 0:
-                        lo = s
-                    else:
-                        hi = s
-                apex = max(apex, _hermite(za, zb, va, vb, dt, 0.5 * (lo + hi)))
-            if y[2] <= ground and y[5] < 0.0:
-                lo, hi = 0.0, 1.0
-                for _ in range(60):
-                    s = 0.5 * (lo + hi)
-                    if _hermite(prev[2], y[2], dprev[2], k1[2], dt, s) > ground:
-                        lo = s
-                    else:
-                        hi = s
-                s = 0.5 * (lo + hi)
-                for i in range(3):
-                    out[b, i] = _hermite(prev[i], y[i], dprev[i], k1[i], dt, s)
-                    out[b, 4 + i] = _hermite(prev[3 + i], y[3 + i], dprev[3 + i], k1[3 + i], dt, s)
-                out[b, 3] = t - dt + s * dt
-                out[b, 7] = prev[6] + s * (y[6] - prev[6])
-                ok = True
-                break
-        out[b, 8] = apex
-        out[b, 9] = 0.0 if ok else 1.0
+                    b = b0 + l
+                    for i in range(3):
+                        out[b, i] = _hermite(Wb[(R_P + i) * F + l], Wb[(R_Y + i) * F + l], Wb[(R_D + i) * F + l],
+                                             Wb[(R_K1 + i) * F + l], dt, s)
+                        out[b, 4 + i] = _hermite(Wb[(R_P + 3 + i) * F + l], Wb[(R_Y + 3 + i) * F + l],
+                                                 Wb[(R_D + 3 + i) * F + l], Wb[(R_K1 + 3 + i) * F + l], dt, s)
+                    out[b, 3] = t - dt + s * dt
+                    out[b, 7] = Wb[(R_P + 6) * F + l] + s * (Wb[(R_Y + 6) * F + l] - Wb[(R_P + 6) * F + l])
+                    out[b, 9] = 0.0
+                    flying[l] = False
+                    left -= 1
+        for l in range(nl):
+            out[b0 + l, 8] = apex[l]
+            if flying[l]:
+                out[b0 + l, 9] = 1.0
 
 
 try:
     from golf_env.jit import numba as _nb
 
-    _inline = _nb.njit(cache=True, inline="always")
-    _table = _inline(_table)
+    # numpy's error model: a division is a division, not a branch to ZeroDivisionError, which is what lets
+    # the compiler vectorise the rate loops (the flight's inputs are finite and its speeds positive)
+    _inline = _nb.njit(cache=True, inline="always", error_model="numpy")
+    _segments = _inline(_segments)
+    _add_table = _inline(_add_table)
     _rates = _inline(_rates)
+    _stage = _inline(_stage)
     _hermite = _inline(_hermite)
-    _fly = _nb.njit(cache=True)(_fly)
+    _fly = _nb.njit(cache=True, error_model="numpy")(_fly)
 except ImportError:  # pragma: no cover
     pass
 

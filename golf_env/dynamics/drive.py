@@ -124,16 +124,16 @@ def pack_frames(kin: "FrameKinematics") -> np.ndarray:
     return out
 
 
-def _turn_into(src, p, w, c, sn, out, k, b, f):
-    """out[k, b, f:f+3] = Rz (w src[p]), Rz the turn about Z with cosine c and sine sn."""
-    x, y, z = src[p, 0] * w, src[p, 1] * w, src[p, 2] * w
+def _turn_into(src, p, f, w, c, sn, out, k, b):
+    """out[k, b, f:f+3] = Rz (w src[p, f:f+3]), Rz the turn about Z with cosine c and sine sn."""
+    x, y, z = src[p, f] * w, src[p, f + 1] * w, src[p, f + 2] * w
     out[k, b, f] = c * x - sn * y
     out[k, b, f + 1] = sn * x + c * y
     out[k, b, f + 2] = z
 
 
-def _transform_pack_py(pos, R, vel, acc, om, al, n, scale, cz, sz, offset, out):
-    """Member-major kinematics (B n, ...) into the packed time-major frames out (n, B, 24), member b's
+def _transform_pack_py(src, n, scale, cz, sz, offset, out):
+    """Member-major packed frames src (B n, 24) into the time-major frames out (n, B, 24), member b's
     rates times scale[b] and accelerations times scale[b]^2 (the path run that much faster), turned
     about Z by the angle with cosine cz[b] and sine sz[b], then moved by offset[b] (m)."""
     B = scale.shape[0]
@@ -143,31 +143,30 @@ def _transform_pack_py(pos, R, vel, acc, om, al, n, scale, cz, sz, offset, out):
         c, sn = cz[b], sz[b]
         for k in range(n):
             p = b * n + k
-            _turn_into(pos, p, 1.0, c, sn, out, k, b, 0)
-            _turn_into(vel, p, s, c, sn, out, k, b, 12)
-            _turn_into(acc, p, s2, c, sn, out, k, b, 15)
-            _turn_into(om, p, s, c, sn, out, k, b, 18)
-            _turn_into(al, p, s2, c, sn, out, k, b, 21)
-            for j in range(3):
-                out[k, b, 3 + j] = c * R[p, 0, j] - sn * R[p, 1, j]
-                out[k, b, 6 + j] = sn * R[p, 0, j] + c * R[p, 1, j]
-                out[k, b, 9 + j] = R[p, 2, j]
+            _turn_into(src, p, 0, 1.0, c, sn, out, k, b)
+            _turn_into(src, p, 12, s, c, sn, out, k, b)
+            _turn_into(src, p, 15, s2, c, sn, out, k, b)
+            _turn_into(src, p, 18, s, c, sn, out, k, b)
+            _turn_into(src, p, 21, s2, c, sn, out, k, b)
+            for j in range(3):  # R_WC row-major at 3:12: Rz R
+                out[k, b, 3 + j] = c * src[p, 3 + j] - sn * src[p, 6 + j]
+                out[k, b, 6 + j] = sn * src[p, 3 + j] + c * src[p, 6 + j]
+                out[k, b, 9 + j] = src[p, 9 + j]
             for a in range(3):
                 out[k, b, a] += offset[b, a]
 
 
-def transform_pack(kin: "FrameKinematics", n: int, scale=None, aim=None, offset=None) -> np.ndarray:
-    """Kinematics of B members of n samples each, flat (B n, ...) member-major, as packed frames (n, B, 24)
-    after the per-member time scaling ``scale`` (B,), rotation ``aim`` (B,) (rad, about Z) and
-    translation ``offset`` (B, 3) (m), in one compiled pass."""
-    B = kin.t.size // n
+def transform_pack(frames: np.ndarray, n: int, scale=None, aim=None, offset=None) -> np.ndarray:
+    """Packed club frames of B members of n samples each, flat (B n, 24) member-major (the layout of
+    ``GripMotion.packed``), as the kernels' time-major frames (n, B, 24) after the per-member time
+    scaling ``scale`` (B,), rotation ``aim`` (B,) (rad, about Z) and translation ``offset`` (B, 3) (m),
+    in one compiled pass."""
+    B = frames.shape[0] // n
     scale = np.ones(B) if scale is None else np.asarray(scale, dtype=float)
     aim = np.zeros(B) if aim is None else np.asarray(aim, dtype=float)
     offset = np.zeros((B, 3)) if offset is None else np.ascontiguousarray(offset, dtype=float)
     out = np.empty((n, B, FRAME))
-    arrays = [np.ascontiguousarray(a, dtype=float) for a in
-              (kin.position, kin.R, kin.velocity, kin.acceleration, kin.omega, kin.alpha)]
-    _transform_pack(*arrays, int(n), scale, np.cos(aim), np.sin(aim), offset, out)
+    _transform_pack(np.ascontiguousarray(frames, dtype=float), int(n), scale, np.cos(aim), np.sin(aim), offset, out)
     return out
 
 

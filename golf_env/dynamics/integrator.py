@@ -10,7 +10,7 @@ The modal system of ``ClubModel`` is
 
 **Schemes** (:data:`SCHEMES`; ``ClubPhysics(integrator=...)``):
 
-* ``"etdrk4"`` (the default, at :data:`DEFAULT_STEP` ["etdrk4"] = 2 ms): each mode's own damped
+* ``"etdrk4"`` (the default, at :data:`DEFAULT_STEP` ["etdrk4"] = 3 ms): each mode's own damped
   oscillator ``q_i'' = -omega_i^2 q_i - D_i q_i'`` (the diagonal of the linear model, ``L``) is
   integrated exactly and everything else, ``N(t, q, q') = q'' + omega^2 q + D q'`` (the drive, the
   coupling terms, the exact head), by Krogstad's fourth-order exponential Runge-Kutta method with the
@@ -27,7 +27,9 @@ The modal system of ``ClubModel`` is
   mode under a constant load is integrated exactly. Measured on the 32 validation cases (4 drivers x 8
   motions, undamped from rest) against classic RK4 at 0.125 ms: at 2 ms every impact metric within
   4.2e-4 deg, 1.1e-4 m/s and 2.6e-3 mm (classic RK4 at 1 ms: 4.0e-3 deg, 5.4e-4 m/s, 2.3e-3 mm);
-  at 3 ms 4.0e-3 deg and 0.014 mm; Cox & Matthews' ETDRK4 (J. Comput. Phys. 176:430, 2002), whose
+  at 3 ms (the default; 2 ms before) 4.0e-3 deg, 5.2e-4 m/s and 0.014 mm, a quarter of the 0.01 deg /
+  0.05 mm the study is held to and 1/25 of the model's own 0.1 deg / 1 mm against the beam elements, for
+  1.5x fewer steps (at 2.5 ms 8.5e-4 deg, 6.7e-3 mm; at 4 ms 0.014 deg, 0.095 mm); Cox & Matthews' ETDRK4 (J. Comput. Phys. 176:430, 2002), whose
   stage c reuses a, was ten times less accurate at 2 ms (4.1e-3 deg, 0.048 mm) and was not kept.
 * ``"rk4"``: classic RK4 (the default before; kept for the environments' older versions), at 1 ms.
 
@@ -80,7 +82,7 @@ SLOW_FRACTION = 0.05
 #: the integrators of the kernel (module docstring), the first the default
 SCHEMES = ("etdrk4", "rk4")
 #: each scheme's default step (s)
-DEFAULT_STEP = {"etdrk4": 2e-3, "rk4": 1e-3}
+DEFAULT_STEP = {"etdrk4": 3e-3, "rk4": 1e-3}
 #: classic RK4's stability bound on h omega for an undamped oscillator (2 sqrt 2)
 RK4_LIMIT = 2.0 * np.sqrt(2.0)
 # columns of etd_coefficients (per mode): E(h/2) and E(h) (2x2, row-major), then the second columns

@@ -7,7 +7,7 @@ kernel's packed frames (2k+1, n, 24) (``golf_env.dynamics.drive.pack_frames``), 
 Its outputs are named accessors on the members' current nodes, each a few microseconds, and a
 per-member status instead of an exception:
 
-    physics = ClubPhysics(model, n=8)                  # exponential RK4 at 2 ms (dt=, integrator=)
+    physics = ClubPhysics(model, n=8)                  # exponential RK4 at 3 ms (dt=, integrator=)
     physics.reset(kinematics_at_start)                 # quasi-static equilibrium, detector armed
     physics.step(kinematics_at_stage_times)            # k steps; a diverging member is flagged
     physics.face_center(), physics.club_speed(), physics.status, physics.impact_node
@@ -94,7 +94,7 @@ class ClubPhysics:
     n : int
         Batch size.
     dt : float
-        Step (s; default 2 ms, the default integrator's).
+        Step (s; default 3 ms, the default integrator's).
     integrator : str
         ``"etdrk4"`` (default: each mode's oscillator exact, the rest fourth order) or ``"rk4"`` (classic
         RK4, stable only while dt times the top mode's angular frequency stays below 2.83: a ConfigError

@@ -16,8 +16,9 @@ from gymnasium.utils import EzPickle
 from golf_env.ball.flight import Air, fly
 from golf_env.ball.launch import strike_launch
 from golf_env.club.catalog import load_club
-from golf_env.dynamics.physics import DEFAULT_DT, DEFAULT_INTEGRATOR
+from golf_env.dynamics.physics import DEFAULT_INTEGRATOR
 from golf_env.envs.checks import check_integrator
+from golf_env.envs.physics import STRIKE_SIM_DT
 from golf_env.envs.one_swing import OneSwingEnv
 from golf_env.errors import GolfEnvError
 from golf_env.impact import METRICS, impact_table
@@ -87,7 +88,7 @@ class ClubFittingEnv(OneSwingEnv, EzPickle):
                  offline_weight: float = 0.02, miss_penalty: float = 1.0, temperature_c: float = 15.0,
                  altitude_m: float = 0.0, render_mode: str | None = None, width: int = 480, height: int = 360,
                  camera: str = "face-on", humidity_pct: float = 0.0, wind_mps: float = 0.0,
-                 wind_from_deg: float = 0.0, sim_dt: float = DEFAULT_DT, integrator: str = DEFAULT_INTEGRATOR):
+                 wind_from_deg: float = 0.0, sim_dt: float = STRIKE_SIM_DT, integrator: str = DEFAULT_INTEGRATOR):
         EzPickle.__init__(self, club, profile, ei_scale_range, cg_depth_range_mm, loft_range_deg, carry_weight,
                           offline_weight, miss_penalty, temperature_c, altitude_m, render_mode, width, height, camera,
                           humidity_pct, wind_mps, wind_from_deg, sim_dt, integrator)

@@ -39,6 +39,10 @@ ACTION_MODES = ("torque", "acceleration")
 #: 28-40 deg (the exact head's coupling, integrated explicitly, stiffens there); at 1 ms none did
 #: (``benchmarks/fuzz_robot_swing.py``)
 ENV_SIM_DT = 1e-3
+#: the club's step in the one-swing environments (ClubFitting-v2, SwingTuning-v2 on a recorded base):
+#: exponential RK4 at 2 ms, the library's default when they were versioned (now 3 ms,
+#: ``golf_env.dynamics.DEFAULT_DT``), kept so that their dynamics and ids stay as they are
+STRIKE_SIM_DT = 2e-3
 #: intervals of joint samples kept for the strike's exact grip motion
 _KEEP = 3
 #: face-centre nodes kept for the strike's bracket

@@ -29,7 +29,7 @@ RK4_1MS = {"sim_dt": 1e-3, "integrator": "rk4"}
 #: the first-order head's RobotSwing, kept as it was for the policies trained on it (the shipped PPO)
 ROBOT_SWING_V0 = "golf_env/RobotSwing-v0"
 #: control steps of an episode before truncation: a safety net beyond the task's own time limit
-#: (0.6 s = 300 steps at the default 2 ms, which terminates the episode as a failure)
+#: (0.6 s = 300 steps at the default 2 ms control interval, which terminates the episode as a failure)
 ROBOT_SWING_STEPS = 400
 #: what each version changed (the environments' ``Version History``)
 VERSIONS = {

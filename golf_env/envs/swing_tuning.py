@@ -21,8 +21,9 @@ from gymnasium import spaces
 from gymnasium.utils import EzPickle
 
 from golf_env.constants import MPH
-from golf_env.dynamics.physics import DEFAULT_DT, DEFAULT_INTEGRATOR
+from golf_env.dynamics.physics import DEFAULT_INTEGRATOR
 from golf_env.envs.checks import check_integrator, check_running, checked_action
+from golf_env.envs.physics import STRIKE_SIM_DT
 from golf_env.envs.one_swing import OneSwingEnv
 from golf_env.envs.robot_swing import RobotSwingEnv, SwingTask, joint_actions
 from golf_env.errors import ConfigError, GolfEnvError
@@ -165,7 +166,7 @@ class MotionTuningEnv(OneSwingEnv, EzPickle):
                  tempo_range: float = 0.1, rotation_max_deg=(5.0, 5.0, 3.0), speed_weight: float = 1.0,
                  face_weight: float = 0.03, path_weight: float = 0.03, attack_weight: float = 0.03,
                  strike_weight: float = 0.03, miss_penalty: float = 1.0, render_mode: str | None = None,
-                 width: int = 480, height: int = 360, camera: str = "face-on", sim_dt: float = DEFAULT_DT,
+                 width: int = 480, height: int = 360, camera: str = "face-on", sim_dt: float = STRIKE_SIM_DT,
                  integrator: str = DEFAULT_INTEGRATOR):
         EzPickle.__init__(self, base, club, target_speed_mph, target_face_deg, target_path_deg, target_attack_deg,
                           tempo_range, rotation_max_deg, speed_weight, face_weight, path_weight, attack_weight,

@@ -36,6 +36,12 @@ class GripMotion:
     def duration(self) -> float:
         return self.t_end - self.t_start
 
+    def packed(self, t) -> np.ndarray:
+        """The kinematics at times t (1-D, s) as packed club frames (len(t), 24) (``drive.FRAME``
+        layout); a motion that computes packed frames natively (a robot's rig) overrides it."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        return pack_frames(self.kinematics(t).map(lambda a: np.asarray(a)[None])).reshape(t.size, -1)
+
     def sample(self, dt: float) -> FrameKinematics:
         """Kinematics on a uniform grid of step ``dt`` covering [t_start, t_end]."""
         n = int(np.ceil(self.duration / dt - 1e-9))
@@ -238,7 +244,7 @@ class MotionBatch(BatchMotion):
         t = np.asarray(t, dtype=float)
         B, n = t.shape
         tb = ((t - self.time_shift[:, None]) * self.speed_scale[:, None]).ravel()
-        return transform_pack(self.base.kinematics(tb), n, scale=self.speed_scale, offset=self.offset)
+        return transform_pack(self.base.packed(tb), n, scale=self.speed_scale, offset=self.offset)
 
     def subset(self, index) -> "MotionBatch":
         i = np.atleast_1d(index)

@@ -365,54 +365,58 @@ def rigid_club_about_butt(club, plane: SwingPlane):
     return mc, lc, float(np.sum(w * mu * s**2) + I_head)
 
 
-def _rig_sample_py(hub, e1, e2, nrm, R0, KR, KKR, arm, left, ta, wa, aa, tc, wc, ac, rho, wr, ar, out):
-    """One sample of the rig's forward kinematics into a packed club frame out (24,) (``drive.pack_frames``
-    layout: butt position, R_WC row-major, velocity, acceleration, omega, alpha): the planar two-link
-    pose (the arm at angle ta from the hub in the plane (e1, e2), the club at Rot(n, tc) R0, rates about
-    the plane normal n), turned by the forearm roll rho about the shaft (R Rx(rho), omega + wr x_C,
-    alpha + ar x_C + wr wc n x x_C), mirrored in the XZ-plane when ``left``. KR = [n]x R0, KKR = [n]x^2 R0."""
+def _rig_sample_py(hub, e1, e2, nrm, R0, KR, KKR, arm, left, ta, wa, aa, tc, wc, ac, rho, wr, ar, out, o):
+    """One sample of the rig's forward kinematics into a packed club frame out[o:o + 24] of a flat array
+    (``drive.pack_frames`` layout: butt position, R_WC row-major, velocity, acceleration, omega, alpha):
+    the planar two-link pose (the arm at angle ta from the hub in the plane (e1, e2), the club at
+    Rot(n, tc) R0, rates about the plane normal n), turned by the forearm roll rho about the shaft
+    (R Rx(rho), omega + wr x_C, alpha + ar x_C + wr wc n x x_C), mirrored in the XZ-plane when ``left``.
+    KR = [n]x R0, KKR = [n]x^2 R0. Nothing is allocated (R is formed a row at a time)."""
     s, c = np.sin(ta), np.cos(ta)
     sc, cc = np.sin(tc), 1.0 - np.cos(tc)
     cr, sr = np.cos(rho), np.sin(rho)
-    R = np.empty((3, 3))
-    for i in range(3):
-        for j in range(3):
-            R[i, j] = R0[i, j] + sc * KR[i, j] + cc * KKR[i, j]
-    x0, x1, x2 = R[0, 0], R[1, 0], R[2, 0]  # the shaft axis in W (the roll turns about it)
-    nx = (nrm[1] * x2 - nrm[2] * x1, nrm[2] * x0 - nrm[0] * x2, nrm[0] * x1 - nrm[1] * x0)
-    x = (x0, x1, x2)
+    x0 = R0[0, 0] + sc * KR[0, 0] + cc * KKR[0, 0]  # the shaft axis in W, R's first column (the roll turns about it)
+    x1 = R0[1, 0] + sc * KR[1, 0] + cc * KKR[1, 0]
+    x2 = R0[2, 0] + sc * KR[2, 0] + cc * KKR[2, 0]
     for k in range(3):
         S = -1.0 if (left and k == 1) else 1.0
+        xk = x0 if k == 0 else (x1 if k == 1 else x2)
+        nxk = (nrm[1] * x2 - nrm[2] * x1) if k == 0 else ((nrm[2] * x0 - nrm[0] * x2) if k == 1 else
+                                                          (nrm[0] * x1 - nrm[1] * x0))
         d = s * e1[k] - c * e2[k]
         dd = c * e1[k] + s * e2[k]
-        out[k] = S * (hub[k] + arm * d)
-        out[12 + k] = S * arm * wa * dd
-        out[15 + k] = S * arm * (aa * dd - wa * wa * d)
-        w = wc * nrm[k] + wr * x[k]
-        a = ac * nrm[k] + ar * x[k] + wr * wc * nx[k]
-        out[18 + k] = -S * w if left else w  # a pseudo-vector: mirrored with its sign flipped
-        out[21 + k] = -S * a if left else a
-        row = (R[k, 0], cr * R[k, 1] + sr * R[k, 2], -sr * R[k, 1] + cr * R[k, 2])  # R Rx(rho)
-        for j in range(3):
-            Sj = -1.0 if (left and j == 1) else 1.0
-            out[3 + 3 * k + j] = S * row[j] * Sj
+        out[o + k] = S * (hub[k] + arm * d)
+        out[o + 12 + k] = S * arm * wa * dd
+        out[o + 15 + k] = S * arm * (aa * dd - wa * wa * d)
+        w = wc * nrm[k] + wr * xk
+        a = ac * nrm[k] + ar * xk + wr * wc * nxk
+        out[o + 18 + k] = -S * w if left else w  # a pseudo-vector: mirrored with its sign flipped
+        out[o + 21 + k] = -S * a if left else a
+        r1 = R0[k, 1] + sc * KR[k, 1] + cc * KKR[k, 1]
+        r2 = R0[k, 2] + sc * KR[k, 2] + cc * KKR[k, 2]
+        out[o + 3 + 3 * k] = S * xk  # the row of R Rx(rho), its middle entry mirrored too
+        out[o + 4 + 3 * k] = S * (cr * r1 + sr * r2) * (-1.0 if left else 1.0)
+        out[o + 5 + 3 * k] = S * (-sr * r1 + cr * r2)
 
 
 def _rig_frames_py(hub, e1, e2, nrm, R0, KR, KKR, arm, left, ta, wa, aa, tc, wc, ac, rho, wr, ar, out):
     """``_rig_sample`` for N samples (1-D arrays) into out (N, 24)."""
+    flat = out.reshape(-1)
     for p in range(ta.size):
         _rig_sample(hub, e1, e2, nrm, R0, KR, KKR, arm, left, ta[p], wa[p], aa[p], tc[p], wc[p], ac[p], rho[p],
-                    wr[p], ar[p], out[p])
+                    wr[p], ar[p], flat, 24 * p)
 
 
 def _rig_joint_frames_py(hub, e1, e2, nrm, R0, KR, KKR, arm, left, ang, rate, acc, roll, wr, ar, out):
     """``_rig_sample`` for the joint samples of n robots over S instants, angles / rates / accelerations
     (n, S, 2) of arm and club and the roll (n, S), into the packed, time-major frames out (S, n, 24)."""
     n, S = roll.shape
+    flat = out.reshape(-1)
     for i in range(n):
         for j in range(S):
             _rig_sample(hub, e1, e2, nrm, R0, KR, KKR, arm, left, ang[i, j, 0], rate[i, j, 0], acc[i, j, 0],
-                        ang[i, j, 1], rate[i, j, 1], acc[i, j, 1], roll[i, j], wr[i, j], ar[i, j], out[j, i])
+                        ang[i, j, 1], rate[i, j, 1], acc[i, j, 1], roll[i, j], wr[i, j], ar[i, j], flat,
+                        24 * (j * n + i))
 
 
 class RobotRig:
@@ -666,6 +670,10 @@ class SwingRobot(GripMotion):
         t = np.atleast_1d(np.asarray(t, dtype=float))
         return self.rig.kinematics(t, *self.joint_angles(t))
 
+    def packed(self, t) -> np.ndarray:
+        """Packed club frames (len(t), 24) at times t straight from the rig (no FrameKinematics)."""
+        return self.rig.frames(*self.joint_angles(np.atleast_1d(np.asarray(t, dtype=float))))
+
     def kinematics_from_joints(self, t, arm, club, roll) -> FrameKinematics:
         """Forward kinematics for given joint (angle, rate, acceleration) arrays, each (3, n)."""
         return self.rig.kinematics(t, arm, club, roll)
@@ -722,7 +730,7 @@ class RobotBatch(BatchMotion):
         for j in joints:  # d/dt = s d/dtau
             j[1] *= s
             j[2] *= s * s
-        return transform_pack(self.base.kinematics_from_joints(tau, *joints), n, aim=self.aim, offset=self.offset)
+        return transform_pack(self.base.rig.frames(*joints), n, aim=self.aim, offset=self.offset)
 
     def subset(self, index) -> "RobotBatch":
         i = np.atleast_1d(index)
@@ -742,7 +750,7 @@ try:
     _pendulum_rk4 = _nb.njit(cache=True, nogil=True)(_pendulum_rk4_py)
     law_torques = _nb.njit(cache=True)(_law_torques_py)
     pendulum_advance = _nb.njit(cache=True)(_pendulum_advance_py)
-    _rig_sample = _nb.njit(cache=True, nogil=True)(_rig_sample_py)
+    _rig_sample = _inline(_rig_sample_py)
     _rig_frames = _nb.njit(cache=True, nogil=True)(_rig_frames_py)
     rig_joint_frames = _nb.njit(cache=True, nogil=True)(_rig_joint_frames_py)
 except ImportError:  # pragma: no cover

@@ -37,7 +37,7 @@ from golf_env.dynamics.physics import DEFAULT_DT, DEFAULT_INTEGRATOR
 from golf_env.errors import ConfigError, brief
 from golf_env.files import read_yaml
 from golf_env.motion.robot import TIMING_STEP, PendulumDrive, ProgrammedDrive, RobotBatch, SwingRobot
-from golf_env.robots.calibration import Calibration, calibrate, speed_sensitivities
+from golf_env.robots.calibration import BoundedCache, Calibration, calibrate, club_key, speed_sensitivities
 STYLES = ("passive-wrist", "programmed")
 _PASSIVE_FIELDS = {  # YAML name -> (PendulumDrive field, factor to SI)
     "hub_torque_Nm": ("hub_torque", 1.0), "arm_mass_kg": ("arm_mass", 1.0),
@@ -96,6 +96,12 @@ class Repeatability:
     timing_sd_ms: float = 0.0
     setup_sd_mm: tuple = (0.0, 0.0, 0.0)
     aim_sd_deg: float = 0.0
+
+
+#: the calibrated robot and its release-delayed twin that ``RobotProfile.sample`` jitters, by profile, club and
+#: calibration (building one integrates its pendulum drive, ~3 ms: a campaign's tasks of one club and profile
+#: share them; the robots are never modified)
+SAMPLE_ROBOTS = BoundedCache(64)
 
 
 @dataclass(frozen=True)
@@ -171,9 +177,15 @@ class RobotProfile:
         rng = np.random.default_rng(seed)
         rep = self.repeatability
         cal = self.calibrate(club, options=options, dt=dt, integrator=integrator)
-        base = self.robot(club, cal.scale, cal.placement, cal.attack_input_deg)
-        perturbed = (self.robot(club, cal.scale, cal.placement, cal.attack_input_deg, timing=TIMING_STEP)
-                     if rep.timing_sd_ms > 0 else None)
+        key = (self.key(), club_key(club), float(cal.scale), tuple(float(x) for x in cal.placement),
+               float(cal.attack_input_deg), float(rep.timing_sd_ms > 0))
+        robots = SAMPLE_ROBOTS.get(key)
+        if robots is None:
+            robots = SAMPLE_ROBOTS.put(key, (
+                self.robot(club, cal.scale, cal.placement, cal.attack_input_deg),
+                self.robot(club, cal.scale, cal.placement, cal.attack_input_deg, timing=TIMING_STEP)
+                if rep.timing_sd_ms > 0 else None))
+        base, perturbed = robots
         # speed_sd_pct is the spread of the club speed at impact. The flexible club's kick makes the
         # impact speed grow a little faster than the drive speed (elasticity e = dln v / dln s), and the
         # release-timing jitter adds its own share: the drive-speed jitter is what is left, over e
