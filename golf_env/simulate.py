@@ -315,8 +315,7 @@ def simulate(club="driver-S", motion="default", *, dt: float = DEFAULT_DT, optio
     ts = stage_times(mot.t_start, N, dt)
     frames = mot.packed(ts)[:, None]  # (2N + 1, 1, 24): the kernel's packed club frames
     phys = _physics(mdl, 1, dt, full_history, False, integrator)
-    phys.reset(frames, state=initial_state, t0=mot.t_start)
-    hist = phys.step(frames, history=True)
+    hist = phys.start(frames, state=initial_state, t0=mot.t_start, history=True)
     phys.raise_if_diverged(f"club {mdl.club.name} on motion {mot.name}")
     n = int(hist.n_done[0])
     nodes = unpack_frames(frames[0:2 * n - 1:2], ts[None, 0:2 * n - 1:2]).select(0)
@@ -440,8 +439,7 @@ def simulate_batch(club="driver-S", motions=(), *, dt: float = DEFAULT_DT, optio
         frames = part.frames(np.minimum(stage_times(t0[idx, None], N, dt), t_end[idx, None]))
         phys = _physics(mdl, idx.size, dt, keep == "all", inner_parallel, integrator)
         phys.last_node[:] = N_b[idx]
-        phys.reset(frames, t0=t0[idx], state=initial_state)
-        h = phys.step(frames, history=True if history else "face")
+        h = phys.start(frames, state=initial_state, t0=t0[idx], history=True if history else "face")
         if history:
             out.Y[idx], out.Ydd[idx], out.drive[idx] = h.Y, h.Ydd, h.drive
         out.face[idx], out.n_done[idx] = h.face, h.n_done

@@ -239,3 +239,33 @@ def test_a_forked_child_steps_a_parallel_batch_on_its_own_threads(default_model)
     finally:
         numba.set_num_threads(threads)
     assert got is not None and np.array_equal(parent, got)
+
+
+@pytest.mark.parametrize("n", [1, 20])
+def test_start_is_reset_then_step_bit_for_bit(default_model, n):
+    """``ClubPhysics.start`` (a whole swing in one kernel call, as simulate and simulate_batch run it) leaves
+    the members' histories and states exactly as ``reset`` at sample 0 followed by ``step`` through the
+    rest: one member (scalar head) and a chunk of lanes (the lanes head), a full swing stopped after
+    its strike."""
+    motion = DefaultSwing(default_model.club, full_swing=True)
+    mb = MotionBatch(motion, speed_scale=np.linspace(0.97, 1.03, n))
+    N = n_steps(float(np.max(mb.t_end - mb.t_start)), DEFAULT_DT, motion.name)
+    frames = mb.frames(np.minimum(stage_times(mb.t_start[:, None], N, DEFAULT_DT), mb.t_end[:, None]))
+    runs = []
+    for fused in (False, True):
+        phys = ClubPhysics(default_model, n, DEFAULT_DT)
+        phys.stop_after = 3
+        if fused:
+            h = phys.start(frames, t0=mb.t_start, history=True)
+        else:
+            phys.reset(frames, t0=mb.t_start)
+            h = phys.step(frames, history=True)
+        runs.append((h, phys))
+    (h0, p0), (h1, p1) = runs
+    assert np.array_equal(h0.n_done, h1.n_done) and np.all(p0.status == STOPPED)
+    for b in range(n):
+        k = h0.n_done[b]
+        for a0, a1 in ((h0.Y, h1.Y), (h0.Ydd, h1.Ydd), (h0.drive, h1.drive), (h0.face, h1.face)):
+            assert np.array_equal(a0[b, :k], a1[b, :k])
+    for name in ("y", "ydd", "node", "status", "bracket", "_di", "_df", "_minv", "_dcur", "_kcur"):
+        assert np.array_equal(getattr(p0, name), getattr(p1, name)), name

@@ -10,6 +10,7 @@ per-member status instead of an exception:
     physics = ClubPhysics(model, n=8)                  # exponential RK4 at 3 ms (dt=, integrator=)
     physics.reset(kinematics_at_start)                 # quasi-static equilibrium, detector armed
     physics.step(kinematics_at_stage_times)            # k steps; a diverging member is flagged
+    physics.start(kinematics_of_a_swing)               # reset + step of a whole swing, one kernel call
     physics.face_center(), physics.club_speed(), physics.status, physics.impact_node
 
 ``simulate`` is this object stepped once over a whole swing with its history kept.
@@ -214,6 +215,21 @@ class ClubPhysics:
         or "quasi-static" (equilibrium under gravity and the initial frame acceleration), "rest"
         (undeformed at rest relative to C), or modal states (n, 2m) or (2m,).
         """
+        frames, sel, keep = self._arm(kinematics, mask, state, t0)
+        self._run(frames[:1], first=True)
+        self.status[~sel] = keep[~sel]  # a non-finite start was flagged by the kernel at node 0
+
+    def start(self, kinematics, state=None, t0=None, history: bool | str = False) -> History | None:
+        """``reset`` every member at sample 0 of ``kinematics`` and ``step`` it through the rest, in one
+        kernel call (a whole swing: the numbers are reset's and step's, bit for bit)."""
+        frames, _, _ = self._arm(kinematics, None, state, t0)
+        if frames.shape[0] % 2 == 0:
+            raise ValueError(f"a swing needs 2k+1 stage samples per member, got {frames.shape[0]}")
+        return self._run(frames, first=True, history=history)
+
+    def _arm(self, kinematics, mask, state, t0):
+        """The start states of ``reset`` set (node 0, start times, RUNNING) for the members of ``mask``, the
+        others parked; returns (packed frames, the mask, the statuses before)."""
         frames, times = self._frames(kinematics, t0)
         if times is None:
             raise ValueError("packed frames need the members' start times t0")
@@ -237,8 +253,7 @@ class ClubPhysics:
         keep = self.status.copy()
         self.status[sel] = RUNNING
         self.status[~sel] = DIVERGED  # park the others for this call
-        self._run(first, first=True)
-        self.status[~sel] = keep[~sel]  # a non-finite start was flagged by the kernel at node 0
+        return frames, sel, keep
 
     def step(self, kinematics, history: bool | str = False) -> History | None:
         """Advance every RUNNING member by k steps: ``kinematics`` (a FrameKinematics (n, 2k+1, ...) or

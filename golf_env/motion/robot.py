@@ -399,12 +399,13 @@ def _rig_sample_py(hub, e1, e2, nrm, R0, KR, KKR, arm, left, ta, wa, aa, tc, wc,
         out[o + 5 + 3 * k] = S * (-sr * r1 + cr * r2)
 
 
-def _rig_frames_py(hub, e1, e2, nrm, R0, KR, KKR, arm, left, ta, wa, aa, tc, wc, ac, rho, wr, ar, out):
-    """``_rig_sample`` for N samples (1-D arrays) into out (N, 24)."""
+def _rig_frames_py(hub, e1, e2, nrm, R0, KR, KKR, arm, left, A, C, P, out):
+    """``_rig_sample`` for N samples into out (N, 24): A, C, P (3, N) the arm's, the club's and the roll's
+    angle, rate and acceleration rows."""
     flat = out.reshape(-1)
-    for p in range(ta.size):
-        _rig_sample(hub, e1, e2, nrm, R0, KR, KKR, arm, left, ta[p], wa[p], aa[p], tc[p], wc[p], ac[p], rho[p],
-                    wr[p], ar[p], flat, 24 * p)
+    for p in range(A.shape[1]):
+        _rig_sample(hub, e1, e2, nrm, R0, KR, KKR, arm, left, A[0, p], A[1, p], A[2, p], C[0, p], C[1, p], C[2, p],
+                    P[0, p], P[1, p], P[2, p], flat, 24 * p)
 
 
 def _rig_joint_frames_py(hub, e1, e2, nrm, R0, KR, KKR, arm, left, ang, rate, acc, roll, wr, ar, out):
@@ -479,10 +480,9 @@ class RobotRig:
         """Forward kinematics as packed club frames (n, 24) (``drive.pack_frames`` layout) for joint
         (angle, rate, acceleration) arrays ``arm``, ``club``, ``roll``, each three (n,) arrays (rad,
         rad/s, rad/s^2) (the compiled kernel ``_rig_frames``)."""
-        (ta, wa, aa), (tc, wc, ac), (rho, wr, ar) = arm, club, roll
-        c = lambda a: np.ascontiguousarray(a, dtype=float).reshape(-1)  # noqa: E731
-        out = np.empty((c(ta).size, 24))
-        _rig_frames(*self._kernel_args(), c(ta), c(wa), c(aa), c(tc), c(wc), c(ac), c(rho), c(wr), c(ar), out)
+        A, C, P = (np.ascontiguousarray(np.reshape(np.asarray(j, dtype=float), (3, -1))) for j in (arm, club, roll))
+        out = np.empty((A.shape[1], 24))
+        _rig_frames(*self._kernel_args(), A, C, P, out)
         return out
 
     def joint_frames(self, ang, rate, acc, roll, wr, ar) -> np.ndarray:
