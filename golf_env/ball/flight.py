@@ -255,13 +255,10 @@ def _rates(Wb, src, dst, nl, p, cd, cl, cd_first, cl_first):
     velocity relative to the wind at the ball's height."""
     q, g, R, re_v, cd_spin, decay = p[0], p[1], p[2], p[3], p[4], p[5]
     F = FL
-    if p[6] != 0.0 or p[7] != 0.0:  # the log profile at each ball's height (log: not vectorised, so only with wind)
-        for l in range(nl):
+    if p[6] != 0.0 or p[7] != 0.0:  # the log profile at each ball's height (log: not vectorised, so only with
+        for l in range(nl):  # wind; without it the row keeps the zeros ``_fly`` made it with)
             z = Wb[src + 2 * F + l] + p[10]  # the centre's height above the ground
             Wb[R_FW * F + l] = np.log(z / p[8]) * p[9] if z > p[8] else 0.0
-    else:
-        for l in range(nl):
-            Wb[R_FW * F + l] = 0.0
     for l in range(nl):
         vx = Wb[src + 3 * F + l] - Wb[R_FW * F + l] * p[6]
         vy = Wb[src + 4 * F + l] - Wb[R_FW * F + l] * p[7]

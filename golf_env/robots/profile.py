@@ -178,7 +178,7 @@ class RobotProfile:
         rep = self.repeatability
         cal = self.calibrate(club, options=options, dt=dt, integrator=integrator)
         key = (self.key(), club_key(club), float(cal.scale), tuple(float(x) for x in cal.placement),
-               float(cal.attack_input_deg), float(rep.timing_sd_ms > 0))
+               float(cal.attack_input_deg))  # (the profile's key covers its repeatability)
         robots = SAMPLE_ROBOTS.get(key)
         if robots is None:
             robots = SAMPLE_ROBOTS.put(key, (
