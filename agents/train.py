@@ -1,7 +1,7 @@
 """Train a stable-baselines3 agent on a golf_env environment (rl-zoo style: the hyper-parameters come
 from agents/hyperparams/ALGO.yml, keyed by the env id).
 
-    python agents/train.py --algo ppo --env golf_env/RobotSwing-v3 --steps 200000 --out runs/ppo
+    python agents/train.py --algo ppo --env golf_env/RobotSwing-v4 --steps 200000 --out runs/ppo
 
 Writes into --out (atomically, like every golf-env result): model.zip, monitor.csv (one row per
 episode: return, length, wall time), learning_curve.png, and hyperparams.json (what was used). The
@@ -116,7 +116,7 @@ def main(argv=None) -> int:
 
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--algo", choices=ALGOS, default="ppo")
-    ap.add_argument("--env", default="golf_env/RobotSwing-v3")
+    ap.add_argument("--env", default="golf_env/RobotSwing-v4")
     ap.add_argument("--steps", type=int, default=None, help="environment steps (default: the file's n_timesteps)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--hyperparams", type=Path, default=None, help="a zoo-format YAML (default agents/hyperparams/ALGO.yml)")

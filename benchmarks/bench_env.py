@@ -1,4 +1,4 @@
-"""Environment throughput: golf_env/RobotSwing-v3 steps per second, one env and vectorised (one batch
+"""Environment throughput: golf_env/RobotSwing-v4 steps per second, one env and vectorised (one batch
 of N robots and clubs), and the share of a PPO training run spent in the environment.
 
     python benchmarks/bench_env.py [--steps 2000] [--ppo-steps 32768] [--head-model exact first-order]
@@ -21,7 +21,7 @@ import numpy as np
 import golf_env  # noqa: F401
 from golf_env.dynamics.model import DEFAULT_HEAD, HEAD_MODELS
 
-ID = "golf_env/RobotSwing-v3"
+ID = "golf_env/RobotSwing-v4"
 ACTION = np.array([0.2, 0.3, 0.0], dtype=np.float32)  # a swing that strikes the ball
 
 

@@ -1,5 +1,5 @@
 """Viewer speed: headless rgb_array frames per second (VTK off-screen on the CPU) at three sizes and
-both cameras, a RobotSwing-v3 step with and without rendering, the meshcat viewer's live update and
+both cameras, a RobotSwing-v4 step with and without rendering, the meshcat viewer's live update and
 animation upload, and the standalone HTML export.
 
     python benchmarks/bench_render.py [--frames 200]
@@ -44,7 +44,7 @@ def main() -> None:
     print(f"pose of the whole swing at 30 fps, 10x slow: {len(p)} frames in {1e3 * (time.perf_counter() - t0):.1f} ms")
 
     for mode in (None, "rgb_array"):
-        env = gym.make("golf_env/RobotSwing-v3", render_mode=mode).unwrapped
+        env = gym.make("golf_env/RobotSwing-v4", render_mode=mode).unwrapped
         env.reset(seed=0)
         a = np.array([0.2, 0.3, 0.0], dtype=np.float32)
 
@@ -54,7 +54,7 @@ def main() -> None:
             if mode:
                 env.render()
 
-        print(f"RobotSwing-v3 step{' + render()' if mode else '':12s}: {rate(step, n):7.0f} steps/s")
+        print(f"RobotSwing-v4 step{' + render()' if mode else '':12s}: {rate(step, n):7.0f} steps/s")
         env.close()
 
     try:

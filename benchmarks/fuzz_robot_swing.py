@@ -1,7 +1,7 @@
 """Fuzz RobotSwing's action space: random and adversarial episodes through the native vector env, counting
 how each ended (issue 25, point 4: no "diverged" episode inside the action space).
 
-    python benchmarks/fuzz_robot_swing.py [--episodes 10000] [--envs 1024] [--id golf_env/RobotSwing-v3]
+    python benchmarks/fuzz_robot_swing.py [--episodes 10000] [--envs 1024] [--id golf_env/RobotSwing-v4]
         [--kwargs '{"sim_dt": 1e-3}']
 
 Policies, in turn per batch: uniform random actions each step; a random constant action per episode
@@ -20,7 +20,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--episodes", type=int, default=10000)
     ap.add_argument("--envs", type=int, default=1024)
-    ap.add_argument("--id", default="golf_env/RobotSwing-v3")
+    ap.add_argument("--id", default="golf_env/RobotSwing-v4")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--kwargs", default="{}", help="the environment's keyword arguments, as JSON")
     args = ap.parse_args()

@@ -1,4 +1,4 @@
-"""The Gymnasium environment golf_env/RobotSwing-v3: the swing robot's own torque law, fed through the
+"""The Gymnasium environment golf_env/RobotSwing-v4: the swing robot's own torque law, fed through the
 actions as a policy would, strikes the ball like the scripted profile; then 64 robots stepped as one
 batch with random actions.
 
@@ -14,7 +14,7 @@ import golf_env  # noqa: F401  (registers golf_env/...)
 from golf_env.envs.robot_swing import joint_actions, joint_commands
 from golf_env.motion.robot import law_torques
 
-env = gym.make("golf_env/RobotSwing-v3", reset_noise_scale=0.0)
+env = gym.make("golf_env/RobotSwing-v4", reset_noise_scale=0.0)
 u = env.unwrapped
 params = u.robot.drive.params(u.club, u.robot.rig.plane, u.robot.rig.arm_length)
 obs, info = env.reset(seed=0)
@@ -29,7 +29,7 @@ imp = info["impact"]
 print(f"the scripted law through the env: strike at {imp['time_s']:.3f} s, club speed {imp['club_speed_mps']:.2f} m/s, "
       f"face {imp['face_angle_deg']:+.2f} deg, path {imp['club_path_deg']:+.2f} deg, reward {reward:.3f}")
 
-vec = gym.make_vec("golf_env/RobotSwing-v3", num_envs=64)
+vec = gym.make_vec("golf_env/RobotSwing-v4", num_envs=64)
 vec.reset(seed=1)
 rng = np.random.default_rng(0)
 t0, steps = time.perf_counter(), 200

@@ -21,13 +21,13 @@ def test_train_evaluate_and_robot_test_a_saved_policy(tmp_path):
     assert r.returncode == 0, r.stderr
     assert {"model.zip", "monitor.csv", "learning_curve.png", "hyperparams.json"} <= {p.name for p in run.iterdir()}
     meta = json.loads((run / "hyperparams.json").read_text())
-    assert meta["algo"] == "ppo" and meta["env"] == "golf_env/RobotSwing-v3"
+    assert meta["algo"] == "ppo" and meta["env"] == "golf_env/RobotSwing-v4"
     r = subprocess.run([sys.executable, str(ROOT / "agents/evaluate.py"), str(run), "--episodes", "3"],
                        capture_output=True, text=True, timeout=900)
     assert r.returncode == 0, r.stderr
     assert "of 3 episodes struck the ball" in r.stdout and "scripted iron-byron" in r.stdout
     r = subprocess.run([sys.executable, "-m", "golf_env.cli", "robot-test", "--policy", str(run / "model.zip"),
-                        "--env", "golf_env/RobotSwing-v3", "--clubs", "driver-S,driver-X", "--repeats", "2",
+                        "--env", "golf_env/RobotSwing-v4", "--clubs", "driver-S,driver-X", "--repeats", "2",
                         "--no-plots", "--out", str(tmp_path / "rt")], capture_output=True, text=True, timeout=900)
     assert r.returncode == 0, r.stderr
     assert "policy:ppo" in r.stdout and "iron-byron" in r.stdout
@@ -72,7 +72,7 @@ def test_evaluate_reads_the_shipped_layout_and_td3_trains(tmp_path):
     assert json.loads((run / "hyperparams.json").read_text())["algo"] == "td3" and (run / "model.zip").is_file()
     r = subprocess.run([sys.executable, str(ROOT / "agents/evaluate.py"), str(run), "--episodes", "1"],
                        capture_output=True, text=True, timeout=900)
-    assert r.returncode == 0 and "td3 policy on golf_env/RobotSwing-v3" in r.stdout, r.stderr
+    assert r.returncode == 0 and "td3 policy on golf_env/RobotSwing-v4" in r.stdout, r.stderr
 
 
 @pytest.mark.parametrize("algo, env_id, steps", [("ppo", "golf_env/ClubFitting-v2", 64),

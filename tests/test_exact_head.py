@@ -12,7 +12,7 @@ from golf_env.club.catalog import get_club
 from golf_env.club.head import address_rotation
 from golf_env.dynamics.basis import ShapeBasis
 from golf_env.dynamics.drive import drive_coefficients
-from golf_env.dynamics.exact_head import (HB, HEAD_LANES, accelerations, exact_head_accel, exact_pack, scratch,
+from golf_env.dynamics.exact_head import (HB, HEAD_LANES, KEPT_REFINEMENTS, accelerations, exact_head_accel, exact_pack, scratch,
                                           unpack_exact)
 from golf_env.dynamics.model import ClubModel, ModelOptions, assemble_raw
 from golf_env.motion import DefaultSwing
@@ -213,6 +213,46 @@ def test_lanes_abreast_are_the_lanes_one_at_a_time(L):
     _, A1_calm, _ = run(L, 0)
     others = np.arange(L) != bad
     assert np.array_equal(A1[others], A1_calm[others]) and np.all(np.isfinite(A1_calm))
+
+
+@pytest.mark.parametrize("L", [1, HB])
+def test_the_kept_inverse_solve_converges_to_the_fresh_one_as_its_refinements_promise(L):
+    """A solve with the inverse mass kept from another state, refined KEPT_REFINEMENTS times, against the
+    fresh solve at its own state: each refinement multiplies the error by E = I - M_kept^-1 M, so it is
+    at most ||E||^(K + 1) of the solution (2-norm), and it falls as the (K + 1)-th power of the states'
+    distance. The states: a real swing's, and the same moved by 3 % and 30 % (a robot's bang-bang
+    extremes change the mass by that much within a 2 ms step; one refinement, ||E||^2, diverged there)."""
+    model = ClubModel.build(get_club("driver-S"), EXACT)
+    r = simulate(model=model, motion=DefaultSwing(model.club), full_history=True)
+    m, K = model.n_modes, KEPT_REFINEMENTS
+    assert K == 2
+    rng = np.random.default_rng(7)
+    idx = rng.integers(r.q.shape[0] // 2, r.q.shape[0], L)  # the downswing: bent and at speed
+    xv = unpack_exact(exact_pack(model), m)
+    flat = lambda a: np.array(np.asarray(a).T).ravel()  # noqa: E731  (lanes' flat blocks)
+    q0, u0, d0 = r.q[idx], r.qd[idx], r.drive[idx]
+    f = rng.standard_normal((L, m))
+
+    def solve(q, fresh, xs):
+        a = flat(f)
+        exact_head_accel(L, flat(q), flat(u0), flat(d0), xv, a, xs, fresh)
+        return a.reshape(m, L).T
+
+    errors = []
+    for scale in (0.03, 0.3):
+        q1 = q0 * (1.0 + scale * rng.uniform(-1.0, 1.0, q0.shape))
+        xs = scratch(xv, m, np.zeros((L, m, m)))
+        solve(q0, True, xs)
+        M0inv = xs[4].copy()
+        kept = solve(q1, False, xs)
+        fresh = solve(q1, True, xs)
+        M1 = np.linalg.inv(xs[4])
+        err = np.linalg.norm(kept - fresh, axis=1) / np.linalg.norm(fresh, axis=1)
+        E = np.array([np.linalg.norm(np.eye(m) - M0inv[b] @ M1[b], 2) for b in range(L)])
+        assert np.all(E < 0.9) and E.max() > 1e-3 * scale
+        assert np.all(err <= 1.01 * E ** (K + 1) + 1e-13), scale
+        errors.append(err.max())
+    assert errors[1] > 100 * errors[0]  # ~(0.3 / 0.03)^3 = 1,000: the third power, not the second's 100
 
 
 def test_pack_is_none_when_off():

@@ -57,7 +57,7 @@ def tiny_model(tmp_path_factory):
     pytest.importorskip("stable_baselines3")
     from stable_baselines3 import PPO
 
-    env = gym.make("golf_env/RobotSwing-v3")
+    env = gym.make("golf_env/RobotSwing-v4")
     model = PPO("MlpPolicy", env, n_steps=64, batch_size=64, n_epochs=1, seed=0, device="cpu")
     model.learn(64)
     path = tmp_path_factory.mktemp("policy") / "model.zip"
@@ -72,7 +72,7 @@ def test_robot_test_takes_a_trained_policy_as_a_source(tiny_model, tmp_path, cap
     from golf_env.evaluation.campaign import Campaign, policy_source
 
     out = tmp_path / "rt"
-    assert main(["robot-test", "--policy", str(tiny_model), "--env", "golf_env/RobotSwing-v3", "--clubs", "driver-S",
+    assert main(["robot-test", "--policy", str(tiny_model), "--env", "golf_env/RobotSwing-v4", "--clubs", "driver-S",
                  "--repeats", "3", "--processes", "1", "--no-plots", "--out", str(out)]) == 0
     rows = list(csv.DictReader((out / "results.csv").open()))
     assert sorted({r["source"] for r in rows}) == ["iron-byron", f"policy:{tiny_model.parent.name}"]  # + the env's profile
@@ -80,10 +80,10 @@ def test_robot_test_takes_a_trained_policy_as_a_source(tiny_model, tmp_path, cap
     assert len(pol) == 3 and len([r for r in rows if r["kind"] == "profile"]) == 3
     assert "trained policy" in (out / "report.md").read_text()
     # the rows are the policy's own episodes with the campaign's seeds
-    camp = Campaign(clubs=["driver-S"], sources=[policy_source(tiny_model, "golf_env/RobotSwing-v3")], repeats=3)
+    camp = Campaign(clubs=["driver-S"], sources=[policy_source(tiny_model, "golf_env/RobotSwing-v4")], repeats=3)
     seeds = [camp.seed_of(0, 0, r) for r in range(3)]
     assert [int(r["seed"]) for r in sorted(pol, key=lambda r: int(r["repeat"]))] == seeds
-    tab = policy_strikes(load_policy(tiny_model, "golf_env/RobotSwing-v3"), "golf_env/RobotSwing-v3",
+    tab = policy_strikes(load_policy(tiny_model, "golf_env/RobotSwing-v4"), "golf_env/RobotSwing-v4",
                          camp.club_specs[0], seeds)
     for r in pol:
         i = int(r["repeat"])
@@ -99,7 +99,7 @@ def test_a_policy_source_is_refused_clearly(tiny_model, tmp_path, capsys):
 
     for argv, text in ((["--policy", str(tiny_model)], "--env"),
                        (["--policy", str(tiny_model), "--env", "golf_env/ClubFitting-v2"], "swing environment"),
-                       (["--policy", str(tmp_path / "none.zip"), "--env", "golf_env/RobotSwing-v3"], "no such file")):
+                       (["--policy", str(tmp_path / "none.zip"), "--env", "golf_env/RobotSwing-v4"], "no such file")):
         assert main(["robot-test", *argv, "--out", str(tmp_path / "x")]) == 2
         assert text in capsys.readouterr().err
     bad = tmp_path / "bad.zip"
@@ -107,7 +107,7 @@ def test_a_policy_source_is_refused_clearly(tiny_model, tmp_path, capsys):
     with pytest.raises(ConfigError, match="not a stable-baselines3 model"):
         from golf_env.envs.rollout import load_policy
 
-        load_policy(bad, "golf_env/RobotSwing-v3")
+        load_policy(bad, "golf_env/RobotSwing-v4")
 
 
 def test_a_policy_loads_as_data_and_acts_as_the_model_would(tiny_model):
@@ -117,7 +117,7 @@ def test_a_policy_loads_as_data_and_acts_as_the_model_would(tiny_model):
 
     from golf_env.envs.rollout import load_policy
 
-    ours = load_policy(tiny_model, "golf_env/RobotSwing-v3")
+    ours = load_policy(tiny_model, "golf_env/RobotSwing-v4")
     theirs = PPO.load(tiny_model, device="cpu")
     obs = np.random.default_rng(0).uniform(-3, 3, (16, 19)).astype(np.float32)
     np.testing.assert_array_equal(ours.predict(obs, deterministic=True)[0], theirs.predict(obs, deterministic=True)[0])
@@ -172,13 +172,13 @@ def test_a_crafted_model_file_runs_nothing(tiny_model, tmp_path, capsys):
 
     marker = tmp_path / "pwned"
     _crafted(tiny_model, tmp_path / "data_payload.zip", marker, weights_too=False)
-    policy = load_policy(tmp_path / "data_payload.zip", "golf_env/RobotSwing-v3")
+    policy = load_policy(tmp_path / "data_payload.zip", "golf_env/RobotSwing-v4")
     assert policy.predict(np.zeros((1, 19), np.float32), deterministic=True)[0].shape == (1, 3)
     assert not marker.exists()
     _crafted(tiny_model, tmp_path / "both_payload.zip", marker, weights_too=True)
     with pytest.raises(ConfigError, match=r"both_payload\.zip: field 'policy\.pth': its policy\.pth is not plain tensors"):
-        load_policy(tmp_path / "both_payload.zip", "golf_env/RobotSwing-v3")
-    rc = main(["robot-test", "--policy", str(tmp_path / "both_payload.zip"), "--env", "golf_env/RobotSwing-v3",
+        load_policy(tmp_path / "both_payload.zip", "golf_env/RobotSwing-v4")
+    rc = main(["robot-test", "--policy", str(tmp_path / "both_payload.zip"), "--env", "golf_env/RobotSwing-v4",
                "--clubs", "driver-S", "--repeats", "1", "--processes", "1", "--no-plots", "--out", str(tmp_path / "rt")])
     err = capsys.readouterr().err
     assert rc == 2 and err.count("\n") == 1 and "policy.pth" in err
@@ -197,21 +197,21 @@ def test_a_policy_trained_on_another_version_or_setting_is_refused(tiny_model, t
     from pathlib import Path
 
     shipped = str(Path(__file__).resolve().parents[1] / "agents" / "results" / "robotswing-ppo-8M.zip")  # on v0
-    assert main(["robot-test", "--policy", shipped, "--env", "golf_env/RobotSwing-v3", "--out", str(tmp_path / "x")]) == 2
+    assert main(["robot-test", "--policy", shipped, "--env", "golf_env/RobotSwing-v4", "--out", str(tmp_path / "x")]) == 2
     err = capsys.readouterr().err
     assert "robotswing-ppo-8M.json: field 'env'" in err and "trained on golf_env/RobotSwing-v0" in err
     assert err.count("\n") == 1 and not (tmp_path / "x").exists()
     run = tmp_path / "run"
     run.mkdir()
     shutil.copy(tiny_model, run / "model.zip")
-    rec = {"algo": "ppo", "env": "golf_env/RobotSwing-v3", "env_settings": env_settings("golf_env/RobotSwing-v3")}
+    rec = {"algo": "ppo", "env": "golf_env/RobotSwing-v4", "env_settings": env_settings("golf_env/RobotSwing-v4")}
     (run / "hyperparams.json").write_text(json.dumps(rec))
-    load_policy(run / "model.zip", "golf_env/RobotSwing-v3")  # as trained: loads
-    load_policy(run / "model.zip", "golf_env/RobotSwing-v3", env_kwargs={"club": "driver-X"})  # another club: the point
+    load_policy(run / "model.zip", "golf_env/RobotSwing-v4")  # as trained: loads
+    load_policy(run / "model.zip", "golf_env/RobotSwing-v4", env_kwargs={"club": "driver-X"})  # another club: the point
     rec["env_settings"]["kwargs"]["miss_penalty"] = 2.0
     (run / "hyperparams.json").write_text(json.dumps(rec))
     with pytest.raises(ConfigError, match=r"env_settings.kwargs.miss_penalty.*trained with miss_penalty=2.0"):
-        load_policy(run / "model.zip", "golf_env/RobotSwing-v3")
+        load_policy(run / "model.zip", "golf_env/RobotSwing-v4")
     with pytest.raises(ConfigError, match="field 'env'.*not golf_env/RobotSwing-v1"):
         load_policy(run / "model.zip", "golf_env/RobotSwing-v1")
 
@@ -222,5 +222,5 @@ def test_the_profile_beside_a_policy_is_its_environments_own():
     env or the recorded one) the profile of the env it builds by default (before: KeyError 'profile')."""
     from golf_env.envs.rollout import env_profile
 
-    assert env_profile("golf_env/RobotSwing-v3") == "iron-byron"
+    assert env_profile("golf_env/RobotSwing-v4") == "iron-byron"
     assert env_profile("golf_env/SwingTuning-v2") == "iron-byron"

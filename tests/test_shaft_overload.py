@@ -1,5 +1,5 @@
 """The shaft's bending strain and tip slope (ClubModel.bending_strain, tip_slope_deg) against beam
-statics, scripted swings far below the break strain, and RobotSwing-v3 ending an overloaded shaft as a
+statics, scripted swings far below the break strain, and RobotSwing-v4 ending an overloaded shaft as a
 physical failure instead of a divergence (issue 25, point 4)."""
 
 import subprocess
@@ -58,7 +58,7 @@ def test_a_full_brake_overloads_the_shaft_instead_of_diverging():
     import gymnasium as gym
 
     ends = {}
-    for env_id in ("golf_env/RobotSwing-v3", "golf_env/RobotSwing-v1"):
+    for env_id in ("golf_env/RobotSwing-v4", "golf_env/RobotSwing-v1"):
         env = gym.make(env_id)
         env.reset(seed=0)
         for _ in range(400):
@@ -69,7 +69,7 @@ def test_a_full_brake_overloads_the_shaft_instead_of_diverging():
         load = max(model.bending_strain(q)[0] / BREAK_STRAIN, model.tip_slope_deg(q)[0] / MAX_TIP_SLOPE_DEG)
         ends[env_id] = (info.get("failure"), reward, bool(np.all(np.isfinite(obs))), load)
         env.close()
-    failure, reward, finite, load = ends["golf_env/RobotSwing-v3"]
+    failure, reward, finite, load = ends["golf_env/RobotSwing-v4"]
     assert failure == "overload" and reward == -1.0 and finite
     assert 1.0 < load < 1.2  # caught on the step it passed a limit (strain or tip slope)
     assert ends["golf_env/RobotSwing-v1"][0] == "diverged"

@@ -510,7 +510,7 @@ def test_record_video_writes_the_episode_in_stated_slow_motion(tmp_path):
     import golf_env  # noqa: F401
     from golf_env.envs.robot_swing import SLOW_MOTION
 
-    env = gym.make("golf_env/RobotSwing-v3", render_mode="rgb_array", width=160, height=120)
+    env = gym.make("golf_env/RobotSwing-v4", render_mode="rgb_array", width=160, height=120)
     assert env.metadata["render_fps"] == 50 and env.unwrapped.dt * env.metadata["render_fps"] * SLOW_MOTION == 1.0
     env = gym.wrappers.RecordVideo(env, str(tmp_path / "video"), episode_trigger=lambda e: e == 0,
                                    disable_logger=True)

@@ -1,7 +1,7 @@
 # rl-baselines3-zoo format: keys are env ids; values the algorithm's keyword arguments plus the zoo's
-# n_envs / n_timesteps / policy (python -m rl_zoo3.train --algo ppo --env golf_env/RobotSwing-v3
+# n_envs / n_timesteps / policy (python -m rl_zoo3.train --algo ppo --env golf_env/RobotSwing-v4
 # --gym-packages golf_env --conf-file agents/hyperparams/ppo.yml). agents/train.py reads the same file.
-golf_env/RobotSwing-v3:
+golf_env/RobotSwing-v4:
   n_envs: 32
   n_timesteps: !!float 1e6
   policy: 'MlpPolicy'

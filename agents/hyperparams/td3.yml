@@ -1,5 +1,5 @@
 # rl-baselines3-zoo format (see ppo.yml); TD3's deterministic policy explores through the zoo's action noise
-golf_env/RobotSwing-v3:
+golf_env/RobotSwing-v4:
   n_envs: 8
   n_timesteps: !!float 3e5
   policy: 'MlpPolicy'

@@ -10,7 +10,7 @@
     golf-env validate [--clubs driver-S,driver-X] [--motions default,iron-byron] [--inertia first-order] [--elements 16] --out DIR
     golf-env robot-test [--clubs A,B] [--profiles P,Q] [--motions CSV_OR_DIR ...] [--repeats 10] --out DIR
     golf-env robot-test --recorded MOCAP_DIR_OR_C3D ... [--grip-markers ... --head-markers ...] --out DIR
-    golf-env robot-test --policy MODEL.zip --env golf_env/RobotSwing-v3 [--clubs ...] --out DIR
+    golf-env robot-test --policy MODEL.zip --env golf_env/RobotSwing-v4 [--clubs ...] --out DIR
     golf-env view RESULT_DIR [--html swing.html] [--video swing.mp4] [--serve] [--exaggerate 5]
     golf-env plot RESULT_DIR [--out DIR] [--formats png,svg]
 

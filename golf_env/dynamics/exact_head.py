@@ -53,6 +53,12 @@ except ImportError:  # pragma: no cover
 
 #: Gauss points of the tip integrals and the shaft's exact potential
 N_GAUSS = 10
+#: iterative refinements of a solve with the kept inverse mass (x <- x + M_kept^-1 (r - M x)): each
+#: multiplies the error by I - M_kept^-1 M. One is enough in swings (the mass changes by ~1e-3 over a
+#: step); in the robot's extremes (the tip bent 28-40 deg, bang-bang torques) one left RobotSwing at
+#: a 2 ms step diverging in 8 of 10,004 fuzzed episodes, two in none of 40,000
+#: (``benchmarks/fuzz_robot_swing.py``), like a fresh inversion at every stage
+KEPT_REFINEMENTS = 2
 # header of the packed arrays: mass, n_bend, n_torsion, n_gauss, clamp station
 _H = 5
 
@@ -232,9 +238,10 @@ def exact_head_accel(L, q, v, dn, xv, acc, xs, fresh):
     definite, or whose slope reaches 90 deg, gets NaN (divergence).
 
     ``fresh``: form the mass matrix, invert it (Gauss-Jordan, which also checks positive definiteness) and
-    keep the inverse per lane in xs; otherwise solve with the kept inverse and one step of iterative
-    refinement against the current matrix (the mass changes by ~1e-3 over a step, so the error is ~1e-6
-    of it): the integrator inverts at every node and reuses it for the next step's three stages.
+    keep the inverse per lane in xs; otherwise solve with the kept inverse and :data:`KEPT_REFINEMENTS`
+    steps of iterative refinement against the current matrix (the mass changes by ~1e-3 over a step, so
+    the error is ~1e-9 of it): the integrator inverts at every node and reuses it for the next step's
+    three stages.
 
     ``HEAD_LANES`` or more lanes run abreast (``_head_lanes``), fewer one at a time (``_head_each``):
     the same arithmetic in another order of summation (the lanes agree to ~1e-15 relative)."""
@@ -532,27 +539,31 @@ def _head_each(L, q, v, dn, xv, acc, vec, Mz, G, H1, Minv, fresh):
             _sym_matvec(Mi, vec[7], vec[8], m)
             for i in range(m):
                 acc[i * L + l] = vec[8, i]
-        else:  # x0 = M_kept^-1 r, then x0 + M_kept^-1 (r - M x0) with M x0 = M_s x0 + Z^T (M_z (Z x0))
+        else:  # x = M_kept^-1 r, then KEPT_REFINEMENTS times x + M_kept^-1 (r - M x), M x = M_s x + Z^T (M_z (Z x))
             _sym_matvec(Mi, vec[7], vec[8], m)
-            z0 = z1 = z2 = z3 = z4 = z5 = 0.0
-            for j in range(m):
-                x = vec[8, j]
-                z0 += vec[0, j] * x
-                z1 += vec[1, j] * x
-                z2 += vec[2, j] * x
-                z3 += vec[3, j] * x
-                z4 += vec[4, j] * x
-                z5 += vec[5, j] * x
-            _sym_matvec(Ms, vec[8], vec[9], m)
-            for a_ in range(6):
-                x = Mz[a_, 0] * z0 + Mz[a_, 1] * z1 + Mz[a_, 2] * z2 + Mz[a_, 3] * z3 + Mz[a_, 4] * z4 + Mz[a_, 5] * z5
+            for _ in range(KEPT_REFINEMENTS):
+                z0 = z1 = z2 = z3 = z4 = z5 = 0.0
+                for j in range(m):
+                    x = vec[8, j]
+                    z0 += vec[0, j] * x
+                    z1 += vec[1, j] * x
+                    z2 += vec[2, j] * x
+                    z3 += vec[3, j] * x
+                    z4 += vec[4, j] * x
+                    z5 += vec[5, j] * x
+                _sym_matvec(Ms, vec[8], vec[9], m)
+                for a_ in range(6):
+                    x = (Mz[a_, 0] * z0 + Mz[a_, 1] * z1 + Mz[a_, 2] * z2 + Mz[a_, 3] * z3 + Mz[a_, 4] * z4
+                         + Mz[a_, 5] * z5)
+                    for i in range(m):
+                        vec[9, i] += vec[a_, i] * x
                 for i in range(m):
-                    vec[9, i] += vec[a_, i] * x
+                    vec[9, i] = vec[7, i] - vec[9, i]
+                _sym_matvec(Mi, vec[9], vec[10], m)
+                for i in range(m):
+                    vec[8, i] += vec[10, i]
             for i in range(m):
-                vec[9, i] = vec[7, i] - vec[9, i]
-            _sym_matvec(Mi, vec[9], vec[10], m)
-            for i in range(m):
-                acc[i * L + l] = vec[8, i] + vec[10, i]
+                acc[i * L + l] = vec[8, i]
 
 
 def _head_lanes(L, q, v, dn, xv, acc, Minv, W, fresh):
@@ -748,39 +759,44 @@ def _head_block(L, l0, nb, m, q, v, dn, xv, acc, Minv, B, fresh):
             X, out = B[_sl(rr + 4 * i + 1, 1)], acc[i * L + l0:i * L + l0 + nb]
             for l in range(nb):
                 out[l] = X[l]
-    else:  # x0 = M_kept^-1 r, then x0 + M_kept^-1 (r - M x0) with M x0 = M_s x0 + Z^T (M_z (Z x0))
+    else:  # x = M_kept^-1 r, then KEPT_REFINEMENTS times x + M_kept^-1 (r - M x), M x = M_s x + Z^T (M_z (Z x))
         _block_matvec(B, rmi, rr, rr + 1, m, nv)
-        for a in range(6):
-            for l in range(nv):
-                B[O_S + (LS_ZX + a) * HB + l] = 0.0
-        for j in range(m):
-            V, X = B[_sl(rv + 7 * j, 7)], B[_sl(rr + 4 * j + 1, 1)]
-            for l in range(nv):
-                x = X[l]
-                for a in range(6):
-                    B[O_S + (LS_ZX + a) * HB + l] += V[a * HB + l] * x
-        for l in range(nv):
+        for _ in range(KEPT_REFINEMENTS):
             for a in range(6):
-                x = 0.0
-                for b in range(6):
-                    x += B[O_HD + (7 + _TRI[a, b]) * HB + l] * B[O_S + (LS_ZX + b) * HB + l]
-                B[O_S + (LS_MX + a) * HB + l] = x
-        for i in range(m):
-            V, R = B[_sl(rv + 7 * i, 7)], B[_sl(rr + 4 * i, 4)]
-            for l in range(nv):
-                x = 0.0
-                for a in range(6):
-                    x += V[a * HB + l] * B[O_S + (LS_MX + a) * HB + l]
-                R[2 * HB + l] = R[l] - x
-            for j in range(m):
-                ms, X = Ms[j, i], B[_sl(rr + 4 * j + 1, 1)]
                 for l in range(nv):
-                    R[2 * HB + l] -= ms * X[l]
-        _block_matvec(B, rmi, rr + 2, rr + 3, m, nv)
+                    B[O_S + (LS_ZX + a) * HB + l] = 0.0
+            for j in range(m):
+                V, X = B[_sl(rv + 7 * j, 7)], B[_sl(rr + 4 * j + 1, 1)]
+                for l in range(nv):
+                    x = X[l]
+                    for a in range(6):
+                        B[O_S + (LS_ZX + a) * HB + l] += V[a * HB + l] * x
+            for l in range(nv):
+                for a in range(6):
+                    x = 0.0
+                    for b in range(6):
+                        x += B[O_HD + (7 + _TRI[a, b]) * HB + l] * B[O_S + (LS_ZX + b) * HB + l]
+                    B[O_S + (LS_MX + a) * HB + l] = x
+            for i in range(m):
+                V, R = B[_sl(rv + 7 * i, 7)], B[_sl(rr + 4 * i, 4)]
+                for l in range(nv):
+                    x = 0.0
+                    for a in range(6):
+                        x += V[a * HB + l] * B[O_S + (LS_MX + a) * HB + l]
+                    R[2 * HB + l] = R[l] - x
+                for j in range(m):
+                    ms, X = Ms[j, i], B[_sl(rr + 4 * j + 1, 1)]
+                    for l in range(nv):
+                        R[2 * HB + l] -= ms * X[l]
+            _block_matvec(B, rmi, rr + 2, rr + 3, m, nv)
+            for i in range(m):
+                R = B[_sl(rr + 4 * i, 4)]
+                for l in range(nv):
+                    R[HB + l] += R[3 * HB + l]
         for i in range(m):
             R, out = B[_sl(rr + 4 * i, 4)], acc[i * L + l0:i * L + l0 + nb]
             for l in range(nb):
-                out[l] = R[HB + l] + R[3 * HB + l]
+                out[l] = R[HB + l]
     for l in range(nb):  # a lane past the head model's range (slope, tangent, mass matrix) diverges
         if B[O_S + LS_BAD * HB + l] > 0.0 or B[O_HD + l] == 0.0:
             for i in range(m):

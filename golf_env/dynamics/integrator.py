@@ -399,6 +399,12 @@ def _integrate(y, ydd, minv, k0, status, di, df, yprev, Yc,
     for c in range(c_lo, min(c_hi, nch)):
         b0 = c * lanes
         L = min(lanes, B - b0)
+        nlive = 0
+        for l in range(L):
+            n_done[b0 + l] = 0
+            nlive += status[b0 + l] == RUNNING
+        if nlive == 0:  # (before the chunk's scratch is made: a reset of a few members skips the other chunks)
+            continue
         blas = L >= BLAS_MIN
         q = np.empty(m * L)
         v = np.empty(m * L)
@@ -425,18 +431,13 @@ def _integrate(y, ydd, minv, k0, status, di, df, yprev, Yc,
             xs = None
         bad = np.zeros(L, dtype=np.bool_)
         live = np.zeros(L, dtype=np.bool_)
-        nlive = 0
         for l in range(L):
             b = b0 + l
             live[l] = status[b] == RUNNING
-            nlive += live[l]
-            n_done[b] = 0
             for i in range(m):
                 q[i * L + l] = y[b, i]
                 v[i * L + l] = y[b, m + i]
                 a1[i * L + l] = ydd[b, i]
-        if nlive == 0:
-            continue
         hh = 0.5 * h
         for n in range(N + 1):
             if n == 0:

@@ -216,7 +216,7 @@ class ClubPhysics:
         (undeformed at rest relative to C), or modal states (n, 2m) or (2m,).
         """
         frames, sel, keep = self._arm(kinematics, mask, state, t0)
-        self._run(frames[:1], first=True)
+        self._run(frames[:1], first=True, members=None if mask is None else sel)
         self.status[~sel] = keep[~sel]  # a non-finite start was flagged by the kernel at node 0
 
     def start(self, kinematics, state=None, t0=None, history: bool | str = False) -> History | None:
@@ -289,12 +289,19 @@ class ClubPhysics:
                 float(self.strike_speed), self.last_node[members], *outs, *node_outs, self.lanes, 0,
                 -(-n // self.lanes))
 
-    def _chunk_cuts(self) -> list[int]:
+    def _chunk_cuts(self, members=None) -> list[int]:
         """Chunk indices cutting the batch's chunks of lanes into contiguous ranges, one per numba thread
-        (at most one per chunk; one range when not parallel)."""
+        (at most one per chunk; one range when not parallel). With ``members`` (n,) bool, the members a
+        call runs (the kernel skips a chunk with none running), the cuts share out the chunks that hold
+        them: a reset of members in fewer than four chunks runs on this thread (the pool's hand-off costs
+        about a chunk's time), more are split evenly."""
         nch = -(-self.n // self.lanes)
-        parts = min(nch, numba_threads()) if self.parallel else 1
-        return [nch * i // parts for i in range(parts + 1)]
+        if members is None:
+            parts = min(nch, numba_threads()) if self.parallel else 1
+            return [nch * i // parts for i in range(parts + 1)]
+        busy = np.unique(np.nonzero(members)[0] // self.lanes)
+        parts = max(1, min(busy.size // 2, numba_threads())) if self.parallel else 1  # (the pool costs a chunk's time)
+        return [0, *(int(busy[busy.size * i // parts]) for i in range(1, parts)), nch]
 
     def member_slices(self) -> list[slice]:
         """The members of each range of ``_chunk_cuts``: how a parallel batch is spread over threads, each
@@ -311,7 +318,8 @@ class ClubPhysics:
         kin = _stage_kinematics(kinematics, self.n)
         return pack_frames(kin), np.asarray(kin.t, dtype=float)[:, 0]
 
-    def _run(self, frames: np.ndarray, first: bool, history: bool | str = False) -> History | None:
+    def _run(self, frames: np.ndarray, first: bool, history: bool | str = False, members=None) -> History | None:
+        """The kernel over ``frames`` (``_kernel_args``), on threads by ``_chunk_cuts(members)``."""
         n, m = self.n, self.n_modes
         k = (frames.shape[0] - 1) // 2
         if history:
@@ -325,7 +333,7 @@ class ClubPhysics:
             hist = None
             outs = (_EMPTY3,) * 4
         args = self._kernel_args(np.ascontiguousarray(frames), first, outs)
-        cuts = self._chunk_cuts()
+        cuts = self._chunk_cuts(members)
         if len(cuts) == 2:
             ig.integrate_serial(*args)
         else:  # disjoint ranges of chunks (the kernel releases the GIL), each integrated as in a serial run

@@ -34,11 +34,12 @@ from golf_env.robots.calibration import model_for
 
 #: what an action sets: the joints' torques and the roll rate, or the three joints' accelerations
 ACTION_MODES = ("torque", "acceleration")
-#: the club's step in the robot environments (s): exponential RK4 at 1 ms, two steps per 2 ms control step.
-#: At 2 ms, 8 of 10,004 fuzzed episodes (bang-bang corners of the action space) diverged with the tip bent
-#: 28-40 deg (the exact head's coupling, integrated explicitly, stiffens there); at 1 ms none did
-#: (``benchmarks/fuzz_robot_swing.py``)
-ENV_SIM_DT = 1e-3
+#: the club's step in RobotSwing-v4 (s): one exponential RK4 step per 2 ms control step. With the exact
+#: head's kept-inverse solves refined once, 8 of 10,004 fuzzed episodes (bang-bang corners of the action
+#: space, the tip bent 28-40 deg) diverged at 2 ms: the refinement had stopped converging there (the same
+#: episodes ran with a fresh inversion at every stage); refined twice (``exact_head.KEPT_REFINEMENTS``),
+#: none of 40,001 did (``benchmarks/fuzz_robot_swing.py``, seeds 0-3)
+ENV_SIM_DT = 2e-3
 #: the club's step in the one-swing environments (ClubFitting-v2, SwingTuning-v2 on a recorded base):
 #: exponential RK4 at 2 ms, the library's default when they were versioned (now 3 ms,
 #: ``golf_env.dynamics.DEFAULT_DT``), kept so that their dynamics and ids stay as they are

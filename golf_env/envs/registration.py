@@ -13,7 +13,9 @@ import importlib.abc
 import importlib.util
 import sys
 
-ROBOT_SWING = "golf_env/RobotSwing-v3"
+ROBOT_SWING = "golf_env/RobotSwing-v4"
+#: the club in two exponential RK4 steps of 1 ms per control step, kept as it was
+ROBOT_SWING_V3 = "golf_env/RobotSwing-v3"
 #: the shaft's break strain on classic RK4 at 1 ms, kept as it was
 ROBOT_SWING_V2 = "golf_env/RobotSwing-v2"
 #: the exact head without the shaft's break strain (a violent swing could diverge instead), kept as it was
@@ -26,6 +28,8 @@ SWING_TUNING_V1 = "golf_env/SwingTuning-v1"
 #: the club's integration of every version before v3 (RobotSwing) and v2 (the others); a saved policy whose
 #: config did not record these keywords was trained with these values (``rollout.check_policy_env``)
 RK4_1MS = {"sim_dt": 1e-3, "integrator": "rk4"}
+#: RobotSwing-v3's club step (s), two per 2 ms control step; SwingTuning-v2's on a robot profile too
+ENV_SIM_DT_V3 = 1e-3
 #: the first-order head's RobotSwing, kept as it was for the policies trained on it (the shipped PPO)
 ROBOT_SWING_V0 = "golf_env/RobotSwing-v0"
 #: control steps of an episode before truncation: a safety net beyond the task's own time limit
@@ -38,8 +42,10 @@ VERSIONS = {
                     "(impact metrics nested, NEXT_STEP autoreset by default)",
     ROBOT_SWING_V2: "the shaft breaks: a bending strain past BREAK_STRAIN (0.8 %) ends the episode as a failure, "
                     "'overload', with the whole miss penalty (v1 went on until the model diverged)",
-    ROBOT_SWING: "the club integrated by exponential RK4 (integrator='etdrk4') at 1 ms, two steps per control step "
-                 "as before (v2 and older: classic RK4), and the robot calibrated with it",
+    ROBOT_SWING_V3: "the club integrated by exponential RK4 (integrator='etdrk4') at 1 ms, two steps per control step "
+                    "as before (v2 and older: classic RK4), and the robot calibrated with it",
+    ROBOT_SWING: "the club in one exponential RK4 step of 2 ms per control step (sim_dt=2e-3; v3: two of 1 ms), the "
+                 "robot calibrated with it; the exact head's kept-inverse solves refined twice",
     SWING_TUNING_V1: "the exact head; v0 (the first-order head) is gone: Gymnasium names v1 when v0 is asked for",
     CLUB_FITTING_V1: "the exact head, terminated without a TimeLimit truncation on its one step; v0 is gone",
     SWING_TUNING: "the club integrated by exponential RK4, at 1 ms on a robot profile (as RobotSwing-v3), at 2 ms on "
@@ -57,6 +63,10 @@ def register_envs() -> None:
         gym.register(id=ROBOT_SWING, entry_point="golf_env.envs.robot_swing:RobotSwingEnv",
                      vector_entry_point="golf_env.envs.robot_swing:RobotSwingVectorEnv",
                      max_episode_steps=ROBOT_SWING_STEPS)
+    if ROBOT_SWING_V3 not in gym.registry:
+        gym.register(id=ROBOT_SWING_V3, entry_point="golf_env.envs.robot_swing:RobotSwingEnv",
+                     vector_entry_point="golf_env.envs.robot_swing:RobotSwingVectorEnv",
+                     max_episode_steps=ROBOT_SWING_STEPS, kwargs={"sim_dt": ENV_SIM_DT_V3})
     if ROBOT_SWING_V2 not in gym.registry:
         gym.register(id=ROBOT_SWING_V2, entry_point="golf_env.envs.robot_swing:RobotSwingEnv",
                      vector_entry_point="golf_env.envs.robot_swing:RobotSwingVectorEnv",

@@ -1,4 +1,4 @@
-"""``golf_env/RobotSwing-v3``: a policy drives the swing robot from the top of the backswing.
+"""``golf_env/RobotSwing-v4``: a policy drives the swing robot from the top of the backswing.
 
 The physics (``golf_env.envs.physics.SwingRobotPhysics``) is the passive-wrist robot of a profile
 holding a flexible club; the task (``SwingTask``) turns its state into observations, rewards and
@@ -459,7 +459,7 @@ _DOC_ARGS = """
     |---|---|---|---|
     | `club` | str | `"driver-S"` | catalogue name or club YAML |
     | `profile` | str | `"iron-byron"` | passive-wrist robot profile: its rig, pendulum and calibrated placement |
-    | `sim_dt` | float | `1e-3` | the club's integrator step (s; `ENV_SIM_DT`: at 2 ms a few extreme episodes diverge) |
+    | `sim_dt` | float | `2e-3` | the club's integrator step (s; `ENV_SIM_DT`: one step per control step; v3: 1 ms) |
     | `ctrl_dt` | float | `2e-3` | the control interval (s), a multiple of `sim_dt` (250-1000 Hz) |
     | `integrator` | str | `"etdrk4"` | the club's integrator (`golf_env.dynamics.integrator`): `"etdrk4"` (exponential RK4, each mode's oscillator exact), or `"rk4"` (classic RK4 at 1 ms, as v2 and older) |
     | `target_speed_mph` | float | the profile's | club speed the reward is relative to |
@@ -541,6 +541,11 @@ class RobotSwingEnv(gym.Env, EzPickle):
     ## Arguments
     """ + _DOC_ARGS + """
     ## Version History
+    * v4: the club in one exponential RK4 step of 2 ms per control step (`sim_dt=2e-3`; v3: two of
+      1 ms), the robot calibrated with it: ~1.6x the steps per second. The exact head's kept-inverse
+      solves are refined twice (once before, which stopped converging in the robot's extremes: at 2 ms 8
+      of 10,004 fuzzed episodes diverged; now none of 40,001). Scripted strikes move by < 0.01 deg and
+      0.01 m/s against v3.
     * v3: the club integrated by exponential RK4 (`integrator="etdrk4"`) at `sim_dt` 1 ms, two steps per
       control step as before (v2 and older: classic RK4); the robot is calibrated with the club's own
       step and integrator. Impact metrics move by < 0.004 deg against v2 (v2's own step error).
@@ -689,7 +694,7 @@ def _put_nested(info: dict, key: str, fields: dict, mask, n: int) -> None:
 
 class RobotSwingVectorEnv(gym.vector.VectorEnv):
     """``num_envs`` RobotSwing robots stepped as one batch (one ``SwingRobotPhysics`` of n members),
-    the vector entry point of ``golf_env/RobotSwing-v3`` (``gym.make_vec``).
+    the vector entry point of ``golf_env/RobotSwing-v4`` (``gym.make_vec``).
 
     Autoreset as Gymnasium defines it (``autoreset_mode``, in ``metadata["autoreset_mode"]``):
     ``NEXT_STEP`` (Gymnasium's default) returns a finished member's last observation, and on the next
@@ -719,7 +724,7 @@ class RobotSwingVectorEnv(gym.vector.VectorEnv):
         render_mode = kwargs.pop("render_mode", None)
         if render_mode not in (None, "rgb_array"):
             raise gym.error.Error(f"render_mode {render_mode!r}: the vector RobotSwing renders 'rgb_array' (a frame "
-                                  "per member); for 'human' make a single RobotSwing-v3")
+                                  "per member); for 'human' make a single RobotSwing-v4")
         render_keys = ("width", "height", "camera", "render_exaggerate")
         render_args = {k: kwargs.pop(k) for k in render_keys if k in kwargs}
         defaults = {k: p.default for k, p in inspect.signature(RobotSwingEnv.__init__).parameters.items()

@@ -1,7 +1,7 @@
 """A trained policy as a swing source: its episodes on a club, closed loop, measured as every swing is.
 
-    policy = load_policy("runs/ppo/model.zip", "golf_env/RobotSwing-v3")  # a stable-baselines3 model, as data
-    table = policy_strikes(policy, "golf_env/RobotSwing-v3", club, seeds=[1, 2, 3])
+    policy = load_policy("runs/ppo/model.zip", "golf_env/RobotSwing-v4")  # a stable-baselines3 model, as data
+    table = policy_strikes(policy, "golf_env/RobotSwing-v4", club, seeds=[1, 2, 3])
 
 Each seed is one episode of the environment (``env_kwargs`` plus ``club``): reset with that seed
 (the start state's noise is the robot's repeatability), the policy's deterministic action at every
@@ -26,8 +26,8 @@ from golf_env.files import read_json
 from golf_env.impact import METRICS, ImpactReport, ImpactTable
 
 #: the environments whose episodes are swings of a club (a policy for ClubFitting chooses clubs)
-SWING_ENVS = ("golf_env/RobotSwing-v3", "golf_env/RobotSwing-v2", "golf_env/RobotSwing-v1", "golf_env/RobotSwing-v0",
-              "golf_env/SwingTuning-v2", "golf_env/SwingTuning-v1")
+SWING_ENVS = ("golf_env/RobotSwing-v4", "golf_env/RobotSwing-v3", "golf_env/RobotSwing-v2", "golf_env/RobotSwing-v1",
+              "golf_env/RobotSwing-v0", "golf_env/SwingTuning-v2", "golf_env/SwingTuning-v1")
 #: the stable-baselines3 algorithms a saved model may be
 ALGORITHMS = ("PPO", "SAC", "TD3", "A2C", "DDPG")
 

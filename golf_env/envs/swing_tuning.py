@@ -24,6 +24,7 @@ from golf_env.constants import MPH
 from golf_env.dynamics.physics import DEFAULT_INTEGRATOR
 from golf_env.envs.checks import check_integrator, check_running, checked_action
 from golf_env.envs.physics import STRIKE_SIM_DT
+from golf_env.envs.registration import ENV_SIM_DT_V3
 from golf_env.envs.one_swing import OneSwingEnv
 from golf_env.envs.robot_swing import RobotSwingEnv, SwingTask, joint_actions
 from golf_env.errors import ConfigError, GolfEnvError
@@ -78,6 +79,7 @@ class SwingTuningEnv(RobotSwingEnv):
                  target_attack_deg: float | None = None, attack_weight: float = 0.03, **kwargs):
         if kwargs.get("action_mode", "torque") != "torque":
             raise ValueError("SwingTuning corrects the profile's torque law: action_mode must be 'torque'")
+        kwargs.setdefault("sim_dt", ENV_SIM_DT_V3)  # v2's club step, RobotSwing-v3's (RobotSwing-v4 takes 2 ms)
         super().__init__(club=club, profile=profile, **kwargs)
         EzPickle.__init__(self, club, profile, residual_scale, target_attack_deg, attack_weight, **kwargs)
         if not 0 < residual_scale <= 2:

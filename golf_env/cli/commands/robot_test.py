@@ -150,7 +150,7 @@ def add_parser(sub) -> None:
                          "seeded episode per repeat on each club, closed loop (needs --env; beside it by default: "
                          "the environment's own robot profile)")
     rt.add_argument("--env", default=None, metavar="ID",
-                    help="the Gymnasium environment --policy swings in (golf_env/RobotSwing-v3 or SwingTuning-v2)")
+                    help="the Gymnasium environment --policy swings in (golf_env/RobotSwing-v4 or SwingTuning-v2)")
     rt.add_argument("--no-plots", action="store_true", help="skip the plots")
     output_options(rt, "out/robot-test")
     rt.set_defaults(func=run)
