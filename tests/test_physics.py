@@ -269,3 +269,31 @@ def test_start_is_reset_then_step_bit_for_bit(default_model, n):
             assert np.array_equal(a0[b, :k], a1[b, :k])
     for name in ("y", "ydd", "node", "status", "bracket", "_di", "_df", "_minv", "_dcur", "_kcur"):
         assert np.array_equal(getattr(p0, name), getattr(p1, name)), name
+
+
+def test_a_masked_reset_starts_each_member_as_a_lone_club(default_model):
+    """``reset(mask=...)`` runs each member it resets as its own one-lane chunk: a member of a 70-member
+    batch (two chunks of lanes) starts exactly as a ClubPhysics of that member alone (the scalar head's
+    numbers, whichever chunk it sits in), and the members outside the mask keep their state and status."""
+    motion = DefaultSwing(default_model.club)
+    n = 70
+    mb = MotionBatch(motion, speed_scale=np.linspace(0.95, 1.05, n))
+    N = n_steps(float(np.max(mb.t_end - mb.t_start)), DEFAULT_DT, motion.name)
+    frames = mb.frames(np.minimum(stage_times(mb.t_start[:, None], N, DEFAULT_DT), mb.t_end[:, None]))
+    batch = ClubPhysics(default_model, n, DEFAULT_DT)
+    batch.reset(frames, t0=mb.t_start)  # every member, in chunks
+    batch.step(frames[:21])
+    before = {name: getattr(batch, name).copy() for name in ("y", "ydd", "node", "status", "_minv")}
+    for b in (5, 66):  # one in each chunk: the lanes head would have run 64 and 6 lanes
+        mask = np.zeros(n, dtype=bool)
+        mask[b] = True
+        batch.reset(frames, mask=mask, t0=mb.t_start)
+        lone = ClubPhysics(default_model, 1, DEFAULT_DT)
+        lone.reset(np.ascontiguousarray(frames[:, b:b + 1]), t0=mb.t_start[b:b + 1])
+        for name in ("y", "ydd", "_minv", "_di", "_df", "_dcur", "_kcur"):
+            assert np.array_equal(getattr(batch, name)[b], getattr(lone, name)[0]), (b, name)
+        assert batch.status[b] == RUNNING and batch.node[b] == 0
+    others = np.ones(n, dtype=bool)
+    others[[5, 66]] = False
+    for name, value in before.items():
+        assert np.array_equal(getattr(batch, name)[others], value[others]), name

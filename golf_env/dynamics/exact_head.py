@@ -184,7 +184,7 @@ def scratch_size(xv, m, L):
     """Length of the flat scratch buffer ``scratch_views`` lays out for L lanes (xv: ``unpack_exact``'s
     arrays)."""
     ng = xv[4].shape[0]
-    nblk = (L + HB - 1) // HB
+    nblk = (L + HB - 1) // HB if L >= HEAD_LANES else 0  # (fewer lanes run one at a time: no blocks)
     return 20 * m + 36 + 24 * ng + N_HEAD + nblk * _block_rows(m)[-1] * HB
 
 
@@ -217,7 +217,7 @@ def scratch(xv, m, Minv):
     xs = scratch_views(np.zeros(scratch_size(xv, m, L)), xv, m, Minv)
     rows, W = xv[3], xs[5]
     _, _, _, rv, _, _, rmi, size = _block_rows(m)
-    for l0 in range(0, L, HB):
+    for l0 in range(0, L if L >= HEAD_LANES else 0, HB):
         w0 = (l0 // HB) * size * HB
         for j in range(m):
             for a in range(4):

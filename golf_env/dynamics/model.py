@@ -326,28 +326,28 @@ class ClubModel:
 def _shaft_loads(q, S, r, out):
     """``ClubModel.shaft_loads`` of modal states q (n, m) with the ``strain_map`` (S, r) into out (2, n):
     the largest strain over the stations and the tip slope's sine (compiled: an environment checks them
-    every step)."""
+    every step). Each member's curvatures are summed over the modes in order, with the stations abreast
+    (S's columns as rows: the station loop is unit-stride and SIMD; 0.27 -> 0.03 us a member)."""
     n, m = q.shape
     k = r.shape[0]
+    St = np.ascontiguousarray(S.T)  # (m, 2k + 2)
+    c = np.empty(2 * k + 2)
     for i in range(n):
+        for j in range(2 * k + 2):
+            c[j] = 0.0
+        for a in range(m):
+            x = q[i, a]
+            row = St[a]
+            for j in range(2 * k + 2):
+                c[j] += row[j] * x
         worst = 0.0
         bad = False
         for j in range(k):
-            cv = 0.0
-            cw = 0.0
-            for a in range(m):
-                cv += S[j, a] * q[i, a]
-                cw += S[k + j, a] * q[i, a]
-            e = np.sqrt(cv * cv + cw * cw) * r[j]
+            e = np.sqrt(c[j] * c[j] + c[k + j] * c[k + j]) * r[j]
             bad |= not e == e
             worst = max(worst, e)
-        tv = 0.0
-        tw = 0.0
-        for a in range(m):
-            tv += S[2 * k, a] * q[i, a]
-            tw += S[2 * k + 1, a] * q[i, a]
         out[0, i] = np.nan if bad else worst
-        out[1, i] = np.sqrt(tv * tv + tw * tw)
+        out[1, i] = np.sqrt(c[2 * k] * c[2 * k] + c[2 * k + 1] * c[2 * k + 1])
 
 
 try:  # numba is a core dependency; the fallback keeps the package importable without it

@@ -38,6 +38,9 @@ DEFAULT_DT = ig.DEFAULT_STEP[DEFAULT_INTEGRATOR]
 
 #: a crossing slower than this (m/s) never stops a swing early (a waggle or a slow pass at address)
 STRIKE_SPEED_MIN = 5.0
+#: members of a masked reset per thread before the pool is used (each member runs as a lone club, ~5 us;
+#: handing work to the pool costs ~50-100 us)
+RESET_PER_THREAD = 16
 
 RUNNING, DIVERGED, STOPPED = ig.RUNNING, ig.DIVERGED, ig.STOPPED
 _EMPTY3 = np.zeros((0, 0, 0))
@@ -211,12 +214,14 @@ class ClubPhysics:
 
         ``kinematics``: a FrameKinematics with arrays (n, ...) or (n, S, ...), or packed frames (S, n, 24)
         (``drive.pack_frames``, then ``t0`` (n,) gives the start times); only sample 0 is used, for all n
-        members even with a mask. ``mask`` (n,) bool: the members to reset (default all). ``state``: None
+        members even with a mask. ``mask`` (n,) bool: the members to reset (default all, in chunks of lanes);
+        with a mask each member starts as a lone club does (its own chunk of one lane: the scalar head,
+        whichever members reset with it; cheaper than the chunks' 64 lanes for a few). ``state``: None
         or "quasi-static" (equilibrium under gravity and the initial frame acceleration), "rest"
         (undeformed at rest relative to C), or modal states (n, 2m) or (2m,).
         """
         frames, sel, keep = self._arm(kinematics, mask, state, t0)
-        self._run(frames[:1], first=True, members=None if mask is None else sel)
+        self._run(frames[:1], first=True, members=None if mask is None else sel)  # (a mask: one lane each)
         self.status[~sel] = keep[~sel]  # a non-finite start was flagged by the kernel at node 0
 
     def start(self, kinematics, state=None, t0=None, history: bool | str = False) -> History | None:
@@ -289,19 +294,22 @@ class ClubPhysics:
                 float(self.strike_speed), self.last_node[members], *outs, *node_outs, self.lanes, 0,
                 -(-n // self.lanes))
 
-    def _chunk_cuts(self, members=None) -> list[int]:
+    def _chunk_cuts(self) -> list[int]:
         """Chunk indices cutting the batch's chunks of lanes into contiguous ranges, one per numba thread
-        (at most one per chunk; one range when not parallel). With ``members`` (n,) bool, the members a
-        call runs (the kernel skips a chunk with none running), the cuts share out the chunks that hold
-        them: a reset of members in fewer than four chunks runs on this thread (the pool's hand-off costs
-        about a chunk's time), more are split evenly."""
+        (at most one per chunk; one range when not parallel)."""
         nch = -(-self.n // self.lanes)
-        if members is None:
-            parts = min(nch, numba_threads()) if self.parallel else 1
-            return [nch * i // parts for i in range(parts + 1)]
-        busy = np.unique(np.nonzero(members)[0] // self.lanes)
-        parts = max(1, min(busy.size // 2, numba_threads())) if self.parallel else 1  # (the pool costs a chunk's time)
-        return [0, *(int(busy[busy.size * i // parts]) for i in range(1, parts)), nch]
+        parts = min(nch, numba_threads()) if self.parallel else 1
+        return [nch * i // parts for i in range(parts + 1)]
+
+    def _member_cuts(self, members) -> list[int]:
+        """Member indices cutting a masked reset's members (n,) bool, each run as its own chunk of one lane
+        (the kernel skips one with nothing running), into ranges with equal shares of them: one range below
+        :data:`RESET_PER_THREAD` members a thread (the pool's hand-off costs about that many)."""
+        busy = np.nonzero(members)[0]
+        if busy.size == 0:
+            return [0, 0]
+        parts = max(1, min(busy.size // RESET_PER_THREAD, numba_threads())) if self.parallel else 1
+        return [int(busy[0]), *(int(busy[busy.size * i // parts]) for i in range(1, parts)), int(busy[-1]) + 1]
 
     def member_slices(self) -> list[slice]:
         """The members of each range of ``_chunk_cuts``: how a parallel batch is spread over threads, each
@@ -333,9 +341,12 @@ class ClubPhysics:
             hist = None
             outs = (_EMPTY3,) * 4
         args = self._kernel_args(np.ascontiguousarray(frames), first, outs)
-        cuts = self._chunk_cuts(members)
+        if members is not None:  # each member its own chunk of one lane: the numbers of a lone club
+            args, cuts = args[:-3] + (1, 0, 0), self._member_cuts(members)
+        else:
+            cuts = self._chunk_cuts()
         if len(cuts) == 2:
-            ig.integrate_serial(*args)
+            ig.integrate_serial(*args[:-2], cuts[0], cuts[1])
         else:  # disjoint ranges of chunks (the kernel releases the GIL), each integrated as in a serial run
             list(thread_pool().map(lambda c: ig.integrate_serial(*args[:-2], c[0], c[1]), zip(cuts[:-1], cuts[1:])))
         if hist is not None:

@@ -246,42 +246,43 @@ class SwingRobotPhysics:
     # ---- the strike ------------------------------------------------------------------------------
     def _measure(self, which) -> None:
         """The strike report of the members ``which`` (their crossing is bracketed: two nodes after it
-        have been integrated)."""
+        have been integrated), computed for them alone."""
         c = self.club
-        cross = c.impact_node.copy()
-        live = np.asarray(which, dtype=bool) & (cross >= 0) & (c.status != DIVERGED)
-        rows = np.arange(self.n)
+        idx = np.nonzero(which)[0]
+        k = idx.size
+        cross = c.impact_node[idx]
+        live = (cross >= 0) & (c.status[idx] != DIVERGED)
         nodes = np.maximum(cross, 1)[:, None] + np.arange(-1, 3)
         tb = np.ascontiguousarray(self.sim_dt * nodes)
-        f0 = self._face[rows, np.maximum(cross, 0) % _RING]
-        f1 = self._face[rows, (np.maximum(cross, 0) + 1) % _RING]
-        t_root = np.zeros(self.n)
-        for b in np.nonzero(live)[0]:
-            u = cubic_hermite_root(f0[b, 0] + BALL_RADIUS, f0[b, 3] * self.sim_dt, f1[b, 0] + BALL_RADIUS,
-                                   f1[b, 3] * self.sim_dt)
-            t_root[b] = self.sim_dt * (cross[b] + u)
-        grid = (tb, np.zeros(self.n), np.full(self.n, self.sim_dt), cross, c.node - 1)
-        hit, out, head = polish_strikes(self.model, live, np.ascontiguousarray(c.bracket), grid, t_root,
-                                        self._frames_at, np.zeros(self.n))
-        self.measured |= which
-        self.strike[which] = out[which]
-        self.head_state[which] = head[which]
-        self.struck[which & ~hit] = False  # crossed outside the window: no strike
+        f0 = self._face[idx, np.maximum(cross, 0) % _RING]
+        f1 = self._face[idx, (np.maximum(cross, 0) + 1) % _RING]
+        t_root = np.zeros(k)
+        for j in np.nonzero(live)[0]:
+            u = cubic_hermite_root(f0[j, 0] + BALL_RADIUS, f0[j, 3] * self.sim_dt, f1[j, 0] + BALL_RADIUS,
+                                   f1[j, 3] * self.sim_dt)
+            t_root[j] = self.sim_dt * (cross[j] + u)
+        grid = (tb, np.zeros(k), np.full(k, self.sim_dt), cross, c.node[idx] - 1)
+        hit, out, head = polish_strikes(self.model, live, np.ascontiguousarray(c.bracket[idx]), grid, t_root,
+                                        lambda ts: self._frames_at(ts, idx), np.zeros(k))
+        self.measured[idx] = True
+        self.strike[idx] = out
+        self.head_state[idx] = head
+        self.struck[idx[~hit]] = False  # crossed outside the window: no strike
 
-    def _frames_at(self, ts) -> np.ndarray:
-        """Packed club frames (n, 24) at member times ts (n,), from the kept joint samples."""
-        n = self.n
-        t0 = self._track_t0  # (n, _KEEP)
-        rows = np.arange(n)
+    def _frames_at(self, ts, rows) -> np.ndarray:
+        """Packed club frames (k, 24) of the members ``rows`` (k,) at their times ts (k,), from the kept joint
+        samples."""
+        t0 = self._track_t0[rows]  # (k, _KEEP)
         # the kept interval holding ts: the latest that starts at or before it
         start = np.where(t0 <= ts[:, None] + 1e-12, t0, -np.inf)
         slot = np.argmax(start, axis=1)
-        tr = self._track[rows, slot]  # (n, samples, 3, 3)
+        tr = self._track[rows, slot]  # (k, samples, 3, 3)
         h = 0.5 * self.sim_dt
-        x = (ts - t0[rows, slot]) / h
+        r = np.arange(rows.size)
+        x = (ts - t0[r, slot]) / h
         i = np.clip(np.floor(x).astype(np.int64), 0, tr.shape[1] - 2)
         s = (x - i)[:, None]
-        a, b = tr[rows, i], tr[rows, i + 1]  # (n, 3 joints, 3)
+        a, b = tr[r, i], tr[r, i + 1]  # (k, 3 joints, 3)
         y, v, acc = quintic_hermite_state(a[..., 0], a[..., 1], a[..., 2], b[..., 0], b[..., 1], b[..., 2], h, s)
         # the roll is quadratic within an interval: its samples' linear rate is exact
         y[:, 2] = a[:, 2, 0] + a[:, 2, 1] * s[:, 0] * h + 0.5 * a[:, 2, 2] * (s[:, 0] * h) ** 2
