@@ -327,7 +327,8 @@ class ClubPhysics:
         return pack_frames(kin), np.asarray(kin.t, dtype=float)[:, 0]
 
     def _run(self, frames: np.ndarray, first: bool, history: bool | str = False, members=None) -> History | None:
-        """The kernel over ``frames`` (``_kernel_args``), on threads by ``_chunk_cuts(members)``."""
+        """The kernel over ``frames`` (``_kernel_args``): in chunks of lanes on threads by ``_chunk_cuts``, or, for
+        ``members`` (n,) bool, each member its own one-lane chunk, on threads by ``_member_cuts``."""
         n, m = self.n, self.n_modes
         k = (frames.shape[0] - 1) // 2
         if history:
