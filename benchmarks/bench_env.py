@@ -7,8 +7,8 @@ Anchors measured in the same run: Gymnasium's Pendulum-v1 through gym.make, and 
 SyncVectorEnv; each line prints its ratio to them (the issue's targets: a single env at least
 Pendulum's rate, 1,024 vectorised members at least 300k steps/s).
 
-Each env step is one 2 ms control interval: the robot's joints (RK4 at 0.1 ms), the rig's forward
-kinematics at the club's 5 stage times, two RK4 steps of the flexible club, the observation, the
+Each env step is one 2 ms control interval: the robot's joints (RK4 at the club's half step), the rig's
+forward kinematics at the club's 3 stage times, one exponential-RK4 step of the flexible club (v4), the observation, the
 reward; episodes end at the strike and are reset (the vector env's NEXT_STEP autoreset; SAME_STEP for PPO).
 """
 

@@ -97,7 +97,7 @@ class SwingRobotPhysics:
         self.rig = robot.rig
         drive = robot.drive
         self.model = model_for(club, options)  # (options: the club model's ModelOptions, default its own)
-        # the joints' RK4 at the club's half step (the stage spacing): 0.5 ms
+        # the joints' RK4 at the club's half step (the stage spacing): 1 ms at v4's 2 ms step
         self.joints = PendulumJoints(club, self.rig.plane, self.rig.arm_length, arm_mass=drive.arm_mass,
                                      arm_inertia=drive.arm_inertia, n=self.n, substep=0.5 * self.sim_dt)
         self.top = np.array([drive.arm_top, drive.arm_top + drive.beta0, 0.0, 0.0])

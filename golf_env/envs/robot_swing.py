@@ -461,7 +461,7 @@ _DOC_ARGS = """
     | `profile` | str | `"iron-byron"` | passive-wrist robot profile: its rig, pendulum and calibrated placement |
     | `sim_dt` | float | `2e-3` | the club's integrator step (s; `ENV_SIM_DT`: one step per control step; v3: 1 ms) |
     | `ctrl_dt` | float | `2e-3` | the control interval (s), a multiple of `sim_dt` (250-1000 Hz) |
-    | `integrator` | str | `"etdrk4"` | the club's integrator (`golf_env.dynamics.integrator`): `"etdrk4"` (exponential RK4, each mode's oscillator exact), or `"rk4"` (classic RK4 at 1 ms, as v2 and older) |
+    | `integrator` | str | `"etdrk4"` | the club's integrator (`golf_env.dynamics.integrator`): `"etdrk4"` (exponential RK4, each mode's oscillator exact), or `"rk4"` (classic RK4, as v2 and older: it needs `sim_dt=1e-3`, and a 2 ms step is refused as unstable for the club's top mode) |
     | `target_speed_mph` | float | the profile's | club speed the reward is relative to |
     | `target_face_deg`, `target_path_deg` | float | `0.0` | face angle and club path the reward wants |
     | `speed_weight` | float | `1.0` | the strike's reward per club speed over the target |
