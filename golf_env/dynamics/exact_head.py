@@ -54,10 +54,10 @@ except ImportError:  # pragma: no cover
 #: Gauss points of the tip integrals and the shaft's exact potential
 N_GAUSS = 10
 #: iterative refinements of a solve with the kept inverse mass (x <- x + M_kept^-1 (r - M x)): each
-#: multiplies the error by I - M_kept^-1 M. One is enough in swings (the mass changes by ~1e-3 over a
-#: step); in the robot's extremes (the tip bent 28-40 deg, bang-bang torques) one left RobotSwing at
-#: a 2 ms step diverging in 8 of 10,004 fuzzed episodes, two in none of 40,000
-#: (``benchmarks/fuzz_robot_swing.py``), like a fresh inversion at every stage
+#: multiplies the error by I - M_kept^-1 M (``tests/test_exact_head.py``). With one, the 32 validation
+#: swings sat up to 2.4e-4 deg from two; in the robot's extremes (the tip bent 28-40 deg, bang-bang
+#: torques) one left RobotSwing at a 2 ms step diverging in 8 of 10,004 fuzzed episodes, two in none of
+#: 40,001 (``benchmarks/fuzz_robot_swing.py``), as with a fresh inversion at every stage
 KEPT_REFINEMENTS = 2
 # header of the packed arrays: mass, n_bend, n_torsion, n_gauss, clamp station
 _H = 5
@@ -184,8 +184,13 @@ def scratch_size(xv, m, L):
     """Length of the flat scratch buffer ``scratch_views`` lays out for L lanes (xv: ``unpack_exact``'s
     arrays)."""
     ng = xv[4].shape[0]
-    nblk = (L + HB - 1) // HB if L >= HEAD_LANES else 0  # (fewer lanes run one at a time: no blocks)
-    return 20 * m + 36 + 24 * ng + N_HEAD + nblk * _block_rows(m)[-1] * HB
+    return 20 * m + 36 + 24 * ng + N_HEAD + _n_blocks(L) * _block_rows(m)[-1] * HB
+
+
+def _n_blocks(L):
+    """The lane blocks of ``HB`` a scratch for L lanes holds: none below ``HEAD_LANES`` (those lanes run
+    one at a time, ``_head_each``)."""
+    return (L + HB - 1) // HB if L >= HEAD_LANES else 0
 
 
 def scratch_views(buf, xv, m, Minv):
@@ -217,8 +222,8 @@ def scratch(xv, m, Minv):
     xs = scratch_views(np.zeros(scratch_size(xv, m, L)), xv, m, Minv)
     rows, W = xv[3], xs[5]
     _, _, _, rv, _, _, rmi, size = _block_rows(m)
-    for l0 in range(0, L if L >= HEAD_LANES else 0, HB):
-        w0 = (l0 // HB) * size * HB
+    for blk in range(_n_blocks(L)):
+        l0, w0 = blk * HB, blk * size * HB
         for j in range(m):
             for a in range(4):
                 for l in range(HB):
@@ -239,9 +244,9 @@ def exact_head_accel(L, q, v, dn, xv, acc, xs, fresh):
 
     ``fresh``: form the mass matrix, invert it (Gauss-Jordan, which also checks positive definiteness) and
     keep the inverse per lane in xs; otherwise solve with the kept inverse and :data:`KEPT_REFINEMENTS`
-    steps of iterative refinement against the current matrix (the mass changes by ~1e-3 over a step, so
-    the error is ~1e-9 of it): the integrator inverts at every node and reuses it for the next step's
-    three stages.
+    steps of iterative refinement against the current matrix (the error is ||I - M_kept^-1 M|| to the
+    power KEPT_REFINEMENTS + 1 of the solution): the integrator inverts at every node and reuses it for
+    the next step's three stages.
 
     ``HEAD_LANES`` or more lanes run abreast (``_head_lanes``), fewer one at a time (``_head_each``):
     the same arithmetic in another order of summation (the lanes agree to ~1e-15 relative)."""
@@ -855,6 +860,7 @@ if _HAVE_NUMBA:
     _head_each = _kernel(_head_each)
     _head_lanes = _kernel(_head_lanes)
     exact_head_accel = _kernel(exact_head_accel)
+    _n_blocks = numba.njit(cache=True)(_n_blocks)
     scratch_size = numba.njit(cache=True)(scratch_size)
     scratch_views = numba.njit(cache=True)(scratch_views)
     scratch = numba.njit(cache=True)(scratch)

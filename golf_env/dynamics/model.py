@@ -327,7 +327,7 @@ def _shaft_loads(q, S, r, out):
     """``ClubModel.shaft_loads`` of modal states q (n, m) with the ``strain_map`` (S, r) into out (2, n):
     the largest strain over the stations and the tip slope's sine (compiled: an environment checks them
     every step). Each member's curvatures are summed over the modes in order, with the stations abreast
-    (S's columns as rows: the station loop is unit-stride and SIMD; 0.27 -> 0.03 us a member)."""
+    (S's columns as rows: the station loop is unit-stride and SIMD; 0.27 -> 0.13 us a member)."""
     n, m = q.shape
     k = r.shape[0]
     St = np.ascontiguousarray(S.T)  # (m, 2k + 2)
